@@ -16,6 +16,7 @@ optimize: $(STAMP)
 	$(BIN)/optdesign run-all problems --results results
 
 test: $(STAMP)
+	$(BIN)/ruff check .
 	$(BIN)/python -m pytest -q
 
 benchmark: $(STAMP)

@@ -19,9 +19,9 @@ import numpy as np
 from optdesign.cam.run import cam_spec, march_cam
 from optdesign.cam.simulate import simulate_cam
 from optdesign.cam.transcription import synthesise
+from optdesign.design.search import baseline_design
 from optdesign.geometry.support import FourierSupport
 from optdesign.problem import load_problem
-from optdesign.design.search import baseline_design
 
 ROOT = Path(__file__).resolve().parents[1]
 NODES = (180, 360, 720, 1440, 2880)

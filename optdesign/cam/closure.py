@@ -11,7 +11,7 @@ theta is exactly the closure model's angle of E. Works on numbers and CasADi
 symbols alike.
 """
 
-from functools import lru_cache
+from functools import cache
 
 import casadi as ca
 import numpy as np
@@ -60,7 +60,7 @@ def coefficients(profile: FourierSupport) -> np.ndarray:
     return np.concatenate([np.asarray(profile.a, float), np.asarray(profile.b, float)[1:]])
 
 
-@lru_cache(maxsize=None)
+@cache
 def node_function(side: str, order: int) -> ca.Function:
     """One crank angle: (x = [theta, psi_e, psi_c], alpha, coefficients, [r0, r3, d, L])
     -> (closure residuals [3], lever arm), for the simulator and the NLP alike."""

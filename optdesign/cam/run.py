@@ -34,9 +34,11 @@ def cam_spec(problem: Problem, design: Design, nodes=None, point_bearing=False, 
     if rmax <= rmin:
         raise UserError(f"{source}.max_radius: envelope too small for any profile: max_radius {rmax:g} <= min_radius {rmin:g} mm")
     if rmax < roc:
-        raise UserError(f"{source}.max_radius: envelope too small for any profile: {rmax:g} mm < the minimum radius of curvature {roc:g} mm")
+        raise UserError(f"{source}.max_radius: envelope too small for any profile: "
+                        f"{rmax:g} mm < the minimum radius of curvature {roc:g} mm")
     if not rmin <= design.r1 <= rmax:
-        raise UserError(f"{source}: envelope [{rmin:g}, {rmax:g}] mm does not hold the roller (r1 = {design.r1:g} mm), the cam's warm start")
+        raise UserError(f"{source}: envelope [{rmin:g}, {rmax:g}] mm does not hold "
+                        f"the roller (r1 = {design.r1:g} mm), the cam's warm start")
     N = nodes or c.nodes
     if N % 2 or N < 16:
         raise UserError(f"{where + ': ' if where else ''}--nodes: must be even and >= 16, got {N}")

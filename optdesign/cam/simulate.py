@@ -11,7 +11,7 @@ for the best assembly: the phase offset, and one string length for both.
 """
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import casadi as ca
 import numpy as np
@@ -19,12 +19,12 @@ from scipy.optimize import minimize_scalar
 
 from ..geometry.support import FourierSupport
 from ..model import Design, drive_loop
-from ..model.symbolic import string_needed
 from ..model.kinematics import crank_grid
+from ..model.symbolic import string_needed
 from .closure import coefficients, node_function
 
 
-@lru_cache(maxsize=None)
+@cache
 def newton_function(side: str, order: int, n: int) -> ca.Function:
     """(x[3xn], alpha[1xn], coefficients, p=[r0, r3, d, L]) -> (F, J columns, arm)."""
     x = ca.SX.sym("x", 3)

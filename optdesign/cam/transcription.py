@@ -110,7 +110,8 @@ def synthesise(design: Design, spec: CamSpec, verbose=False, max_iter=500) -> Ca
     # --- manufacturable: convex, min radius of curvature, inside the envelope ---
     phi = np.linspace(0, 2 * np.pi, max(32 * K, 720), endpoint=False)
     H0, H2 = basis(K, phi), basis(K, phi, 2)
-    opti.constrain("radius_of_curvature", ca.mtimes(H0 + H2, c), lower=1.001 * spec.min_radius_of_curvature, scale=0.1)  # room between samples
+    # 1.001: room for the outline between the sampled angles
+    opti.constrain("radius_of_curvature", ca.mtimes(H0 + H2, c), lower=1.001 * spec.min_radius_of_curvature, scale=0.1)
     h = ca.mtimes(H0, c)
     opti.constrain("envelope_inner", h, lower=spec.min_radius, scale=0.1)
     dh = ca.mtimes(basis(K, phi, 1), c)

@@ -6,8 +6,8 @@ symbols alike, so the same list drives the NLP, the tolerance LP, the region
 plots and the report tables.
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 

@@ -3,7 +3,7 @@
 ``p`` is always the column [r0, r1, r3, d, L] (see design.PARAMS).
 """
 
-from functools import lru_cache
+from functools import cache
 
 import casadi as ca
 import numpy as np
@@ -26,13 +26,13 @@ def _with_derivatives(name, expr_of, inputs=("alpha", "p")) -> ca.Function:
     return ca.Function(name, [a, p], [f, df, ca.jacobian(df, a)], list(inputs), ["f", "df", "d2f"])
 
 
-@lru_cache(maxsize=None)
+@cache
 def theta_function(side: str = "left") -> ca.Function:
     """(alpha, p) -> (theta, dtheta/dalpha, d2theta/dalpha2) of one roller."""
     return _with_derivatives(f"theta_{side}", lambda a, q: drive_loop(a, side, **q).theta)
 
 
-@lru_cache(maxsize=None)
+@cache
 def pair_sum_function() -> ca.Function:
     """(alpha, p) -> S = theta_L(alpha) + theta_L(alpha - pi), with derivatives.
 
@@ -62,7 +62,7 @@ def turning_guesses(side, r1, d):
     return np.pi - lag + shift, -lag + shift
 
 
-@lru_cache(maxsize=None)
+@cache
 def stroke_function(side: str = "left") -> ca.Function:
     """p -> (stroke [rad], alpha_max, alpha_min), differentiable in p.
 
@@ -87,7 +87,7 @@ def stroke_function(side: str = "left") -> ca.Function:
     )
 
 
-@lru_cache(maxsize=None)
+@cache
 def peak_gradient_function() -> ca.Function:
     """(p, a_hi, a_lo) -> d(peak stuck/slack)/dp [mm per unit of p].
 

@@ -6,7 +6,7 @@ taken from the article's Table 1 (Ye et al. 2023), so a short file still
 states a complete problem.
 """
 
-from typing import Literal, Optional
+from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
@@ -51,7 +51,7 @@ class Wing(Strict):
             "theta_allow_max_deg; none = rule dropped, as the article's Eq. 11 does"
         ),
     )
-    theta_allow_max_deg: Optional[float] = Field(
+    theta_allow_max_deg: float | None = Field(
         None, gt=0, le=360, description="allowed flapping angle when clearance_reading = fixed [deg]"
     )
 
@@ -66,7 +66,7 @@ class Stroke(Strict):
     """The required stroke (peak to peak flapping angle) [deg]."""
 
     target_deg: float = Field(gt=0, lt=360, description="required stroke [deg]")
-    tolerance_deg: Optional[float] = Field(
+    tolerance_deg: float | None = Field(
         0.5, gt=0, description="allowed error on the target [deg]; null: target is a minimum"
     )
     model: Literal["exact", "fast"] = Field(
@@ -125,14 +125,17 @@ class Cam(Strict):
     nodes: int = Field(360, ge=16, le=20000, description="crank nodes of the transcription (even)")
     harmonics: int = Field(6, ge=1, le=120, description="Fourier order K of the support function")
     stroke_tolerance_deg: float = Field(0.5, gt=0, description="cam stroke within this of the circle's [deg]")
-    min_radius: Optional[float] = Field(None, gt=0, description="the profile contains this disc [mm]; default 0.5 r1")
-    max_radius: Optional[float] = Field(
+    min_radius: float | None = Field(None, gt=0, description="the profile contains this disc [mm]; default 0.5 r1")
+    max_radius: float | None = Field(
         None, gt=0, description="the profile lies inside this disc [mm]; default min(1.5 r1, d - r0 - r3 - 0.1)"
     )
     smoothing: float = Field(1e-3, ge=0, description="weight of the smoothness term [-]")
     roundness: float = Field(
         1.0, ge=0,
-        description="weight keeping the part no string touches on the circle [-]; at ye2023's Table 2, 1.0 costs 0.9% of peak and shrinks that part's bulge from 0.59 to 0.06 mm",
+        description=(
+            "weight keeping the part no string touches on the circle [-]; at ye2023's Table 2, "
+            "1.0 costs 0.9% of peak and shrinks that part's bulge from 0.59 to 0.06 mm"
+        ),
     )
     march_steps: int = Field(360, ge=8, le=20000, description="steps of the article's march (baseline)")
 
@@ -151,11 +154,11 @@ class Problem(Strict):
         pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", description="results go to results/<name>/"
     )
     sources: list[str] = Field(default_factory=list, description="citations for the numbers")
-    notes: Optional[str] = Field(default=None, description="free text")
+    notes: str | None = Field(default=None, description="free text")
     design: DesignBlock = Field(description="the baseline design: what simulate runs, and what the optimum is compared with")
     envelope: Envelope = Envelope()
     wing: Wing = Wing()
-    stroke: Optional[Stroke] = Field(None, description="required stroke; default: the baseline's")
+    stroke: Stroke | None = Field(None, description="required stroke; default: the baseline's")
     collision_margin: float = Field(
         0.75, gt=0, le=1, description="r0 + r3 + r1 <= collision_margin * d (Eq. 10) [-]"
     )

@@ -4,8 +4,8 @@ import ezdxf
 import numpy as np
 
 from ..cam.run import CamOutcome
-from ..errors import SolveFailed
 from ..cam.smoothing import certify
+from ..errors import SolveFailed
 from ..geometry.support import FourierSupport
 from .style import crank_axis, new_figure, pdf_pages, save
 

@@ -57,7 +57,8 @@ def _summary_pages(pages, o: Outcome):
         rows.append([n, f"{getattr(b.design, n):.4f}", f"{ov:.4f}", f"{bd.lower:g}", f"{bd.upper:g}", at])
     fig_rows = [
         ["stroke [deg]", f"{np.degrees(b.kinematics.stroke_left):.3f}", f"{np.degrees(opt.kinematics.stroke_left):.3f}" if opt else "-"],
-        ["peak stuck/slack [µm]", f"{1e3 * b.kinematics.stuck_slack_peak:.1f}", f"{1e3 * opt.kinematics.stuck_slack_peak:.1f}" if opt else "-"],
+        ["peak stuck/slack [µm]", f"{1e3 * b.kinematics.stuck_slack_peak:.1f}",
+         f"{1e3 * opt.kinematics.stuck_slack_peak:.1f}" if opt else "-"],
         ["tolerance t [mm]", f"{b.tolerance.t_mm:.2e}", f"{opt.tolerance.t_mm:.2e}" if opt else "-"],
         ["t limited by", ", ".join(b.tolerance.binding), ", ".join(opt.tolerance.binding) if opt else "-"],
     ]

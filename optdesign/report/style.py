@@ -1,12 +1,12 @@
-"""Shared plot settings: non-interactive backend, deterministic PDFs."""
+"""Shared plot settings: deterministic PDFs from plain Figure objects.
 
-import matplotlib
+No pyplot: importing optdesign leaves matplotlib's backend (and a notebook's
+inline figures) alone, and no figure lingers in pyplot's registry.
+"""
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
+import numpy as np
+from matplotlib.backends.backend_pdf import PdfPages
+from matplotlib.figure import Figure
 
 PDF_METADATA = {"Creator": "optdesign", "Producer": "optdesign", "CreationDate": None}
 CRANK_TICKS = np.arange(0, 361, 60)
@@ -25,11 +25,13 @@ def crank_axis(ax) -> None:
 
 
 def new_figure(rows=1, cols=1, **kw):
-    kw.setdefault("figsize", (8.27, 5.8))
-    kw.setdefault("constrained_layout", True)
-    return plt.subplots(rows, cols, **kw)
+    """(Figure, axes) like pyplot.subplots, without pyplot."""
+    figsize = kw.pop("figsize", (8.27, 5.8))
+    layout = "constrained" if kw.pop("constrained_layout", True) else None
+    fig = Figure(figsize=figsize, layout=layout)
+    sub = {k: kw.pop(k) for k in ("height_ratios", "width_ratios") if k in kw}
+    return fig, fig.subplots(rows, cols, gridspec_kw=sub or None, **kw)
 
 
 def save(pages: PdfPages, fig) -> None:
     pages.savefig(fig)
-    plt.close(fig)
