@@ -9,7 +9,7 @@ import numpy as np
 from .errors import SolveFailed, UserError
 from .model import GeometryError
 
-EXIT_OK, EXIT_USER, EXIT_SOLVE = 0, 2, 3
+EXIT_OK, EXIT_USER = 0, 2
 
 
 def progress(desc: str):

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .closure import drive_loop
-from .design import Design
+from .dimensions import Design
 from .symbolic import pair_sum_function, theta_function
 
 

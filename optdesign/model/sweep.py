@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .design import PARAMS, Design, GeometryError
+from .dimensions import PARAMS, Design, GeometryError
 from .kinematics import Kinematics, simulate
 
 SWEEP_PARAMS = PARAMS + ("k_r",)  # k_r = r0 / r1, varied through r0 at fixed r1

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..geometry import backend as B
 from .closure import drive_loop
-from .design import PARAMS
+from .dimensions import PARAMS
 
 
 def unpack(p) -> dict:

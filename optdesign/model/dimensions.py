@@ -1,4 +1,7 @@
-"""A drive-train design (r0, r1, r3, d, L) and the checks that it can close."""
+"""The dimensions of one drive train (r0, r1, r3, d, L) and the checks that it can close.
+
+(`optdesign.design` is the design *search*; this module only holds dimensions.)
+"""
 
 import math
 from dataclasses import asdict, dataclass, replace
@@ -6,14 +9,6 @@ from dataclasses import asdict, dataclass, replace
 from .closure import drive_loop
 
 PARAMS = ("r0", "r1", "r3", "d", "L")
-UNITS = {"r0": "mm", "r1": "mm", "r3": "mm", "d": "mm", "L": "mm"}
-DESCRIPTION = {
-    "r0": "radius at which the bearing centre sits on the centre gear",
-    "r1": "roller radius (both rollers)",
-    "r3": "bearing radius (0: point bearing)",
-    "d": "distance from the gear centre to each roller centre",
-    "L": "length of one drive string",
-}
 
 
 class GeometryError(ValueError):
