@@ -15,6 +15,7 @@ from ..geometry import backend as B
 from ..model import Design, simulate
 from ..model.symbolic import string_needed
 from ..problem.schema import Problem
+from . import objectives
 
 DEG = 180.0 / np.pi
 ACTIVE_TOL = 1e-5  # normalised margin below which a constraint counts as active
@@ -96,7 +97,7 @@ def constraints_for(problem: Problem, objective: str | None = None) -> list[Cons
     lo = target - (tol or 0.0)
     c.append(Constraint("stroke_min", "Eq. 11", f"stroke >= {lo:g} deg",
                         lambda q: q.stroke_deg, lambda q: lo, ">=", "deg", 180.0, "requirement"))
-    if tol is not None and objective != "max_stroke":
+    if tol is not None and not objectives.OBJECTIVES[objective].stroke_is_minimum:
         hi = target + tol
         c.append(Constraint("stroke_max", "Eq. 11", f"stroke <= {hi:g} deg",
                             lambda q: q.stroke_deg, lambda q: hi, "<=", "deg", 180.0, "requirement"))

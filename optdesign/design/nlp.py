@@ -11,18 +11,12 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from ..model.symbolic import pair_sum_function, theta_function, turning_guesses
+from ..model.symbolic import theta_function, turning_guesses
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import Opti
 from .constraints import DEG, Quantities, constraints_for, eq14_stroke_deg, uses_fast_stroke
+from .objectives import objective as get_objective
 
-OBJECTIVE_UNITS = {
-    "min_mismatch": "um",
-    "max_margin": "-",
-    "min_width": "mm",
-    "max_stroke": "deg",
-    "max_tolerance": "mm",
-}
 REQUIREMENT_WEIGHT = 100.0  # elastic mode relaxes the stroke requirement last
 
 
@@ -43,6 +37,27 @@ class DesignNLP:
 
 def _p0(start, L):
     return [start[n] for n in VARIABLES] + [L]
+
+
+@dataclass
+class Terms:
+    """What an objective's NLP term is written in (see design/objectives.py)."""
+
+    problem: Problem
+    x: dict  # r0, r1, r3, d -> expression
+    p: object  # [r0, r1, r3, d, L] for the model's CasADi Functions
+    stroke_deg: object
+    sizing: list  # normalised sizing margins (>= 0 when met)
+    L: float
+    opti: Opti
+    variable: object  # (guess: start -> value, scale, lower=None, upper=None) -> expression
+
+    def p_at(self, start: dict) -> list:
+        """p at a start (numbers), for initial guesses."""
+        return _p0(start, self.L)
+
+    def constrain(self, name, expr, lower=-np.inf, upper=np.inf, scale=1.0):
+        self.opti.constrain(name, expr, lower=lower, upper=upper, scale=scale)
 
 
 def build(problem: Problem, objective: str, L: float, elastic: bool = False) -> DesignNLP:
@@ -96,30 +111,8 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False) -> 
         nlp.objective = penalty
         opti.minimize(penalty)
         return nlp
-    if objective == "min_mismatch":
-        nodes = problem.solver.nodes
-        alpha = np.linspace(0.0, np.pi, nodes, endpoint=False).reshape(1, -1)
-        S_of = pair_sum_function().map(nodes)
-        S = S_of(alpha, p)[0]
-        S0 = lambda s: np.asarray(S_of(alpha, _p0(s, L))[0]).ravel()  # noqa: E731
-        s_hi = variable(lambda s: S0(s).max(), 10.0)
-        s_lo = variable(lambda s: S0(s).min(), 10.0)
-        opti.constrain("stuck_slack_epigraph_hi", s_hi - S, lower=0.0, scale=0.01)
-        opti.constrain("stuck_slack_epigraph_lo", S - s_lo, lower=0.0, scale=0.01)
-        value = 1e3 * x["r1"] * (s_hi - s_lo)
-        minimise = value / 100.0
-    elif objective == "max_margin":
-        t = variable(lambda s: 0.0, 0.1)
-        for i, g in enumerate(sizing):
-            opti.constrain(f"margin_epigraph_{i}", g - t, lower=0.0, scale=0.1)
-        value, minimise = t, -t / 0.1
-    elif objective == "min_width":
-        value = 2 * (x["r0"] + x["r3"])
-        minimise = value
-    elif objective == "max_stroke":
-        value, minimise = stroke_deg, -stroke_deg / 180.0
-    else:
-        raise ValueError(f"objective {objective!r} is not an NLP objective")
+    row = get_objective(objective, "search")
+    value, minimise = row.term(Terms(problem, x, p, stroke_deg, sizing, L, opti, variable))
     opti.minimize(minimise)
     nlp.objective = value
     return nlp

@@ -8,9 +8,11 @@ from ..model import Design, Kinematics, simulate
 from ..problem.schema import Problem
 from ..solvers import SolveResult
 from .constraints import evaluate
-from .search import baseline_design, objective_value, search
+from .objectives import Judged
+from .objectives import objective as get_objective
+from .search import baseline_design, search
 from .sensitivity import sensitivities
-from .tolerance import Tolerance, centre_design, tolerance_at
+from .tolerance import Tolerance
 
 
 @dataclass
@@ -42,13 +44,9 @@ class Assessment:
 
 def assess(problem: Problem, design: Design, objective: str) -> Assessment:
     k = simulate(design)
-    rows = evaluate(problem, design, objective, k)
-    tol = tolerance_at(problem, design, objective)
-    if objective == "max_tolerance":
-        value = tol.t_mm
-    else:
-        value = objective_value(problem, objective, design, rows, k)
-    return Assessment(design, k, rows, tol, sensitivities(design, k), value)
+    judged = Judged(problem, design, objective, k, evaluate(problem, design, objective, k))
+    value = get_objective(objective).exact(judged)
+    return Assessment(design, k, judged.rows, judged.tolerance, sensitivities(design, k), value)
 
 
 @dataclass
@@ -59,20 +57,21 @@ class Outcome:
     baseline: Assessment
 
 
-def optimize(problem: Problem, progress=iter, verbose=False) -> Outcome:
+def design_search(problem: Problem, progress=iter, verbose=False) -> SolveResult:
+    """The optimum of the problem's objective: the multi-start search of the
+    objective (or of the one it is ``searched_as``), then its ``refine``."""
+    row = get_objective(problem.objective, "optimize")
+    result = search(problem, row.searched_as or row.name, progress, verbose)
+    if result.success and row.refine is not None:
+        result = row.refine(problem, result)
+    return result
+
+
+def optimize(problem: Problem, progress=iter, verbose=False, result: SolveResult | None = None) -> Outcome:
+    """The design stage: the design search (unless ``result`` is given), then
+    the exact model's judgement of the optimum and of the baseline."""
     objective = problem.objective
-    if objective == "max_tolerance":
-        result = search(problem, "max_margin", progress, verbose)
-        if result.success:
-            design, tol, steps, converged = centre_design(problem, result.design)
-            result.design = design
-            result.constraints = evaluate(problem, design, objective)
-            result.iterations += steps
-            result.objective = {"name": objective, "value": tol.t_mm, "unit": "mm"}
-            result.exit_status = "Solve_Succeeded" if converged else "Maximum_Iterations_Exceeded"
-            result.message += f"; then {steps} Chebyshev-centre steps"
-    else:
-        result = search(problem, objective, progress, verbose)
+    result = result or design_search(problem, progress, verbose)
     baseline = assess(problem, baseline_design(problem), objective)
     optimum = assess(problem, result.design, objective) if result.success else None
     return Outcome(problem, result, optimum, baseline)

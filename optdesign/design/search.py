@@ -7,9 +7,10 @@ from ..model.symbolic import string_needed
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import SolveResult
 from .constraints import evaluate
-from .nlp import OBJECTIVE_UNITS, build
+from .nlp import build
+from .objectives import Judged
+from .objectives import objective as get_objective
 
-MAXIMISED = {"max_margin", "max_stroke", "max_tolerance"}
 STRING_ALLOWANCE = 1.0  # mm beyond the shortest string that reaches
 
 
@@ -52,15 +53,7 @@ def design_from(problem: Problem, x: dict) -> Design | None:
 
 def objective_value(problem: Problem, objective: str, design: Design, rows=None, kinematics=None) -> float:
     """The objective from the exact model (what is reported and compared)."""
-    if objective in ("min_mismatch", "max_stroke"):
-        k = kinematics or simulate(design, 720)
-        return 1e3 * k.stuck_slack_peak if objective == "min_mismatch" else float(np.degrees(k.stroke_left))
-    if objective == "min_width":
-        return 2 * (design.r0 + design.r3)
-    if objective == "max_margin":
-        rows = rows or evaluate(problem, design, objective)
-        return min(r["normalised_margin"] for r in rows if r["kind"] == "sizing")
-    raise ValueError(objective)
+    return get_objective(objective).exact(Judged(problem, design, objective, kinematics, rows))
 
 
 def solve_from(problem: Problem, nlp, start: dict, verbose=False):
@@ -79,6 +72,7 @@ def nlp_string_length(problem: Problem) -> float:
 def search(problem: Problem, objective: str | None = None, progress=iter, verbose=False) -> SolveResult:
     """Best exact-feasible optimum over the starts, or an honest failure."""
     objective = objective or problem.objective
+    row = get_objective(objective, "search")
     best, tried, iters, elapsed, statuses = None, 0, 0, 0.0, []
     nlp = build(problem, objective, nlp_string_length(problem))
     for start in progress(starts(problem)):
@@ -94,10 +88,9 @@ def search(problem: Problem, objective: str | None = None, progress=iter, verbos
         if any(r["violated"] for r in rows):
             continue
         value = objective_value(problem, objective, design, rows, k)
-        better = best is None or (value > best[0] if objective in MAXIMISED else value < best[0])
-        if better:
+        if row.better(value, best and best[0]):
             best = (value, design, rows, sol.exit_status)
-    unit = OBJECTIVE_UNITS[objective]
+    unit = row.unit
     if best is None:
         return diagnose(problem, objective, statuses, iters, elapsed, tried, verbose)
     value, design, rows, status = best
@@ -132,7 +125,7 @@ def diagnose(problem, objective, statuses, iters, elapsed, tried, verbose=False)
         exit_status=statuses[0] if statuses else sol.exit_status,
         iterations=iters + sol.iterations,
         time_s=elapsed + sol.time_s,
-        objective={"name": objective, "value": None, "unit": OBJECTIVE_UNITS[objective]},
+        objective={"name": objective, "value": None, "unit": get_objective(objective).unit},
         design=design,
         constraints=rows,
         starts=tried,

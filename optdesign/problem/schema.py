@@ -10,8 +10,10 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from ..design import objectives
+
 VARIABLES = ("r0", "r1", "r3", "d")  # the design search's unknowns
-OBJECTIVES = ("min_mismatch", "max_margin", "min_width", "max_stroke", "max_tolerance")
+OBJECTIVES = objectives.NAMES  # the table in design/objectives.py
 
 
 class Strict(BaseModel):
@@ -165,14 +167,7 @@ class Problem(Strict):
     manufacturing: Manufacturing = Manufacturing()
     bounds: Bounds = Bounds()
     objective: Literal[OBJECTIVES] = Field(
-        "min_mismatch",
-        description=(
-            "min_mismatch: smallest peak stuck/slack [um] at the required stroke; "
-            "max_margin: largest smallest normalised sizing margin [-]; "
-            "min_width: smallest 2 (r0 + r3) [mm]; max_stroke [deg]; "
-            "max_tolerance: largest manufacturing tolerance t [mm]"
-        ),
-    )
+        "min_mismatch", description=objectives.describe())
     solver: Solver = Solver()
     cam: Cam = Cam()
     plots: list[tuple[Literal[VARIABLES], Literal[VARIABLES]]] = Field(
