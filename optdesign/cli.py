@@ -12,39 +12,28 @@ from .model import GeometryError
 EXIT_OK, EXIT_USER = 0, 2
 
 
-def progress(desc: str):
-    from tqdm import tqdm
-
-    return lambda items: tqdm(items, desc=desc, unit="run", leave=False, disable=None)
-
-
 def _load(args):
     from .problem import load_problem, parse_overrides
 
     return load_problem(args.problem, parse_overrides(getattr(args, "set", None)))
 
 
-def _out_dir(args, problem) -> Path:
-    return Path(args.output) if args.output else Path(args.results) / problem.name
+def _out_dir(args, problem, default_sub: str = "") -> Path:
+    if args.output is not None:
+        return Path(args.output)
+    return Path(args.results) / problem.name / default_sub
 
 
 def cmd_simulate(args) -> int:
-    from .model import simulate
-    from .problem import design_of
-    from .report.kinematics import write_kinematics
+    from . import pipeline
     from .report.output import OutputDir
+    from .report.stages import write_simulate
 
     problem = _load(args)
     check_points(args.points)
-    k = simulate(design_of(problem), args.points)
-    s = k.summary()
     with OutputDir(_out_dir(args, problem)) as out:
-        write_kinematics(out, k, problem.name)
-        out.write_json("summary.json", {"problem": problem.name, **s})
-    print(
-        f"{problem.name}: stroke {s['stroke_left_deg']:.3f} deg, "
-        f"peak stuck/slack {s['stuck_slack_peak_um']:.1f} um -> {out.target}"
-    )
+        line = write_simulate(out, problem, pipeline.simulate(problem, points=args.points))
+    print(line)
     return EXIT_OK
 
 
@@ -67,110 +56,61 @@ def parse_values(text: str) -> np.ndarray:
 
 
 def cmd_sweep(args) -> int:
-    from .model.sweep import sweep
-    from .problem import design_of
+    from . import pipeline
     from .report.output import OutputDir
-    from .report.sweep import write_sweep
+    from .report.stages import write_sweep_result
 
     problem = _load(args)
     values = parse_values(args.values)
     check_points(args.points)
-    s = sweep(design_of(problem), args.param, values, args.points, progress(f"sweep {args.param}"))
-    target = Path(args.output or Path(args.results) / problem.name / f"sweep-{args.param}")
-    with OutputDir(target) as out:
-        fit = write_sweep(out, s, problem.name)
-    msg = f"{problem.name}: {len(values)} runs over {args.param}"
-    if fit:
-        msg += f"; stroke = {fit['K']:.3f} k_r + {fit['B']:.4f} deg (rmse {fit['rmse_deg']:.4f})"
-    print(f"{msg} -> {out.target}")
-    return EXIT_OK
-
-
-def run_optimize(problem, target: Path, verbose: bool) -> int:
-    from .design.optimize import optimize
-    from .report.design_report import failure_record, write_design_outputs
-    from .report.output import OutputDir
-
-    o = optimize(problem, progress(f"{problem.name}: starts"), verbose)
-    r = o.result
-    if not r.success:
-        with OutputDir(target) as out:
-            out.write_json("failure.json", failure_record(o))
-        raise SolveFailed(f"{problem.name}: {r.message} (details: {target / 'failure.json'})")
-    with OutputDir(target) as out:
-        write_design_outputs(out, o)
-        out.remove("failure.json")
-    f = o.optimum.figures()
-    print(
-        f"{problem.name}: {r.objective['name']} = {r.objective['value']:.6g} {r.objective['unit']}; "
-        f"stroke {f['stroke_deg']:.3f} deg, peak stuck/slack {f['stuck_slack_peak_um']:.1f} um "
-        f"(baseline {o.baseline.figures()['stuck_slack_peak_um']:.1f}) -> {target}"
-    )
+    with OutputDir(_out_dir(args, problem, f"sweep-{args.param}")) as out:
+        s = pipeline.sweep(problem, args.param, values, args.points, pipeline.tqdm_progress(f"sweep {args.param}"))
+        line = write_sweep_result(out, problem, s)
+    print(line)
     return EXIT_OK
 
 
 def cmd_optimize(args) -> int:
+    from . import pipeline
+    from .report.output import OutputDir
+    from .report.stages import write_optimize
+
     problem = _load(args)
-    return run_optimize(problem, _out_dir(args, problem), args.verbose)
+    with OutputDir(_out_dir(args, problem)) as out:
+        o = pipeline.optimize(problem, pipeline.tqdm_progress(f"{problem.name}: starts"), args.verbose)
+        line = write_optimize(out, o)
+    print(line)
+    return EXIT_OK
 
 
 def cmd_run_all(args) -> int:
     """Every problem file in a folder, one after another; a bad one does not stop the rest."""
-    from .problem import load_problem
+    from . import pipeline
 
-    files = sorted(Path(args.folder).glob("*.yaml"))
-    if not files:
-        raise UserError(f"{args.folder}: no *.yaml problem files")
     worst = EXIT_OK
-    for path in files:
-        try:
-            problem = load_problem(path)
-            root = Path(args.results) / problem.name
-            code = run_optimize(problem, root, args.verbose)
-            for which in problem.cam.designs:
-                code = max(code, run_cam_stage(problem, which, "transcription", root / f"cam-{which}",
-                                               args.verbose, where=str(path)))
-        except (UserError, SolveFailed, GeometryError) as exc:
+    for _path, exc in pipeline.run_all(args.folder, args.results, args.verbose, pipeline.tqdm_progress):
+        if exc is not None:
             print(f"optdesign: error: {exc}", file=sys.stderr)
-            code = getattr(exc, "exit_code", EXIT_USER)
-        worst = max(worst, code)
+            worst = max(worst, getattr(exc, "exit_code", EXIT_USER))
     return worst
 
 
-def run_cam_stage(problem, which: str, method: str, target: Path, verbose=False, nodes=None,
-                  point_bearing=False, waveform=None, where: str = "") -> int:
-    from .cam.run import cam_spec, run_cam
-    from .cam.waveform import load_waveform
-    from .design.search import baseline_design, search
-    from .report.cam_report import write_cam
-    from .report.output import OutputDir
-
-    wave = load_waveform(waveform) if waveform else None
-    if which == "optimum":
-        r = search(problem, progress=progress(f"{problem.name}: starts"), verbose=verbose)
-        if not r.success:
-            raise SolveFailed(f"{problem.name}: no optimum to make a cam for: {r.message}")
-        design = r.design
-    else:
-        design = baseline_design(problem)
-    spec = cam_spec(problem, design, nodes, point_bearing, wave, where)
-    o = run_cam(problem, design, spec, verbose)
-    with OutputDir(target) as out:
-        rec = write_cam(out, o, method, which, f"{problem.name} ({which})")
-    p = rec["stuck_slack_peak_um"]
-    print(
-        f"{problem.name} cam ({which}, {method}): peak stuck/slack circle {p['circle']:.1f}, "
-        f"march {p['march']:.1f}, transcription {p['transcription']:.1f} um; "
-        f"stroke {rec['stroke_deg']['circle']:.2f} -> {rec['stroke_deg']['cam']:.2f} deg -> {target}"
-    )
-    return EXIT_OK
-
-
 def cmd_cam(args) -> int:
+    from . import pipeline
+    from .cam.waveform import load_waveform
+    from .report.output import OutputDir
+    from .report.stages import write_cam_result
+
     problem = _load(args)
-    target = Path(args.output) if args.output else Path(args.results) / problem.name / f"cam-{args.design}"
-    return run_cam_stage(problem, args.design, args.method, target, args.verbose, args.nodes,
-                         args.point_bearing, args.waveform, str(args.problem))
+    wave = load_waveform(args.waveform) if args.waveform else None
+    with OutputDir(_out_dir(args, problem, f"cam-{args.design}")) as out:
+        r = pipeline.synthesise_cam(problem, args.design, method=args.method, nodes=args.nodes,
+                                    point_bearing=args.point_bearing, waveform=wave, verbose=args.verbose,
+                                    where=str(args.problem),
+                                    progress=pipeline.tqdm_progress(f"{problem.name}: starts"))
+        line = write_cam_result(out, r)
+    print(line)
+    return EXIT_OK
 
 
 def cmd_schema(args) -> int:

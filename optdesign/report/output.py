@@ -21,6 +21,7 @@ class OutputDir:
         self.stage: Path | None = None
         self.files: list[str] = []
         self.stale: list[str] = []
+        self.failed = False  # fail_with was called: commit the failure record
 
     def __enter__(self) -> "OutputDir":
         parent = self.target.parent
@@ -40,6 +41,16 @@ class OutputDir:
         """Delete ``name`` from the target when the run commits."""
         self.stale.append(name)
 
+    def sub(self, folder: str) -> "SubDir":
+        """A view that writes into ``folder`` of this output, in the same unit."""
+        return SubDir(self, folder)
+
+    def fail_with(self, name: str, data) -> None:
+        """The run failed: commit only the JSON record ``name`` over the earlier
+        results, even though the run ends with an exception."""
+        self.write_json(name, data)
+        self.failed = True
+
     def write_json(self, name: str, data) -> None:
         text = json.dumps(data, indent=2, sort_keys=False, default=_json_default)
         self.path(name).write_text(text + "\n", encoding="utf-8")
@@ -54,7 +65,7 @@ class OutputDir:
 
     def __exit__(self, exc_type, exc, tb):
         try:
-            if exc_type is None:
+            if exc_type is None or self.failed:
                 self.target.mkdir(parents=True, exist_ok=True)
                 for name in self.files:
                     dest = self.target / name
@@ -65,6 +76,23 @@ class OutputDir:
         finally:
             shutil.rmtree(self.stage, ignore_errors=True)
         return False
+
+
+class SubDir(OutputDir):
+    """``folder`` inside an OutputDir: same staging, same commit."""
+
+    def __init__(self, parent: OutputDir, folder: str):
+        self.parent, self.folder = parent, folder
+        self.target = parent.target / folder
+
+    def path(self, name: str) -> Path:
+        return self.parent.path(f"{self.folder}/{name}")
+
+    def remove(self, name: str) -> None:
+        self.parent.remove(f"{self.folder}/{name}")
+
+    def fail_with(self, name: str, data) -> None:
+        self.parent.fail_with(f"{self.folder}/{name}", data)
 
 
 def _json_default(o):

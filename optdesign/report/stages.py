@@ -1,0 +1,51 @@
+"""Writers of the pipeline's stage results: each writes one result into an
+OutputDir and returns the one line the CLI prints."""
+
+from ..errors import SolveFailed
+
+
+def write_simulate(out, problem, k) -> str:
+    from .kinematics import write_kinematics
+
+    s = k.summary()
+    write_kinematics(out, k, problem.name)
+    out.write_json("summary.json", {"problem": problem.name, **s})
+    return (f"{problem.name}: stroke {s['stroke_left_deg']:.3f} deg, "
+            f"peak stuck/slack {s['stuck_slack_peak_um']:.1f} um -> {out.target}")
+
+
+def write_sweep_result(out, problem, s) -> str:
+    from .sweep import write_sweep
+
+    fit = write_sweep(out, s, problem.name)
+    msg = f"{problem.name}: {len(s.values)} runs over {s.param}"
+    if fit:
+        msg += f"; stroke = {fit['K']:.3f} k_r + {fit['B']:.4f} deg (rmse {fit['rmse_deg']:.4f})"
+    return f"{msg} -> {out.target}"
+
+
+def write_optimize(out, o) -> str:
+    """The optimize stage's files. A failed search writes only failure.json
+    over the earlier results and raises SolveFailed."""
+    from .design_report import failure_record, write_design_outputs
+
+    r, name = o.result, o.problem.name
+    if not r.success:
+        out.fail_with("failure.json", failure_record(o))
+        raise SolveFailed(f"{name}: {r.message} (details: {out.target / 'failure.json'})")
+    write_design_outputs(out, o)
+    out.remove("failure.json")
+    f = o.optimum.figures()
+    return (f"{name}: {r.objective['name']} = {r.objective['value']:.6g} {r.objective['unit']}; "
+            f"stroke {f['stroke_deg']:.3f} deg, peak stuck/slack {f['stuck_slack_peak_um']:.1f} um "
+            f"(baseline {o.baseline.figures()['stuck_slack_peak_um']:.1f}) -> {out.target}")
+
+
+def write_cam_result(out, r) -> str:
+    from .cam_report import write_cam
+
+    rec = write_cam(out, r.outcome, r.method, r.which, r.title)
+    p = rec["stuck_slack_peak_um"]
+    return (f"{r.problem.name} cam ({r.which}, {r.method}): peak stuck/slack circle {p['circle']:.1f}, "
+            f"march {p['march']:.1f}, transcription {p['transcription']:.1f} um; "
+            f"stroke {rec['stroke_deg']['circle']:.2f} -> {rec['stroke_deg']['cam']:.2f} deg -> {out.target}")
