@@ -184,7 +184,7 @@ def main(argv=None) -> int:
         print(f"optdesign: error: {where}{exc}", file=sys.stderr)
         return EXIT_USER
     except KeyboardInterrupt:
-        print("optdesign: interrupted; earlier results left as they were", file=sys.stderr)
+        print("optdesign: interrupted; nothing new written", file=sys.stderr)
         return 130
 
 

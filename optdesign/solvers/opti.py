@@ -2,7 +2,11 @@
 constraints carry names, so a failed solve can say what broke and by how much
 (after AeroSandbox's optimization/opti.py)."""
 
+import signal
+import sys
+import threading
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -77,11 +81,14 @@ class Opti(ca.Opti):
             self.solver("ipopt", opts)
             self._configured = opts
         t0 = time.perf_counter()
-        try:
-            sol = self.solve()
-            value = sol.value
-        except RuntimeError:
-            value = self.debug.value
+        with _interrupts_noted() as interrupted:
+            try:
+                sol = self.solve()
+                value = sol.value
+            except RuntimeError:
+                value = self.debug.value
+        if interrupted:  # CasADi stops IPOPT but returns a status: raise it again
+            raise KeyboardInterrupt
         elapsed = time.perf_counter() - t0
         stats = self.stats()
         return OptiSolution(
@@ -92,3 +99,44 @@ class Opti(ca.Opti):
             value=value,
             stats=stats,
         )
+
+
+@contextmanager
+def _interrupts_noted():
+    """Note SIGINT during a solve. CasADi's IPOPT interface catches the
+    KeyboardInterrupt, stops IPOPT and returns 'NonIpopt_Exception_Thrown' as
+    if the solver had failed, so the caller re-raises when the list is set."""
+    noted = []
+    if threading.current_thread() is not threading.main_thread():
+        yield noted
+        return
+    previous = signal.getsignal(signal.SIGINT)
+
+    def note(signum, frame):
+        noted.append(signum)
+        if callable(previous):
+            previous(signum, frame)  # the default raises KeyboardInterrupt, which stops IPOPT
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, note)
+    stderr, sys.stderr = sys.stderr, _QuietOnInterrupt(sys.stderr, noted)
+    try:
+        yield noted
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        sys.stderr = stderr
+
+
+class _QuietOnInterrupt:
+    """sys.stderr without CasADi's warnings once interrupted (the CLI says it in one line)."""
+
+    def __init__(self, stream, noted):
+        self.stream, self.noted = stream, noted
+
+    def write(self, text):
+        if self.noted:  # it writes its warning in pieces
+            return len(text)
+        return self.stream.write(text)
+
+    def __getattr__(self, name):
+        return getattr(self.stream, name)
