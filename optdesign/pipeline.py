@@ -6,7 +6,7 @@ write a result into an OutputDir and return the one line the CLI prints.
 
 ``run_all`` runs, for each problem file, the steps of ``RUN_ALL`` in order
 into the problem's folder, which is committed as ONE unit: all of it is new,
-or none of it. A step is ``Step(name, function)`` where function(run) runs
+or none of it (a failure commits only failure.json over the old set). A step is ``Step(name, function)`` where function(run) runs
 its stage (reading upstream results from ``run.results``, e.g.
 ``run.results["optimize"]``), stores its result in ``run.results[name]``,
 writes into ``run.out`` (``run.out.sub("folder")`` for a subfolder) and
@@ -23,7 +23,7 @@ from .design.optimize import optimize as _optimize
 from .errors import SolveFailed, UserError
 from .model import Design, GeometryError, Kinematics
 from .problem import Problem, design_of, load_problem
-from .report.output import OutputDir
+from .report.output import OutputDir, keep_matching
 
 SIMULATE_POINTS = 3600  # crank angles of simulate (and of every judged design)
 SWEEP_POINTS = 720
@@ -146,16 +146,25 @@ RUN_ALL = [
     Step("optimize", optimize_step),
     Step("cam", cam_step),
 ]
+RUN_ALL_KEEPS = ("sweep-*",)  # what run-all leaves of a problem's old folder: other commands' units
+OPTIMIZE_KEEPS = ("cam-*", "sweep-*")  # what optimize leaves (cam writes cam-*/ into its folder)
+SIMULATE_FILES = ("kinematics.csv", "kinematics.pdf", "summary.json")  # simulate's share of RESULTS/<name>/
 
 
 def run_problem(path, results_root, verbose=False, progress=no_progress, steps=None) -> list[str]:
     """RUN_ALL on one problem file into RESULTS/<name>/; its message lines."""
     problem = load_problem(path)
     lines = []
-    with OutputDir(Path(results_root) / problem.name) as out:
+    with OutputDir(Path(results_root) / problem.name, keep=keep_matching(*RUN_ALL_KEEPS)) as out:
         run = Run(problem, out, str(path), verbose, progress)
         for step in steps or RUN_ALL:
-            lines.append(step.run(run))
+            try:
+                lines.append(step.run(run))
+            except SolveFailed as exc:
+                if not out.failed:  # the old set stays, with what broke
+                    out.fail_with("failure.json", {"problem": problem.name, "success": False,
+                                                   "stage": step.name, "message": str(exc)})
+                raise
     return lines
 
 

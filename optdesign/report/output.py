@@ -1,33 +1,69 @@
-"""Staged, atomic output: a run's files appear together or not at all.
+"""Staged, atomic output: a results folder is the complete old set or the
+complete new set, at every instant (or the next run restores one).
 
-Files are written into a hidden staging folder beside the target and moved
-into place with os.replace only when the whole run succeeded, so an
-interrupted or failed run leaves the previous results untouched.
+A run writes its whole new folder into ``.staging-<pid>-<token>-<name>``
+beside the target. To commit, under a lock on the parent folder: the entries
+it keeps from the old set (``keep``: other commands' subfolders, or all of
+it for a failure record) are hard-linked in, then the target is renamed to
+``.old-<pid>-<token>-<name>``, the staging folder to the target, and the old
+one is deleted. Files of the old set that this run does not write do not
+stay. Every run first recovers its parent: a missing target whose ``.old-``
+copy exists gets it back; ``.old-`` copies beside a target and the
+``.staging-`` folders of dead processes (SIGKILL) are deleted. The target's
+path is checked (and its staging folder made) before any work.
 """
 
 import csv
+import errno
+import fcntl
+import fnmatch
 import json
 import os
+import secrets
 import shutil
-import tempfile
+import signal
+import sys
+import threading
+import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 
+from ..errors import UserError
+
+STAGING, OLD = ".staging-", ".old-"
+# A folder that holds none of these is not ours to replace.
+RECORDS = ("summary.json", "design.json", "sweep.csv", "failure.json", "profile.csv")
+SLOW_COMMIT = "OPTDESIGN_TEST_SLOW_COMMIT"  # test only: pause (s) after each commit step
+
+
+def keep_matching(*patterns):
+    """``keep`` for OutputDir: old top-level entries whose names match stay."""
+    return lambda name: any(fnmatch.fnmatchcase(name, p) for p in patterns)
+
+
+def keep_all_but(*names):
+    return lambda name: name not in names
+
 
 class OutputDir:
-    def __init__(self, target):
+    """``with OutputDir(target) as out:`` write through ``out``; on a clean
+    exit (or after ``fail_with``) the new set replaces the target as one unit.
+    ``keep(name)``: which top-level entries of the old set carry over."""
+
+    def __init__(self, target, keep=None):
+        if str(target) == "":
+            raise UserError("output folder: empty path")
         self.target = Path(target)
+        self.keep = keep or (lambda name: False)
         self.stage: Path | None = None
         self.files: list[str] = []
-        self.stale: list[str] = []
+        self.dropped: set[str] = set()
         self.failed = False  # fail_with was called: commit the failure record
+        self._made: list[Path] = []  # parent folders this run created
 
-    def __enter__(self) -> "OutputDir":
-        parent = self.target.parent
-        parent.mkdir(parents=True, exist_ok=True)
-        self.stage = Path(tempfile.mkdtemp(prefix=f".staging-{self.target.name}-", dir=parent))
-        return self
+    # --- writing ---------------------------------------------------------
 
     def path(self, name: str) -> Path:
         """Where to write ``name`` (relative to the target) during the run."""
@@ -37,17 +73,21 @@ class OutputDir:
             self.files.append(name)
         return p
 
-    def remove(self, name: str) -> None:
-        """Delete ``name`` from the target when the run commits."""
-        self.stale.append(name)
-
     def sub(self, folder: str) -> "SubDir":
         """A view that writes into ``folder`` of this output, in the same unit."""
         return SubDir(self, folder)
 
+    def remove(self, name: str) -> None:
+        """Do not carry top-level ``name`` over from the old set."""
+        self.dropped.add(name.split("/")[0])
+
     def fail_with(self, name: str, data) -> None:
-        """The run failed: commit only the JSON record ``name`` over the earlier
-        results, even though the run ends with an exception."""
+        """The run failed: the commit is the old set with only the JSON record
+        ``name`` new, although the run ends with an exception."""
+        for p in list(self.stage.iterdir()):
+            shutil.rmtree(p) if p.is_dir() else p.unlink()
+        self.files = []
+        self.keep = lambda n: True
         self.write_json(name, data)
         self.failed = True
 
@@ -63,19 +103,60 @@ class OutputDir:
             w.writerow(header)
             w.writerows([[fmt % v for v in row] for row in rows])
 
+    # --- opening: checks before any work ----------------------------------
+
+    def __enter__(self) -> "OutputDir":
+        check_target(self.target)
+        parent = self.target.parent
+        self._made = _make_parents(parent, self.target)
+        try:
+            recover(parent)
+            self.stage = parent / f"{STAGING}{os.getpid()}-{secrets.token_hex(4)}-{self.target.name}"
+            self.stage.mkdir()
+        except OSError as exc:
+            self._unmake()
+            raise UserError(f"{self.target}: cannot write the output folder: {_reason(exc)}") from None
+        return self
+
+    # --- closing: commit or discard ----------------------------------------
+
     def __exit__(self, exc_type, exc, tb):
         try:
             if exc_type is None or self.failed:
-                self.target.mkdir(parents=True, exist_ok=True)
-                for name in self.files:
-                    dest = self.target / name
-                    dest.parent.mkdir(parents=True, exist_ok=True)
-                    os.replace(self.stage / name, dest)
-                for name in self.stale:
-                    (self.target / name).unlink(missing_ok=True)
+                with _no_interrupts():
+                    self._commit()
         finally:
-            shutil.rmtree(self.stage, ignore_errors=True)
+            if self.stage.exists():
+                shutil.rmtree(self.stage, ignore_errors=True)
+                self._unmake()
         return False
+
+    def _commit(self) -> None:
+        parent, old = self.target.parent, None
+        with _locked(parent):
+            if self.target.is_dir():
+                written = {n.split("/")[0] for n in self.files}
+                for entry in sorted(self.target.iterdir()):
+                    n = entry.name
+                    if n in written or n in self.dropped or n.startswith(".") or not self.keep(n):
+                        continue
+                    _link_tree(entry, self.stage / n)
+                _pause("staged")
+                old = parent / f"{OLD}{os.getpid()}-{secrets.token_hex(4)}-{self.target.name}"
+                os.rename(self.target, old)
+                _pause("old-moved-aside")
+            os.rename(self.stage, self.target)
+            _pause("new-in-place")
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+            _pause("old-removed")
+
+    def _unmake(self) -> None:
+        for d in reversed(self._made):
+            try:
+                d.rmdir()
+            except OSError:
+                break
 
 
 class SubDir(OutputDir):
@@ -89,10 +170,135 @@ class SubDir(OutputDir):
         return self.parent.path(f"{self.folder}/{name}")
 
     def remove(self, name: str) -> None:
-        self.parent.remove(f"{self.folder}/{name}")
+        self.parent.remove(self.folder)
 
     def fail_with(self, name: str, data) -> None:
         self.parent.fail_with(f"{self.folder}/{name}", data)
+
+
+# --- checks ----------------------------------------------------------------
+
+
+def check_target(target: Path) -> None:
+    """UserError unless ``target`` can become an output folder: a folder or
+    nothing, under folders, not the working folder, writable, and (when it
+    holds files) a folder of optdesign's own."""
+    target = Path(target)
+    for up in [target, *target.parents]:
+        if up.exists() and not up.is_dir():
+            what = "exists and is not a folder" if up == target else f"{up} is a file, not a folder"
+            raise UserError(f"{target}: {what}")
+    here = Path.cwd().resolve()
+    if target.resolve() == here or target.resolve() in here.parents:
+        raise UserError(f"{target}: is the working folder or holds it; name a folder for the results")
+    if target.is_dir():
+        shown = [p for p in target.iterdir() if not p.name.startswith(".")]
+        ours = any((target / r).exists() or any(target.glob(f"*/{r}")) for r in RECORDS)
+        if shown and not ours:
+            raise UserError(f"{target}: exists and holds no optdesign results ({', '.join(RECORDS)}); "
+                            "refusing to replace it")
+        for d in [target, *(p for p in target.rglob("*") if p.is_dir())]:
+            if not os.access(d, os.W_OK | os.X_OK):
+                raise UserError(f"{d}: not writable, so the old results could not be replaced")
+
+
+def _make_parents(parent: Path, target: Path) -> list[Path]:
+    missing = [p for p in [parent, *parent.parents] if not p.exists()][::-1]
+    made = []
+    try:
+        for p in missing:
+            p.mkdir()
+            made.append(p)
+    except OSError as exc:
+        for p in reversed(made):
+            p.rmdir()
+        raise UserError(f"{target}: cannot make the output folder: {_reason(exc)}") from None
+    return made
+
+
+def _reason(exc: OSError) -> str:
+    return exc.strerror or str(exc)
+
+
+# --- recovery ----------------------------------------------------------------
+
+
+def recover(parent) -> None:
+    """Restore or clean what killed runs left in ``parent`` (see the module doc)."""
+    parent = Path(parent)
+    if not parent.is_dir():
+        return
+    with _locked(parent):
+        for p in sorted(parent.iterdir()):
+            kind = STAGING if p.name.startswith(STAGING) else OLD if p.name.startswith(OLD) else None
+            parts = p.name[len(kind):].split("-", 2) if kind else []
+            if len(parts) != 3 or not parts[0].isdigit():
+                continue
+            pid, name = int(parts[0]), parts[2]
+            if kind == STAGING and not _alive(pid):
+                shutil.rmtree(p, ignore_errors=True)
+            elif kind == OLD and not (parent / name).exists():
+                os.rename(p, parent / name)  # killed between its two renames
+            elif kind == OLD and not _alive(pid):
+                shutil.rmtree(p, ignore_errors=True)  # killed while deleting the old set
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+@contextmanager
+def _locked(folder: Path):
+    """An exclusive lock on ``folder``: commits and recoveries in it take turns."""
+    fd = os.open(folder, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)
+
+
+@contextmanager
+def _no_interrupts():
+    """SIGINT waits until the commit is done."""
+    main = threading.current_thread() is threading.main_thread()
+    if main:
+        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        if main:
+            signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
+def _link_tree(src: Path, dest: Path) -> None:
+    """``src`` copied to ``dest`` by hard links (a real copy where links fail)."""
+    if src.is_dir() and not src.is_symlink():
+        dest.mkdir()
+        for p in src.iterdir():
+            _link_tree(p, dest / p.name)
+        return
+    try:
+        os.link(src, dest, follow_symlinks=False)
+    except OSError as exc:
+        if exc.errno not in (errno.EXDEV, errno.EPERM, errno.EMLINK, errno.ENOTSUP):
+            raise
+        shutil.copy2(src, dest, follow_symlinks=False)
+
+
+def _pause(step: str) -> None:
+    delay = os.environ.get(SLOW_COMMIT)
+    if delay:
+        print(f"optdesign-test: {step}", file=sys.stderr, flush=True)
+        time.sleep(float(delay))
 
 
 def _json_default(o):

@@ -1,0 +1,161 @@
+"""A results folder is the complete old set or the complete new set at every
+instant, or the next run restores one: real subprocesses killed mid-commit."""
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from optdesign.cli import main
+from optdesign.report.output import SLOW_COMMIT, OutputDir, recover
+from tests.conftest import PROBLEMS, ROOT
+
+STEPS = ("staged", "old-moved-aside", "new-in-place", "old-removed")
+
+
+def tree(folder) -> dict:
+    """relative path -> bytes of every file under ``folder``."""
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def cli(args, env=None, **kw):
+    return subprocess.Popen([sys.executable, "-m", "optdesign.cli", *args], cwd=ROOT, text=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, env={**os.environ, **(env or {})}, **kw)
+
+
+def kill_at(args, step, timeout=300):
+    """Run the CLI with slowed commits and SIGKILL it once it reports ``step``."""
+    p = cli(args, {SLOW_COMMIT: "0.3"})
+    try:
+        for line in p.stderr:
+            if line.strip() == f"optdesign-test: {step}":
+                p.send_signal(signal.SIGKILL)
+                break
+        p.wait(timeout=timeout)
+        return p.returncode
+    finally:
+        if p.poll() is None:
+            p.kill()
+
+
+@pytest.fixture(scope="module")
+def two_sets(tmp_path_factory):
+    """Reference folders of an old and a new simulate run (they differ in r0)."""
+    tmp = tmp_path_factory.mktemp("sets")
+    f = tmp / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)}))
+    for name, r0 in (("old", "1.6"), ("new", "1.7")):
+        assert main(["simulate", str(f), "--points", "720", "--set", f"r0={r0}", "-o", str(tmp / name)]) == 0
+    # A subfolder that simulate does not write: it carries over (optimize's baseline/ shares the folder).
+    for name in ("old", "new"):
+        (tmp / name / "baseline").mkdir()
+        (tmp / name / "baseline" / "summary.json").write_text("{}\n")
+    return f, tree(tmp / "old"), tree(tmp / "new")
+
+
+@pytest.mark.parametrize("step", STEPS)
+def test_sigkill_mid_commit_leaves_a_complete_set_after_recovery(tmp_path, two_sets, step):
+    f, old, new = two_sets
+    target = tmp_path / "results" / "p"
+    target.mkdir(parents=True)
+    for rel, data in old.items():
+        (target / rel).parent.mkdir(parents=True, exist_ok=True)
+        (target / rel).write_bytes(data)
+    rc = kill_at(["simulate", str(f), "--points", "720", "--set", "r0=1.7", "-o", str(target)], step)
+    assert rc == -signal.SIGKILL
+    recover(target.parent)  # what the next run does first
+    # Killed before the new set took the target's name, the old set comes back; after, the new stays.
+    assert tree(target) == (new if step in ("new-in-place", "old-removed") else old), sorted(tree(target))
+    assert [p.name for p in target.parent.iterdir()] == ["p"]  # no .staging-* or .old-* left
+
+
+def test_the_next_run_cleans_what_a_killed_run_left(tmp_path, two_sets):
+    f, _, new = two_sets
+    target = tmp_path / "p"
+    kill_at(["simulate", str(f), "--points", "720", "-o", str(target)], "new-in-place")
+    (tmp_path / ".staging-999999999-deadbeef-p").mkdir()  # a dead process's staging
+    assert main(["simulate", str(f), "--points", "720", "-o", str(tmp_path / "other")]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["other", "p"]
+    assert tree(target) == {k: v for k, v in new.items() if not k.startswith("baseline/")}
+
+
+def test_files_the_new_run_does_not_write_do_not_stay(tmp_path):
+    target = tmp_path / "out"
+    with OutputDir(target) as out:
+        out.write_json("summary.json", {"run": 1})
+        out.write_json("region_r0_d.json", {"run": 1})
+        out.sub("baseline").write_json("summary.json", {"run": 1})
+    with OutputDir(target) as out:
+        out.write_json("summary.json", {"run": 2})
+        out.sub("baseline").write_json("kinematics.json", {"run": 2})
+    assert sorted(tree(target)) == ["baseline/kinematics.json", "summary.json"]
+
+
+def test_a_failure_record_is_committed_over_the_old_set(tmp_path):
+    target = tmp_path / "out"
+    with OutputDir(target) as out:
+        out.write_json("design.json", {"run": 1})
+    with pytest.raises(RuntimeError), OutputDir(target) as out:
+        out.write_json("design.json", {"run": 2})
+        out.fail_with("failure.json", {"run": 2})
+        raise RuntimeError("solve failed")
+    assert json.loads((target / "design.json").read_text()) == {"run": 1}
+    assert json.loads((target / "failure.json").read_text()) == {"run": 2}
+
+
+def test_an_interrupted_run_all_never_mixes_a_new_design_with_an_old_cam(tmp_path):
+    """run-all commits each problem's folder (design.json, baseline/, cam-*/) as one unit."""
+    folder = tmp_path / "problems"
+    folder.mkdir()
+    data = yaml.safe_load((PROBLEMS / "ye2023.yaml").read_text())
+    data.update(name="ye-fast", plots=[["r1", "r3"], ["r0", "r1"]])
+    data["solver"]["starts"] = 2
+    data["cam"].update(nodes=72, harmonics=3, march_steps=90, designs=["optimum"])
+    (folder / "ye-fast.yaml").write_text(yaml.safe_dump(data))
+    results = tmp_path / "results"
+    assert main(["run-all", str(folder), "--results", str(results)]) == 0
+    old = tree(results / "ye-fast")
+    data["stroke"]["target_deg"] += 1.0  # a new optimum, so a new cam
+    data["plots"] = [["r1", "r3"]]
+    (folder / "ye-fast.yaml").write_text(yaml.safe_dump(data))
+    kill_at(["run-all", str(folder), "--results", str(results)], "new-in-place")
+    recover(results)
+    now = tree(results / "ye-fast")
+    assert now != old  # the kill came once the new set was in place
+    design = json.loads(now["design.json"])["design"]
+    assert json.loads(now["cam-optimum/summary.json"])["design"] == design
+    assert json.loads(now["baseline/summary.json"])["which_design"] == "baseline"
+    assert "region_r0_r1.pdf" not in now and "region_r0_r1.pdf" in old  # the dropped plots pair
+
+
+@pytest.mark.parametrize("bad", ["file", "under-file", "proc", "empty", "not-ours"])
+def test_output_paths_are_checked_before_any_work(tmp_path, capsys, bad):
+    f = tmp_path / "p.yaml"
+    shutil.copy(PROBLEMS / "ye2023.yaml", f)
+    (tmp_path / "a-file").write_text("x")
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "notes.txt").write_text("mine")
+    out = {"file": tmp_path / "a-file", "under-file": tmp_path / "a-file" / "out", "proc": "/proc/x",
+           "empty": "", "not-ours": tmp_path / "mine"}[bad]
+    assert main(["optimize", str(f), "-o", str(out)]) == 2  # before a search of many seconds
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "optdesign: error:" in err, err
+    assert (tmp_path / "mine" / "notes.txt").read_text() == "mine"
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root may write into a read-only folder")
+def test_a_read_only_output_folder_is_refused_before_any_work(tmp_path, capsys):
+    f = tmp_path / "p.yaml"
+    shutil.copy(PROBLEMS / "ye2023.yaml", f)
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o555)
+    try:
+        assert main(["optimize", str(f), "-o", str(ro / "out")]) == 2
+    finally:
+        ro.chmod(0o755)
