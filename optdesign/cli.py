@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import limits
 from .errors import SolveFailed, UserError
 from .model import GeometryError
 
@@ -19,6 +20,8 @@ def _load(args):
 
 
 def _out_dir(args, problem, default_sub: str = "") -> Path:
+    if args.output == "":
+        raise UserError("-o: empty path; name an output folder")
     if args.output is not None:
         return Path(args.output)
     return Path(args.results) / problem.name / default_sub
@@ -26,20 +29,15 @@ def _out_dir(args, problem, default_sub: str = "") -> Path:
 
 def cmd_simulate(args) -> int:
     from . import pipeline
-    from .report.output import OutputDir
+    from .report.output import OutputDir, keep_all_but
     from .report.stages import write_simulate
 
     problem = _load(args)
-    check_points(args.points)
-    with OutputDir(_out_dir(args, problem)) as out:
+    limits.SIMULATE_POINTS.check(args.points, "--points")
+    with OutputDir(_out_dir(args, problem), keep=keep_all_but(*pipeline.SIMULATE_FILES)) as out:
         line = write_simulate(out, problem, pipeline.simulate(problem, points=args.points))
     print(line)
     return EXIT_OK
-
-
-def check_points(points: int) -> None:
-    if points < 8:
-        raise UserError(f"--points must be >= 8, got {points}")
 
 
 def parse_values(text: str) -> np.ndarray:
@@ -50,8 +48,9 @@ def parse_values(text: str) -> np.ndarray:
             raise ValueError
     except (ValueError, IndexError):
         raise UserError(f"--values {text!r}: expected START:STOP:COUNT, e.g. 1.0:2.0:21") from None
-    if count < 2 or not (np.isfinite(start) and np.isfinite(stop)) or start == stop:
-        raise UserError(f"--values {text!r}: need COUNT >= 2 and finite START != STOP")
+    if not (np.isfinite(start) and np.isfinite(stop)) or start == stop:
+        raise UserError(f"--values {text!r}: need finite START != STOP")
+    limits.SWEEP_COUNT.check(count, f"--values {text!r}: COUNT")
     return np.linspace(start, stop, count)
 
 
@@ -62,7 +61,7 @@ def cmd_sweep(args) -> int:
 
     problem = _load(args)
     values = parse_values(args.values)
-    check_points(args.points)
+    limits.SWEEP_POINTS.check(args.points, "--points")
     with OutputDir(_out_dir(args, problem, f"sweep-{args.param}")) as out:
         s = pipeline.sweep(problem, args.param, values, args.points, pipeline.tqdm_progress(f"sweep {args.param}"))
         line = write_sweep_result(out, problem, s)
@@ -72,11 +71,11 @@ def cmd_sweep(args) -> int:
 
 def cmd_optimize(args) -> int:
     from . import pipeline
-    from .report.output import OutputDir
+    from .report.output import OutputDir, keep_matching
     from .report.stages import write_optimize
 
     problem = _load(args)
-    with OutputDir(_out_dir(args, problem)) as out:
+    with OutputDir(_out_dir(args, problem), keep=keep_matching(*pipeline.OPTIMIZE_KEEPS)) as out:
         o = pipeline.optimize(problem, pipeline.tqdm_progress(f"{problem.name}: starts"), args.verbose)
         line = write_optimize(out, o)
     print(line)
@@ -102,6 +101,8 @@ def cmd_cam(args) -> int:
     from .report.stages import write_cam_result
 
     problem = _load(args)
+    if args.nodes is not None:
+        limits.CAM_NODES.check(args.nodes, "--nodes")
     wave = load_waveform(args.waveform) if args.waveform else None
     with OutputDir(_out_dir(args, problem, f"cam-{args.design}")) as out:
         r = pipeline.synthesise_cam(problem, args.design, method=args.method, nodes=args.nodes,

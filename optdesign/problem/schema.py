@@ -11,6 +11,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from ..design import objectives
+from ..limits import CAM_HARMONICS, CAM_NODES, MARCH_STEPS, SOLVER_NODES, SOLVER_STARTS
 
 VARIABLES = ("r0", "r1", "r3", "d")  # the design search's unknowns
 OBJECTIVES = objectives.NAMES  # the table in design/objectives.py
@@ -112,10 +113,10 @@ class Bounds(Strict):
 class Solver(Strict):
     """Settings of the design search (and of the cam's IPOPT solve)."""
 
-    starts: int = Field(8, ge=1, le=200, description="multi-start count (the first is the baseline)")
+    starts: int = Field(8, ge=SOLVER_STARTS.lower, le=SOLVER_STARTS.upper, description="multi-start count (the first is the baseline)")
     seed: int = Field(0, ge=0, description="seed of the other starts")
     max_iter: int = Field(300, ge=1, description="IPOPT iteration limit per start")
-    nodes: int = Field(90, ge=8, le=2000, description="crank nodes over half a turn for stuck/slack")
+    nodes: int = Field(90, ge=SOLVER_NODES.lower, le=SOLVER_NODES.upper, description="crank nodes over half a turn for stuck/slack")
 
 
 class Cam(Strict):
@@ -124,8 +125,8 @@ class Cam(Strict):
     designs: list[Literal["optimum", "baseline"]] = Field(
         default_factory=lambda: ["optimum"], description="designs that make optimize gives a cam"
     )
-    nodes: int = Field(360, ge=16, le=20000, description="crank nodes of the transcription (even)")
-    harmonics: int = Field(6, ge=1, le=120, description="Fourier order K of the support function")
+    nodes: int = Field(360, ge=CAM_NODES.lower, le=CAM_NODES.upper, description="crank nodes of the transcription (even)")
+    harmonics: int = Field(6, ge=CAM_HARMONICS.lower, le=CAM_HARMONICS.upper, description="Fourier order K of the support function")
     stroke_tolerance_deg: float = Field(0.5, gt=0, description="cam stroke within this of the circle's [deg]")
     min_radius: float | None = Field(None, gt=0, description="the profile contains this disc [mm]; default 0.5 r1")
     max_radius: float | None = Field(
@@ -139,7 +140,7 @@ class Cam(Strict):
             "1.0 costs 0.9% of peak and shrinks that part's bulge from 0.59 to 0.06 mm"
         ),
     )
-    march_steps: int = Field(360, ge=8, le=20000, description="steps of the article's march (baseline)")
+    march_steps: int = Field(360, ge=MARCH_STEPS.lower, le=MARCH_STEPS.upper, description="steps of the article's march (baseline)")
 
     @field_validator("nodes")
     @classmethod

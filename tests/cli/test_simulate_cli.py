@@ -57,7 +57,7 @@ def test_two_runs_give_identical_bytes(tmp_path):
         (["--set", "r1=-1"], "r1: Input should be greater than 0"),
         (["--set", "x=1"], "--set 'x=1': expected NAME=VALUE"),
         (["--set", "r0=abc"], "is not a number"),
-        (["--points", "3"], "--points must be >= 8"),
+        (["--points", "3"], "--points: must be between 8 and 100000, got 3"),
     ],
 )
 def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, args, message):
@@ -120,7 +120,8 @@ def test_sweep_of_a_plain_parameter_has_no_fit(tmp_path):
 
 @pytest.mark.parametrize(
     "values,message",
-    [("1:2", "expected START:STOP:COUNT"), ("1:2:1", "COUNT >= 2"), ("a:b:c", "expected"), ("1:1:3", "START != STOP")],
+    [("1:2", "expected START:STOP:COUNT"), ("1:2:1", "COUNT: must be between 2 and 1000, got 1"),
+     ("a:b:c", "expected"), ("1:1:3", "START != STOP")],
 )
 def test_sweep_bad_values(tmp_path, capsys, values, message):
     assert main(["sweep", str(YE), "--param", "d", "--values", values, "-o", str(tmp_path / "s")]) == 2
@@ -130,7 +131,7 @@ def test_sweep_bad_values(tmp_path, capsys, values, message):
 
 def test_sweep_bad_points(tmp_path, capsys):
     assert main(["sweep", str(YE), "--param", "d", "--values", "9:11:3", "--points", "2", "-o", str(tmp_path / "s")]) == 2
-    assert "--points must be >= 8, got 2" in capsys.readouterr().err
+    assert "--points: must be between 8 and 3600, got 2" in capsys.readouterr().err
 
 
 def test_sweep_into_impossible_geometry_names_the_value(tmp_path, capsys):
