@@ -12,7 +12,7 @@ MIN_POINTS = 16
 def load_waveform(path) -> tuple[np.ndarray, np.ndarray]:
     """(alpha [rad], flap [rad]); every way it can be wrong is one UserError line."""
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
+        with open(path, newline="", encoding="utf-8-sig") as fh:  # utf-8-sig: drops a BOM (Excel's "CSV UTF-8")
             rows = list(csv.reader(fh))
     except (OSError, UnicodeDecodeError) as exc:
         raise UserError(f"{path}: cannot read waveform: {getattr(exc, 'strerror', None) or exc}") from None
