@@ -173,6 +173,42 @@ def cmd_cam(args) -> int:
                          args.point_bearing, args.waveform, str(args.problem))
 
 
+def cmd_animate(args) -> int:
+    """mechanism.gif of one design, circle or cam rollers (issue 9)."""
+    from .design.search import baseline_design, search
+    from .report.animate import animation_frames, write_animation
+    from .report.output import OutputDir
+
+    problem = _load(args)
+    if args.design == "optimum":
+        r = search(problem, progress=progress(f"{problem.name}: starts"), verbose=args.verbose)
+        if not r.success:
+            raise SolveFailed(f"{problem.name}: no optimum to animate: {r.message}")
+        design = r.design
+    else:
+        design = baseline_design(problem)
+    frames = animation_frames(problem, design, args.roller, args.verbose)
+    target = Path(args.output) if args.output else Path(args.results) / problem.name / f"animation-{args.design}-{args.roller}"
+    with OutputDir(target) as out:
+        n = write_animation(out.path("mechanism.gif"), frames, f"{problem.name} ({args.design})")
+    print(f"{problem.name}: {n} frames, {args.roller} rollers ({args.design}) -> {target / 'mechanism.gif'}")
+    return EXIT_OK
+
+
+def add_animate(sub, common) -> None:
+    p = common(sub.add_parser("animate", help="mechanism.gif: the drive through one crank turn"))
+    p.add_argument("--design", choices=["baseline", "optimum"], default="baseline")
+    p.add_argument("--roller", choices=["circle", "cam"], default="circle",
+                   help="circular rollers, or the transcription's cam for the design")
+    p.set_defaults(run=cmd_animate)
+
+
+def add_version(parser) -> None:
+    from . import __version__
+
+    parser.add_argument("--version", action="version", version=f"optdesign {__version__}")
+
+
 def cmd_schema(args) -> int:
     import json
 
@@ -229,6 +265,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("schema", help="print the problem file's JSON Schema")
     p.set_defaults(run=cmd_schema)
+    add_animate(sub, common)
+    add_version(parser)
     return parser
 
 
