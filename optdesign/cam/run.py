@@ -6,16 +6,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import SolveFailed, UserError
-from ..geometry.support import FourierSupport, fit_support
+from ..geometry.support import FourierSupport
 from ..model import Design
 from ..model.kinematics import crank_grid
 from ..problem.schema import Problem
 from .march import march_profile
 from .simulate import CamKinematics, simulate_cam
-from .smoothing import polar_to_xy, smooth_convex
+from .smoothing import fit_support_convex, polar_to_xy, smooth_convex
 from .transcription import CamSolution, CamSpec, synthesise
 from .waveform import at_nodes
 
+MARCH_HARMONICS = 24  # the march's profile has a corner: more harmonics than the transcription's
 CLEARANCE = 0.1  # mm between the cam's envelope and the bearing's closest approach
 
 
@@ -86,11 +87,13 @@ def run_cam(problem: Problem, design: Design, spec: CamSpec, verbose=False) -> C
 
 
 def march_cam(design: Design, steps: int, spec: CamSpec) -> tuple[FourierSupport, int]:
-    """The article's march, made convex by the QP, as a support function;
-    and the number of steps whose ray missed the ellipse."""
+    """The article's march, made convex by the QP, as a support function
+    whose radius of curvature keeps the QP's bound; and the number of steps
+    whose ray missed the ellipse."""
     marched, m = march_profile(design, steps)
     rho = smooth_convex(marched, spec.min_radius_of_curvature)
-    return fit_support(*polar_to_xy(rho), max(spec.harmonics, 24)), m.misses
+    fit = fit_support_convex(*polar_to_xy(rho), max(spec.harmonics, MARCH_HARMONICS), spec.min_radius_of_curvature)
+    return fit, m.misses
 
 
 def _judge(problem, name, profile, design, assemble) -> CamKinematics:

@@ -7,12 +7,20 @@ condition, so the nearest convex profile is a QP (cvxpy with Clarabel). The
 minimum radius of curvature is held by the same expression, bounded above
 with its nonlinear right-hand side frozen at the previous iterate; a few
 re-solves make the exact discrete test pass.
+
+The smoothed polygon then goes on Fourier harmonics (a support function).
+A plain truncated series (fit_support) is not convex here: the QP leaves
+nearly straight stretches, deltas of h + h'' that Gibbs ripples turn
+negative. fit_support_convex is the least-squares fit with h + h'' >= the
+minimum radius of curvature held at every sample: a second, small QP.
 """
 
 from dataclasses import dataclass
 
 import cvxpy as cp
 import numpy as np
+
+from ..geometry.support import FourierSupport, support_of_points
 
 
 def polar_to_xy(rho):
@@ -87,3 +95,32 @@ def smooth_convex(rho, min_radius_of_curvature: float = 0.0, eps: float = 1e-4, 
             break
         ref = out
     return 1.0 / out
+
+
+def fit_support_convex(x, y, order: int, min_radius_of_curvature: float = 0.0,
+                       samples: int = 4096) -> FourierSupport:
+    """Fourier support function of order ``order`` nearest (least squares at
+    ``samples`` normal angles) to the polyline's own, with radius of curvature
+    h + h'' >= ``min_radius_of_curvature`` at those angles. Unconstrained, it
+    is fit_support (the same projection); a denser check between the samples
+    raises ValueError if the bound does not hold there."""
+    phi = np.linspace(0, 2 * np.pi, samples, endpoint=False)
+    k = np.arange(order + 1)
+    C, S = np.cos(np.outer(phi, k)), np.sin(np.outer(phi, k[1:]))
+    A = np.hstack([C, S])
+    R = np.hstack([C * (1 - k**2), S * (1 - k[1:] ** 2)])  # h + h''
+    c = cp.Variable(2 * order + 1)
+    h = support_of_points(np.asarray(x, float), np.asarray(y, float), phi)
+    prob = cp.Problem(cp.Minimize(cp.sum_squares(A @ c - h) / samples),
+                      [R @ c >= min_radius_of_curvature * (1 + 1e-3)])  # 0.1% for between the samples
+    prob.solve(solver=cp.CLARABEL)
+    if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
+        raise ValueError(f"no convex Fourier fit of order {order} (QP {prob.status})")
+    v = np.asarray(c.value, float)
+    fit = FourierSupport(v[: order + 1], np.concatenate([[0.0], v[order + 1 :]]))
+    dense = np.linspace(0, 2 * np.pi, 8 * samples, endpoint=False)
+    worst = float(np.min(fit.radius_of_curvature(dense)))
+    if worst < min_radius_of_curvature * (1 - 1e-6):
+        raise ValueError(f"convex Fourier fit: radius of curvature {worst:.4g} mm between samples "
+                         f"< {min_radius_of_curvature:g} mm")
+    return fit
