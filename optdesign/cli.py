@@ -138,7 +138,7 @@ def cmd_run_all(args) -> int:
 
 
 def run_cam_stage(problem, which: str, method: str, target: Path, verbose=False, nodes=None,
-                  point_bearing=False, waveform=None, where: str = "") -> int:
+                  point_bearing=False, waveform=None, where: str = "", waveform_tolerance=None) -> int:
     from .cam.run import cam_spec, run_cam
     from .cam.waveform import load_waveform
     from .design.search import baseline_design, search
@@ -154,9 +154,10 @@ def run_cam_stage(problem, which: str, method: str, target: Path, verbose=False,
     else:
         design = baseline_design(problem)
     spec = cam_spec(problem, design, nodes, point_bearing, wave, where)
-    o = run_cam(problem, design, spec, verbose)
+    o = run_cam(problem, design, spec, verbose, waveform_tolerance)
     with OutputDir(target) as out:
         rec = write_cam(out, o, method, which, f"{problem.name} ({which})")
+    o.check_waveform(problem.name)  # written (the summary and cam.pdf say by how much), then exit 3
     p = rec["stuck_slack_peak_um"]
     print(
         f"{problem.name} cam ({which}, {method}): peak stuck/slack circle {p['circle']:.1f}, "
@@ -168,9 +169,10 @@ def run_cam_stage(problem, which: str, method: str, target: Path, verbose=False,
 
 def cmd_cam(args) -> int:
     problem = _load(args)
+    check_waveform_tolerance(args.waveform_tolerance)
     target = Path(args.output) if args.output else Path(args.results) / problem.name / f"cam-{args.design}"
     return run_cam_stage(problem, args.design, args.method, target, args.verbose, args.nodes,
-                         args.point_bearing, args.waveform, str(args.problem))
+                         args.point_bearing, args.waveform, str(args.problem), args.waveform_tolerance)
 
 
 def cmd_animate(args) -> int:
@@ -193,6 +195,17 @@ def cmd_animate(args) -> int:
         n = write_animation(out.path("mechanism.gif"), frames, f"{problem.name} ({args.design})")
     print(f"{problem.name}: {n} frames, {args.roller} rollers ({args.design}) -> {target / 'mechanism.gif'}")
     return EXIT_OK
+
+
+def add_waveform_tolerance(p) -> None:
+    p.add_argument("--waveform-tolerance", type=float, metavar="DEG",
+                   help="largest peak tracking error of --waveform [deg] (default: cam.waveform_tolerance_deg, 1)")
+
+
+def check_waveform_tolerance(value):
+    if value is not None and not 0 < value <= 180:
+        raise UserError(f"--waveform-tolerance must be in (0, 180] deg, got {value:g}")
+    return value
 
 
 def add_animate(sub, common) -> None:
@@ -255,6 +268,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--point-bearing", action="store_true", help="bearing as a point (the article's simplification)")
     p.add_argument("--waveform", metavar="FILE.csv", help="prescribed left flapping angle: alpha_deg,flap_deg")
     p.add_argument("--nodes", type=int, help="crank nodes of the transcription (default: problem's cam.nodes)")
+    add_waveform_tolerance(p)
     p.set_defaults(run=cmd_cam)
 
     p = sub.add_parser("run-all", help="optimize and make cams for every problem file in a folder")

@@ -14,7 +14,7 @@ from .march import march_profile
 from .simulate import CamKinematics, simulate_cam
 from .smoothing import fit_support_convex, polar_to_xy, smooth_convex
 from .transcription import CamSolution, CamSpec, synthesise
-from .waveform import at_nodes
+from .waveform import Tracking, at_nodes, tracking
 
 MARCH_HARMONICS = 24  # the march's profile has a corner: more harmonics than the transcription's
 CLEARANCE = 0.1  # mm between the cam's envelope and the bearing's closest approach
@@ -60,6 +60,8 @@ class CamOutcome:
     transcription: CamKinematics
     solution: CamSolution
     spec: CamSpec
+    tracking: Tracking | None = None  # under a prescribed waveform: the judge's tracking error
+    march_failure: str | None = None  # why the march gave no profile (then march is the circle)
 
     def profile(self, method: str) -> FourierSupport:
         return self.solution.profile if method == "transcription" else self.march_profile
@@ -67,22 +69,45 @@ class CamOutcome:
     def kinematics(self, method: str) -> CamKinematics:
         return self.transcription if method == "transcription" else self.march
 
+    def check_waveform(self, name: str = "cam") -> None:
+        """SolveFailed (exit 3) when a prescribed waveform is missed beyond its tolerance."""
+        t = self.tracking
+        if t is not None and not t.met:
+            raise SolveFailed(f"{name}: the cam misses the prescribed waveform: peak error {t.peak_deg:.3g} deg "
+                              f"(RMS {t.rms_deg:.3g}) > tolerance {t.tolerance_deg:g} deg "
+                              "(cam.waveform_tolerance_deg or --waveform-tolerance)")
 
-def run_cam(problem: Problem, design: Design, spec: CamSpec, verbose=False) -> CamOutcome:
+
+def run_cam(problem: Problem, design: Design, spec: CamSpec, verbose=False,
+            waveform_tolerance_deg: float | None = None) -> CamOutcome:
+    """Transcription, march and circle, each judged by the forward simulator.
+    Under a prescribed waveform, also its tracking error, against
+    ``waveform_tolerance_deg`` (default: the problem's cam.waveform_tolerance_deg)."""
     sol = synthesise(design, spec, verbose=verbose, max_iter=problem.solver.max_iter * 5)
     if not sol.success:
         raise SolveFailed(f"{problem.name}: the cam transcription did not converge (IPOPT {sol.exit_status})")
     judged = sol.design  # the design the cam works on (r3 = 0 under point bearing)
-    march, misses = march_cam(judged, problem.cam.march_steps, spec)
+    circle = FourierSupport.circle(judged.r1)
+    try:
+        march, misses, failure = *march_cam(judged, problem.cam.march_steps, spec), None
+    except ValueError as exc:  # the QP or the convex fit found no profile: say so, export none
+        march, misses, failure = circle, 0, f"the march's profile cannot be made convex: {exc}"
+    track = None
+    if spec.waveform is not None:
+        tol = problem.cam.waveform_tolerance_deg if waveform_tolerance_deg is None else waveform_tolerance_deg
+        k = _judge(problem, "transcription", sol.profile, judged, False)  # at the L the NLP tracked at
+        track = tracking(crank_grid(spec.nodes), spec.waveform, k.alpha, k.flap_left, tol)
     return CamOutcome(
         design=judged,
-        circle=_judge(problem, "circle", FourierSupport.circle(judged.r1), judged, False),
+        circle=_judge(problem, "circle", circle, judged, False),
         march=_judge(problem, "march", march, judged, True),
         march_profile=march,
         march_misses=misses,
         transcription=_judge(problem, "transcription", sol.profile, judged, True),
         solution=sol,
         spec=spec,
+        tracking=track,
+        march_failure=failure,
     )
 
 

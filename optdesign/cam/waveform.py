@@ -1,6 +1,7 @@
 """A prescribed flapping waveform: CSV of alpha_deg, flap_deg over one turn."""
 
 import csv
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -47,3 +48,43 @@ def load_waveform(path) -> tuple[np.ndarray, np.ndarray]:
 
 def at_nodes(alpha_w, flap_w, alpha_nodes) -> np.ndarray:
     return np.interp(alpha_nodes, alpha_w, flap_w, period=2 * np.pi)
+
+
+@dataclass(frozen=True)
+class Tracking:
+    """A prescribed waveform against the forward simulator's re-simulation of
+    the cam at the design's string length (the one the NLP tracked it at).
+    The flapping angle's zero is free (the mid-stroke angle is an assembly
+    choice), so both figures are for the offset that makes the peak least."""
+
+    alpha: np.ndarray  # crank angles of the target [rad]
+    target: np.ndarray  # [rad]
+    achieved: np.ndarray  # re-simulated left flapping angle there, less the offset [rad]
+    offset: float  # [rad]
+    peak_deg: float
+    rms_deg: float
+    tolerance_deg: float
+
+    @property
+    def met(self) -> bool:
+        return self.peak_deg <= self.tolerance_deg
+
+    def as_dict(self) -> dict:
+        deg = np.degrees
+        return {"met": self.met, "peak_error_deg": self.peak_deg, "rms_error_deg": self.rms_deg,
+                "tolerance_deg": self.tolerance_deg,
+                "judged_by": "forward simulator at the design's string length; best constant offset",
+                "target": {"alpha_deg": [float(a) for a in deg(self.alpha)],
+                           "flap_deg": [float(f) for f in deg(self.target)]}}
+
+
+def tracking(alpha_t, target, alpha_sim, flap_sim, tolerance_deg: float) -> Tracking:
+    """Peak and RMS of flap_sim - target (periodic interpolation onto the
+    simulator's crank angles), for the minimax constant offset."""
+    err = np.asarray(flap_sim, float) - np.interp(alpha_sim, alpha_t, target, period=2 * np.pi)
+    offset = 0.5 * (err.max() + err.min())  # minimises max |err - offset|
+    e = err - offset
+    achieved = np.interp(alpha_t, alpha_sim, np.asarray(flap_sim) - offset, period=2 * np.pi)
+    return Tracking(np.asarray(alpha_t, float), np.asarray(target, float), achieved, float(offset),
+                    float(np.degrees(np.max(np.abs(e)))), float(np.degrees(np.sqrt(np.mean(e**2)))),
+                    float(tolerance_deg))

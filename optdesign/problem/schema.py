@@ -138,6 +138,11 @@ class Cam(Strict):
         ),
     )
     march_steps: int = Field(360, ge=8, le=20000, description="steps of the article's march (baseline)")
+    waveform_tolerance_deg: float = Field(
+        1.0, gt=0, le=180,
+        description=("largest peak error of the re-simulated left flapping angle against a --waveform target "
+                     "(best constant offset) [deg]; beyond it the cam exits 3"),
+    )
 
     @field_validator("nodes")
     @classmethod

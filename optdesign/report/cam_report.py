@@ -63,15 +63,35 @@ def summary(o: CamOutcome, method: str, which: str, cert) -> dict:
         "retreat": {"nodes": len(retreat), "crank_deg": [float(a) for a in deg(alpha_nodes)],
                     "stuck_slack_there_um": float(1e3 * np.max(at)) if retreat else 0.0},
         "march_steps_missing_the_ellipse": o.march_misses,
+        "march": march_verdict(o),
+        "waveform": o.tracking.as_dict() if o.tracking is not None else None,
         "judged_by": "forward simulator, 3600 crank angles; best phase offset and string length",
         "support_function": {"a": list(map(float, o.profile(method).a)), "b": list(map(float, o.profile(method).b))},
     }
 
 
+def exported_certificate(o: CamOutcome, method: str):
+    """The outline as exported (at its pose at crank angle 0) and its certificate."""
+    x, y = outline(o.profile(method), float(o.kinematics(method).theta_left[0]))
+    return x, y, certify(x, y, o.spec.min_radius_of_curvature * (1 - 1e-3))
+
+
+def march_verdict(o: CamOutcome) -> dict:
+    """Can the article's march be exported, and if not, why; what it does to the stroke."""
+    cert = exported_certificate(o, "march")[2]
+    why = o.march_failure or (None if cert.convex and cert.meets_min_radius else
+                              f"its outline fails the certificate ({cert.as_dict()})")
+    deg = np.degrees
+    return {"exportable": why is None, "why_not": why, "certificate": cert.as_dict(),
+            "stroke_change_deg": float(deg(o.march.stroke_left - o.circle.stroke_left)),
+            "holds_the_stroke": bool(abs(o.march.stroke_left - o.circle.stroke_left) <= o.spec.stroke_tolerance),
+            "steps_missing_the_ellipse": o.march_misses}
+
+
 def write_cam(out, o: CamOutcome, method: str, which: str, title: str) -> dict:
-    profile, k = o.profile(method), o.kinematics(method)
-    x, y = outline(profile, float(k.theta_left[0]))
-    cert = certify(x, y, o.spec.min_radius_of_curvature * (1 - 1e-3))
+    x, y, cert = exported_certificate(o, method)
+    if method == "march" and o.march_failure:
+        raise SolveFailed(f"{title}: {o.march_failure}; nothing written")
     if not cert.convex:
         raise SolveFailed(f"{title}: the {method} profile failed its convexity certificate; nothing written")
     out.write_csv("profile.csv", {"x_mm": x, "y_mm": y}, fmt="%.9f")
@@ -86,11 +106,15 @@ def write_cam(out, o: CamOutcome, method: str, which: str, title: str) -> dict:
     return rec
 
 
+def _march_label(o):
+    return "march (article): no profile, circle shown" if o.march_failure else "march (article)"
+
+
 def _polar_page(pages, o, method, title):
     fig, ax = new_figure(subplot_kw={"projection": "polar"}, figsize=(7.5, 7.5))
     phi = np.linspace(0, 2 * np.pi, 1441)
     for name, prof, style in (("circle", FourierSupport.circle(o.design.r1), "k--"),
-                              ("march (article)", o.march_profile, "C1-"),
+                              (_march_label(o), o.march_profile, "C1-"),
                               ("transcription", o.solution.profile, "C0-")):
         x, y = prof.point(phi)
         ax.plot(np.arctan2(y, x), np.hypot(x, y), style, lw=1.4 if name == "transcription" else 1, label=name)
@@ -104,14 +128,17 @@ def _polar_page(pages, o, method, title):
 
 def _stuck_page(pages, o, title):
     fig, ax = new_figure()
-    for name, k, style in (("circle", o.circle, "k--"), ("march (article)", o.march, "C1-"),
+    for name, k, style in (("circle", o.circle, "k--"), (_march_label(o), o.march, "C1-"),
                            ("transcription", o.transcription, "C0-")):
         ax.plot(np.degrees(k.alpha), 1e3 * k.stuck_slack, style,
                 label=f"{name}: peak {1e3 * k.stuck_slack_peak:.1f} µm, stroke {np.degrees(k.stroke_left):.2f}°")
     ax.axhline(0, color="0.5", lw=0.6)
     ax.set_ylabel("stuck (+) / slack (−) [µm]")
     bearing = "point bearing" if o.spec.point_bearing else f"bearing r3 = {o.design.r3:g} mm"
-    ax.set_title(f"{title}: stuck/slack by the forward simulator ({bearing})")
+    v = march_verdict(o)
+    note = ("march exportable" if v["exportable"] else f"march NOT exportable: {v['why_not']}") + (
+        f"; it changes the stroke by {v['stroke_change_deg']:+.2f}°, {v['steps_missing_the_ellipse']} steps miss Eq. 25's ellipse")
+    ax.set_title(f"{title}: stuck/slack by the forward simulator ({bearing})\n{note}", fontsize=9)
     ax.legend(fontsize=8)
     crank_axis(ax)
     save(pages, fig)
@@ -134,15 +161,26 @@ def _curvature_page(pages, o, method, title):
 
 
 def _waveform_page(pages, o, method, title):
-    fig, ax = new_figure()
+    fig, axes = new_figure(2 if o.tracking else 1, 1, sharex=True, figsize=(8.27, 7.5 if o.tracking else 5.8))
+    ax = axes[0] if o.tracking else axes
     for name, k, style in (("circle", o.circle, "k--"), (method, o.kinematics(method), "C0-")):
         ax.plot(np.degrees(k.alpha), np.degrees(k.flap_left), style, label=f"{name}, left roller")
-    if o.spec.waveform is not None:
-        a = np.linspace(0, 360, o.spec.waveform.size, endpoint=False)
-        w = np.degrees(o.spec.waveform)
-        ax.plot(a, w - w.mean() + np.degrees(o.kinematics(method).flap_left).mean(), "C3:", label="prescribed")
     ax.set_ylabel("flapping angle β_L [deg]")
     ax.set_title(f"{title}: flapping waveform")
+    t = o.tracking
+    if t is not None:
+        a = np.degrees(t.alpha)
+        ax.plot(a, np.degrees(t.achieved + t.offset), "C2-", lw=1, label="transcription at the design's L (judged)")
+        ax.plot(a, np.degrees(t.target + t.offset), "C3:", lw=1.6, label="prescribed target")
+        err = axes[1]
+        err.plot(a, np.degrees(t.achieved - t.target), "C3-", label="re-simulated − target")
+        for s in (-1, 1):
+            err.axhline(s * t.tolerance_deg, color="0.4", ls="--", lw=0.8)
+        verdict = "met" if t.met else "NOT met"
+        err.set_title(f"tracking error (forward simulator): peak {t.peak_deg:.3g}°, RMS {t.rms_deg:.3g}°; "
+                      f"tolerance ±{t.tolerance_deg:g}°: {verdict}", fontsize=9)
+        err.set_ylabel("error [deg]")
+        crank_axis(err)
     ax.legend(fontsize=8)
     crank_axis(ax)
     save(pages, fig)
