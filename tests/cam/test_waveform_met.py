@@ -67,6 +67,12 @@ def test_the_circles_own_waveform_is_met(small):
     # measured 0.078 deg peak (3 harmonics, the CSV's 2 deg steps); 3x
     assert w["met"] is True and w["peak_error_deg"] < 0.25
     assert w["rms_error_deg"] <= w["peak_error_deg"]
+    # the cam's outline also as profile.svg: the same points as profile.csv
+    from ..report.test_profile_svg import read_svg
+
+    _, sx, sy = read_svg(out / "profile.svg")
+    csv = np.loadtxt(out / "profile.csv", delimiter=",", skiprows=1)
+    np.testing.assert_allclose(np.column_stack([sx, sy]), csv, rtol=0, atol=1e-6)  # 6 decimals written
 
 
 def test_the_option_overrides_the_schema_tolerance(small):
