@@ -5,7 +5,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed
 BIN := $(VENV)/bin
 
-.PHONY: optimize test benchmark clean-venv
+.PHONY: optimize test benchmark clean-venv schema
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -21,6 +21,10 @@ test: $(STAMP)
 
 benchmark: $(STAMP)
 	for b in benchmarks/*.py; do $(BIN)/python $$b || exit 1; done
+
+# problems/schema.json: what editors validate problem files with (a test keeps it equal to `optdesign schema`)
+schema: $(STAMP)
+	$(BIN)/optdesign schema > problems/schema.json
 
 clean-venv:
 	rm -rf $(VENV)

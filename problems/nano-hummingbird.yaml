@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=schema.json
 # AeroVironment's Nano Hummingbird: Keennon, Klingebiel, Won, Andriukov,
 # "Development of the Nano Hummingbird: A Tailless Flapping Wing Micro Air
 # Vehicle", AIAA 2012-0588. A string-driven flapping mechanism; 19 g.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=schema.json
 # The SJTU flapping-wing vehicle: Chen et al., Appl. Sci. 2022, 12, 3509.
 # 28 g, 21 cm wing span, 25 Hz, a string mechanism with a refined pulley.
 # Its drive geometry is unpublished: what is not cited is marked

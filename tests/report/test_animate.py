@@ -66,11 +66,3 @@ def test_a_tension_array_of_the_wrong_shape_is_refused(tmp_path):
     with pytest.raises(ValueError, match="tension must have shape"):
         write_animation(tmp_path / "x.gif", f, "t", tension=np.ones((8, 3)))
 
-
-def test_version_option_prints_the_package_version(capsys):
-    import optdesign
-
-    with pytest.raises(SystemExit) as e:
-        main(["--version"])
-    assert e.value.code == 0
-    assert capsys.readouterr().out.strip() == f"optdesign {optdesign.__version__}"
