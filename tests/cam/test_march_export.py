@@ -55,3 +55,22 @@ def test_a_convex_fit_of_a_smooth_convex_curve_is_the_plain_fit():
     np.testing.assert_allclose(convex.a, plain.a, rtol=0, atol=1e-6)
     np.testing.assert_allclose(convex.b, plain.b, rtol=0, atol=1e-6)
 
+
+
+def test_cam_method_march_exports_and_says_so(small):
+    """`cam --method march` exited 3 on every shipped problem."""
+    import json
+
+    from optdesign.cli import main
+
+    tmp, f = small
+    out = tmp / "march"
+    assert main(["cam", str(f), "--method", "march", "-o", str(out)]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["method"] == "march" and s["certificate"]["convex"] and s["certificate"]["meets_min_radius"]
+    m = s["march"]
+    assert m["exportable"] is True and m["why_not"] is None
+    # the march holds no stroke: measured -13.3 deg at Table 2 (360 steps; 90 here)
+    assert m["holds_the_stroke"] is False and m["stroke_change_deg"] < -5
+    for name in ("profile.csv", "profile.dxf", "profile.svg", "cam.pdf"):
+        assert (out / name).stat().st_size > 0

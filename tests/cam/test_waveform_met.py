@@ -6,7 +6,6 @@ import json
 
 import numpy as np
 import pytest
-import yaml
 
 from optdesign.cam.simulate import simulate_cam
 from optdesign.cam.waveform import tracking
@@ -14,7 +13,7 @@ from optdesign.cli import main
 from optdesign.geometry.support import FourierSupport
 from optdesign.model import Design
 
-from ..conftest import PROBLEMS, TABLE2
+from ..conftest import TABLE2
 
 ALPHA = np.arange(0, 360, 2.0)
 
@@ -22,17 +21,6 @@ ALPHA = np.arange(0, 360, 2.0)
 def _csv(path, flap_deg):
     path.write_text("alpha_deg,flap_deg\n" + "".join(f"{a:g},{f:.9f}\n" for a, f in zip(ALPHA, flap_deg)))
     return path
-
-
-@pytest.fixture(scope="module")
-def small(tmp_path_factory):
-    """ye2023 with a small transcription (72 nodes, 3 harmonics): quick."""
-    tmp = tmp_path_factory.mktemp("wave")
-    y = yaml.safe_load((PROBLEMS / "ye2023.yaml").read_text())
-    y["cam"].update(nodes=72, harmonics=3, march_steps=90)
-    f = tmp / "p.yaml"
-    f.write_text(yaml.safe_dump(y))
-    return tmp, f
 
 
 def _run(small, name, flap_deg, *extra):
