@@ -203,8 +203,10 @@ def add_waveform_tolerance(p) -> None:
 
 
 def check_waveform_tolerance(value):
-    if value is not None and not 0 < value <= 180:
-        raise UserError(f"--waveform-tolerance must be in (0, 180] deg, got {value:g}")
+    from .problem.schema import WAVEFORM_TOLERANCE_MAX_DEG as top
+
+    if value is not None and not 0 < value <= top:
+        raise UserError(f"--waveform-tolerance must be in (0, {top:g}] deg, got {value:g}")
     return value
 
 

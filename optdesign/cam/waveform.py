@@ -73,6 +73,7 @@ class Tracking:
         deg = np.degrees
         return {"met": self.met, "peak_error_deg": self.peak_deg, "rms_error_deg": self.rms_deg,
                 "tolerance_deg": self.tolerance_deg,
+                "profile": "transcription",  # the march does not track waveforms
                 "judged_by": "forward simulator at the design's string length; best constant offset",
                 "target": {"alpha_deg": [float(a) for a in deg(self.alpha)],
                            "flap_deg": [float(f) for f in deg(self.target)]}}
