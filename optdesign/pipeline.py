@@ -91,15 +91,17 @@ def cam_design(problem: Problem, which: str, upstream: Outcome | None = None, pr
 
 def synthesise_cam(problem: Problem, which: str = "baseline", upstream: Outcome | None = None, *,
                    method: str = "transcription", nodes: int | None = None, point_bearing: bool = False,
-                   waveform=None, verbose: bool = False, where: str = "", progress=iter) -> CamResult:
+                   waveform=None, waveform_tolerance: float | None = None, verbose: bool = False, where: str = "",
+                   progress=iter) -> CamResult:
     """The cam stage: transcription and march for the ``which`` design, each
     judged by the forward simulator. ``waveform``: (alpha, flap) [rad], as
-    cam.waveform.load_waveform reads it."""
+    cam.waveform.load_waveform reads it; ``waveform_tolerance`` [deg] overrides
+    cam.waveform_tolerance_deg (the verdict: ``result.outcome.check_waveform``)."""
     from .cam.run import cam_spec, run_cam
 
     design = cam_design(problem, which, upstream, progress, verbose)
     spec = cam_spec(problem, design, nodes, point_bearing, waveform, where)
-    return CamResult(problem, which, method, run_cam(problem, design, spec, verbose))
+    return CamResult(problem, which, method, run_cam(problem, design, spec, verbose, waveform_tolerance))
 
 
 # --- run-all -----------------------------------------------------------------
