@@ -1,6 +1,7 @@
 """Read a problem file; every way it can be wrong becomes one UserError line."""
 
 import difflib
+import re
 from pathlib import Path
 
 import yaml
@@ -9,6 +10,23 @@ from pydantic import BaseModel, ValidationError
 from ..errors import UserError
 from ..model import Design, GeometryError
 from .schema import Problem
+
+
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that refuses a key given twice in one mapping (PyYAML keeps the last)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            if isinstance(key, (str, int, float, bool)) and key in seen:
+                m = key_node.start_mark
+                raise UserError(f"duplicate key {key!r} at line {m.line + 1}, column {m.column + 1}")
+            seen.add(key)
+        return super().construct_mapping(node, deep)
+
+
+NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")  # what --set reads: no '1_7', 'nan', 'inf'
 
 
 def _allowed_keys(model: type[BaseModel], loc: tuple) -> list[str]:
@@ -38,23 +56,37 @@ def _describe(err: dict) -> str:
     return f"{path}: {err['msg']}{shown}"
 
 
-def parse_problem(data, source: str = "<problem>") -> Problem:
+def parse_problem(data, source: str = "<problem>", overrides: dict | None = None) -> Problem:
+    """Validate ``data``; an error in a design field that ``overrides`` set
+    (the --set option) names --set and the field."""
     if not isinstance(data, dict):
         kind = type(data).__name__ if data is not None else "empty"
         raise UserError(f"{source}: top level must be a mapping of keys, got {kind}")
+    overrides = overrides or {}
+
+    def set_by_option(loc: tuple) -> bool:
+        return len(loc) > 1 and loc[0] == "design" and loc[1] in overrides
+
     try:
         problem = Problem.model_validate(data)
     except ValidationError as exc:
         # A typo shows as an unknown key plus a missing one: name the typo.
         errors = sorted(exc.errors(), key=lambda e: e["type"] != "extra_forbidden")
         more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
-        raise UserError(f"{source}: {_describe(errors[0])}{more}") from None
+        first, loc = _describe(errors[0]), tuple(errors[0]["loc"])
+        if set_by_option(loc):
+            first = first.removeprefix(".".join(map(str, loc)) + ": ")
+            raise UserError(f"--set {loc[1]}: {first}{more} (problem {source})") from None
+        raise UserError(f"{source}: {first}{more}") from None
     for path, message in cross_field_problems(problem):
+        if set_by_option(tuple(path.split("."))):
+            raise UserError(f"--set {path.split('.')[1]}: {message} (problem {source})")
         raise UserError(f"{source}: {path}: {message}")
     try:
         design_of(problem)
     except GeometryError as exc:
-        raise UserError(f"{source}: design: {exc}") from None
+        given = f" (with --set {', '.join(overrides)})" if overrides else ""
+        raise UserError(f"{source}{given}: design: {exc}") from None
     return problem
 
 
@@ -80,7 +112,11 @@ def load_problem(path, overrides: dict | None = None) -> Problem:
         reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
         raise UserError(f"{path}: cannot read problem file: {reason}") from None
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader)
+    except UserError as exc:
+        raise UserError(f"{path}: {exc}") from None
+    except RecursionError:
+        raise UserError(f"{path}: YAML nested too deeply") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
@@ -88,7 +124,10 @@ def load_problem(path, overrides: dict | None = None) -> Problem:
         raise UserError(f"{path}: YAML syntax error{where}: {what}") from None
     if overrides and isinstance(data, dict) and isinstance(data.get("design"), dict):
         data = {**data, "design": {**data["design"], **overrides}}
-    return parse_problem(data, str(path))
+    try:
+        return parse_problem(data, str(path), overrides)
+    except RecursionError:
+        raise UserError(f"{path}: YAML nested too deeply") from None
 
 
 def design_of(problem: Problem) -> Design:
@@ -105,8 +144,7 @@ def parse_overrides(items: list[str] | None) -> dict:
         key = key.strip()
         if not sep or key not in PARAMS:
             raise UserError(f"--set {item!r}: expected NAME=VALUE with NAME in {', '.join(PARAMS)}")
-        try:
-            out[key] = float(value)
-        except ValueError:
-            raise UserError(f"--set {item!r}: {value!r} is not a number") from None
+        if not NUMBER.fullmatch(value.strip()):
+            raise UserError(f"--set {item!r}: {value!r} is not a number")
+        out[key] = float(value)
     return out

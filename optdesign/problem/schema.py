@@ -20,6 +20,14 @@ OBJECTIVES = objectives.NAMES  # the table in design/objectives.py
 class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
 
+    @field_validator("*", mode="before")
+    @classmethod
+    def _no_booleans(cls, v):
+        """YAML reads yes/true as True, which pydantic would take for 1."""
+        if isinstance(v, bool):
+            raise ValueError("booleans are not numbers")
+        return v
+
 
 class DesignBlock(Strict):
     """One drive-train geometry [mm]."""

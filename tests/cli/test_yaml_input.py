@@ -1,0 +1,66 @@
+"""Problem files and --set: duplicate keys, deep nesting, booleans, odd numbers."""
+
+import pytest
+
+from optdesign.cli import main
+from tests.conftest import PROBLEMS
+
+YE = PROBLEMS / "ye2023.yaml"
+DESIGN = "design: {r0: 1.7, r1: 1.2, r3: 1.9, d: 10.15, L: 34.7}\n"
+
+
+def run(tmp_path, capsys, text, *args):
+    f = tmp_path / "p.yaml"
+    f.write_text(text)
+    code = main(["simulate", str(f), "--points", "360", "-o", str(tmp_path / "out"), *args])
+    err = capsys.readouterr().err
+    return code, err
+
+
+@pytest.mark.parametrize("text,message", [
+    ("name: p\ndesign:\n  r0: 1.7\n  r0: 1.8\n  r1: 1.2\n  r3: 1.9\n  d: 10.15\n  L: 34.7\n",
+     "duplicate key 'r0' at line 4"),
+    ("name: p\n" + DESIGN + DESIGN, "duplicate key 'design' at line 3"),
+    ("name: p\ndesign: {r0: true, r1: 1.2, r3: 1.9, d: 10.15, L: 34.7}\n", "design.r0: Value error, booleans are not numbers"),
+    ("name: p\n" + DESIGN + "solver: {starts: yes}\n", "solver.starts: Value error, booleans are not numbers"),
+])
+def test_bad_problem_files_exit_2_naming_the_key(tmp_path, capsys, text, message):
+    code, err = run(tmp_path, capsys, text)
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_deep_nesting_is_one_line_not_a_recursion_traceback(tmp_path, capsys):
+    code, err = run(tmp_path, capsys, "name: p\n" + DESIGN + "notes: " + "[" * 5000 + "]" * 5000 + "\n")
+    assert code == 2 and "nested too deeply" in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_deep_nesting_in_run_all_does_not_stop_later_problems(tmp_path, capsys, monkeypatch):
+    import optdesign.pipeline as pipeline
+
+    folder = tmp_path / "problems"
+    folder.mkdir()
+    (folder / "a.yaml").write_text("name: a\n" + DESIGN + "notes: " + "[" * 5000 + "]" * 5000 + "\n")
+    (folder / "b.yaml").write_text("name: b\n" + DESIGN)
+    ran = []
+    monkeypatch.setattr(pipeline, "RUN_ALL", [pipeline.Step("note", lambda run: ran.append(run.problem.name) or "")])
+    assert main(["run-all", str(folder), "--results", str(tmp_path / "results")]) == 2
+    assert ran == ["b"]
+    assert "nested too deeply" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("item,message", [
+    ("r0=1_7", "--set 'r0=1_7': '1_7' is not a number"),  # Python's float() reads 17
+    ("r0=nan", "--set 'r0=nan': 'nan' is not a number"),
+    ("r0=-1", "--set r0: Input should be greater than 0"),
+    ("r0=8", "--set r0: baseline 8 lies outside bounds.r0"),
+])
+def test_set_errors_name_the_option(tmp_path, capsys, item, message):
+    code = main(["simulate", str(YE), "--set", item, "-o", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_set_reads_plain_decimal_numbers(tmp_path):
+    from optdesign.problem import parse_overrides
+
+    assert parse_overrides(["r0=1.7", "d=1e1", "L=+34.", "r3=.5"]) == {"r0": 1.7, "d": 10.0, "L": 34.0, "r3": 0.5}
