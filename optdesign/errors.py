@@ -11,3 +11,7 @@ class SolveFailed(Exception):
     """A solver did not reach a feasible optimum; the message lists why."""
 
     exit_code = 3
+
+
+class NumericalError(SolveFailed):
+    """A number a solver needs came out NaN or infinite; the message names it."""

@@ -60,7 +60,9 @@ def theta_allow_max_deg(problem: Problem, d, r1):
     w = problem.wing
     if w.clearance_reading == "fixed":
         return w.theta_allow_max_deg
-    return DEG * (2.0 * B.pi - 2.0 * B.acos(d / (w.length + r1)))
+    # A spar shorter than d never reaches the mirror plane: no limit (360 deg, the formula's value at
+    # d = l_w + r1); clipped just below 1 so that acos' stays finite (a NaN gradient broke the LP).
+    return DEG * (2.0 * B.pi - 2.0 * B.acos(B.fmin(d / (w.length + r1), 1.0 - 1e-12)))
 
 
 def constraints_for(problem: Problem, objective: str | None = None) -> list[Constraint]:

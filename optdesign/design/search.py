@@ -83,7 +83,10 @@ def search(problem: Problem, objective: str | None = None, progress=iter, verbos
         statuses.append(sol.exit_status)
         if not sol.success or design is None:
             continue
-        k = simulate(design, 720)
+        try:
+            k = simulate(design, 720)
+        except GeometryError:  # an optimum outside the model's validity is no optimum
+            continue
         rows = evaluate(problem, design, objective, k)
         if any(r["violated"] for r in rows):
             continue

@@ -9,6 +9,7 @@ import casadi as ca
 import cvxpy as cp
 import numpy as np
 
+from ..errors import NumericalError
 from ..model import Design
 from ..model.symbolic import stroke_function
 from ..problem.schema import VARIABLES, Problem
@@ -75,6 +76,9 @@ def linearised(problem: Problem, design: Design, objective=None):
     fn, names = _margin_function(problem.model_dump_json(), objective or problem.objective)
     x0 = np.array([getattr(design, n) for n in VARIABLES])
     g, J = (np.asarray(v, dtype=float) for v in fn(x0))
+    bad = [n for n, gi, Ji in zip(names, g.ravel(), J) if not np.isfinite(gi) or not np.all(np.isfinite(Ji))]
+    if bad:
+        raise NumericalError(f"tolerance LP: constraint {', '.join(bad)} or its gradient is not finite at {design}")
     # margin(x) ~ g + J (c - x0) >= 0   <=>   -J c <= g - J x0
     return x0, -J, g.ravel() - J @ x0, names
 

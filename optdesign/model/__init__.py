@@ -1,7 +1,7 @@
 """The mechanism: drive-string loops, both rollers, stroke and stuck/slack."""
 
 from .closure import Loop, drive_loop
-from .dimensions import PARAMS, Design, GeometryError, check_closes
+from .dimensions import PARAMS, Design, GeometryError, ModelValidityError, check_closes
 from .kinematics import Kinematics, simulate
 
-__all__ = ["PARAMS", "Design", "GeometryError", "Kinematics", "Loop", "check_closes", "drive_loop", "simulate"]
+__all__ = ["PARAMS", "Design", "GeometryError", "Kinematics", "ModelValidityError", "Loop", "check_closes", "drive_loop", "simulate"]

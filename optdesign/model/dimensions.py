@@ -15,6 +15,13 @@ class GeometryError(ValueError):
     """A design under which no drive-string loop can close."""
 
 
+class ModelValidityError(GeometryError):
+    """A design the closure model cannot describe, although its loop closes."""
+
+
+FULL_TURN = 2.0 * math.pi  # a stroke this large winds the string onto itself on the roller
+
+
 @dataclass(frozen=True)
 class Design:
     r0: float
@@ -62,4 +69,16 @@ def check_closes(design: Design) -> None:
         raise GeometryError(
             f"string too short to reach the bearing: L = {design.L:g} mm is "
             f"{-spare:.4g} mm short at crank angle 0 deg"
+        )
+
+
+def check_valid_stroke(design: Design, stroke: float) -> None:
+    """Where the closure model stops being valid: the roller turns a full turn
+    or more per crank turn, so the string it winds up would wrap onto itself
+    (the model takes one layer of string on the roller)."""
+    if not stroke < FULL_TURN:
+        raise ModelValidityError(
+            f"stroke {math.degrees(stroke):.6g} deg is a full turn or more: the string would wrap onto "
+            f"itself on the roller, beyond the closure model (r0 / r1 = {design.r0 / design.r1:.4g}; "
+            f"the stroke grows about 112 deg per unit of it)"
         )

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .closure import drive_loop
-from .dimensions import Design
+from .dimensions import Design, check_valid_stroke
 from .symbolic import pair_sum_function, theta_function
 
 
@@ -113,6 +113,8 @@ def simulate(design: Design, points: int = 3600) -> Kinematics:
     flap_l = -(th_l - th_l0)
     flap_r = th_r - th_r0
     mismatch = flap_l - flap_r
+    left, right = turning_points("left", design, alpha, th_l), turning_points("right", design, alpha, th_r)
+    check_valid_stroke(design, max(left.stroke, right.stroke))
     return Kinematics(
         design=design,
         alpha=alpha,
@@ -122,8 +124,8 @@ def simulate(design: Design, points: int = 3600) -> Kinematics:
         flap_right=flap_r,
         mismatch=mismatch,
         stuck_slack=-2.0 * design.r1 * mismatch,
-        left=turning_points("left", design, alpha, th_l),
-        right=turning_points("right", design, alpha, th_r),
+        left=left,
+        right=right,
         pair_sum_extremes=(a_hi, a_lo),
         stuck_slack_peak=design.r1 * (s_hi - s_lo),
     )

@@ -41,7 +41,12 @@ def sweep(design: Design, param: str, values, points: int = 720, progress=iter) 
             designs.append(vary(design, param, v))
         except GeometryError as exc:
             raise GeometryError(f"{param} = {v:g}: {exc}") from None
-    runs = [simulate(d, points) for d in progress(designs)]
+    runs = []
+    for v, d in zip(values, progress(designs)):
+        try:
+            runs.append(simulate(d, points))
+        except GeometryError as exc:  # beyond the model's validity
+            raise type(exc)(f"{param} = {v:g}: {exc}") from None
     return Sweep(param, values, runs)
 
 
