@@ -23,18 +23,10 @@ def ye2023():
     return load_problem(PROBLEMS / "ye2023.yaml")
 
 
-def assert_same_outputs(a, b, clocked: str) -> None:
-    """Every file of folder ``a`` equals its twin in ``b`` byte for byte, but
-    the JSON file ``clocked``, which may differ in solver.time_s alone."""
-    import json
-
-    for p in a.rglob("*"):
-        if p.is_dir():
-            continue
-        x, y = p.read_bytes(), (b / p.relative_to(a)).read_bytes()
-        if p.name == clocked:
-            jx, jy = json.loads(x), json.loads(y)
-            jx["solver"].pop("time_s"), jy["solver"].pop("time_s")
-            assert jx == jy
-        else:
-            assert x == y, p.name
+def assert_same_outputs(a, b, clocked=None) -> None:
+    """Folders ``a`` and ``b`` hold the same files, byte for byte, every one
+    (no clock is written; ``clocked`` is accepted and ignored)."""
+    files = lambda f: sorted(str(p.relative_to(f)) for p in f.rglob("*") if p.is_file())  # noqa: E731
+    assert files(a) == files(b)
+    for name in files(a):
+        assert (a / name).read_bytes() == (b / name).read_bytes(), name

@@ -59,7 +59,7 @@ def summary(o: CamOutcome, method: str, which: str, cert) -> dict:
         "harmonics": o.spec.harmonics,
         "envelope_mm": [o.spec.min_radius, o.spec.max_radius],
         "solver": {"success": sol.success, "exit_status": sol.exit_status, "iterations": sol.iterations,
-                   "time_s": sol.time_s, "peak_at_nodes_um": sol.peak_nlp_um},
+                   "peak_at_nodes_um": sol.peak_nlp_um},  # no clock: two runs give the same bytes
         "retreat": {"nodes": len(retreat), "crank_deg": [float(a) for a in deg(alpha_nodes)],
                     "stuck_slack_there_um": float(1e3 * np.max(at)) if retreat else 0.0},
         "march_steps_missing_the_ellipse": o.march_misses,

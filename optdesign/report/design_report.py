@@ -26,7 +26,7 @@ def design_record(o: Outcome) -> dict:
     else:
         rec["design"] = r.design.as_dict() if r.design is not None else None
         rec["constraints"] = r.constraints
-    rec["solver"] = {"iterations": r.iterations, "time_s": r.time_s, "starts": r.starts,
+    rec["solver"] = {"iterations": r.iterations, "starts": r.starts,  # no clock: two runs give the same bytes
                      "seed": o.problem.solver.seed, "nlp": "IPOPT via CasADi Opti"}
     rec["baseline"] = o.baseline.figures()
     return rec
@@ -131,7 +131,7 @@ def failure_record(o: Outcome) -> dict:
         ],
         "least_violating_design": r.design.as_dict() if r.design is not None else None,
         "constraints": r.constraints,
-        "solver": {"iterations": r.iterations, "time_s": r.time_s, "starts": r.starts},
+        "solver": {"iterations": r.iterations, "starts": r.starts},
     }
 
 

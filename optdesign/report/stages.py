@@ -38,7 +38,8 @@ def write_optimize(out, o) -> str:
     f = o.optimum.figures()
     return (f"{name}: {r.objective['name']} = {r.objective['value']:.6g} {r.objective['unit']}; "
             f"stroke {f['stroke_deg']:.3f} deg, peak stuck/slack {f['stuck_slack_peak_um']:.1f} um "
-            f"(baseline {o.baseline.figures()['stuck_slack_peak_um']:.1f}) -> {out.target}")
+            f"(baseline {o.baseline.figures()['stuck_slack_peak_um']:.1f}) -> {out.target} "
+            f"(IPOPT {r.time_s:.1f} s)")
 
 
 def write_cam_result(out, r) -> str:
@@ -48,4 +49,5 @@ def write_cam_result(out, r) -> str:
     p = rec["stuck_slack_peak_um"]
     return (f"{r.problem.name} cam ({r.which}, {r.method}): peak stuck/slack circle {p['circle']:.1f}, "
             f"march {p['march']:.1f}, transcription {p['transcription']:.1f} um; "
-            f"stroke {rec['stroke_deg']['circle']:.2f} -> {rec['stroke_deg']['cam']:.2f} deg -> {out.target}")
+            f"stroke {rec['stroke_deg']['circle']:.2f} -> {rec['stroke_deg']['cam']:.2f} deg -> {out.target} "
+            f"(IPOPT {r.outcome.solution.time_s:.1f} s)")

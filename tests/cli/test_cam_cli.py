@@ -102,11 +102,11 @@ def test_envelope_too_small_gets_one_line_exit_2(tmp_path, capsys, changes, mess
     assert not out.exists()
 
 
-def test_two_cam_runs_are_identical_but_for_the_clock(cam_run, tmp_path):
+def test_two_cam_runs_give_identical_bytes(cam_run, tmp_path):
     _, f, out = cam_run
     again = tmp_path / "again"
     assert main(["cam", str(f), "--design", "baseline", "-o", str(again)]) == 0
-    assert_same_outputs(out, again, "summary.json")
+    assert_same_outputs(out, again)
 
 
 def test_simulate_sweep_and_cam_accept_a_file_with_only_name_and_design(tmp_path):

@@ -43,7 +43,7 @@ def test_optimize_writes_the_design_record(optimized):
         assert isinstance(rec[key], float)
     for row in rec["constraints"]:
         assert {"name", "equation", "value", "bound", "margin", "active"} <= set(row)
-    assert {"iterations", "time_s", "starts"} <= set(rec["solver"])
+    assert {"iterations", "starts"} <= set(rec["solver"]) and "time_s" not in rec["solver"]
     assert rec["baseline"]["design"] == {"r0": 1.7, "r1": 1.2, "r3": 1.9, "d": 10.15, "L": 34.7}
     assert rec["baseline"]["stuck_slack_peak_um"] > rec["stuck_slack_peak_um"]
 
@@ -62,10 +62,10 @@ def test_optimize_writes_report_regions_and_kinematics(optimized):
     assert opt["stuck_slack_peak_um"] == pytest.approx(json.loads((out / "design.json").read_text())["stuck_slack_peak_um"])
 
 
-def test_two_runs_are_identical_but_for_the_clock(optimized, tmp_path):
+def test_two_runs_give_identical_bytes(optimized, tmp_path):
     _, f, out = optimized
     assert main(["optimize", str(f), "--results", str(tmp_path)]) == 0
-    assert_same_outputs(out, tmp_path / "ye-fast", "design.json")
+    assert_same_outputs(out, tmp_path / "ye-fast")
 
 
 def test_infeasible_problem_exits_3_names_the_constraint_and_keeps_old_results(optimized, capsys):
