@@ -13,5 +13,5 @@ class SolveFailed(Exception):
     exit_code = 3
 
 
-class NumericalError(SolveFailed):
+class NumericalError(SolveFailed, ValueError):
     """A number a solver needs came out NaN or infinite; the message names it."""

@@ -10,6 +10,7 @@ from ..geometry.support import FourierSupport, fit_support
 from ..model import Design
 from ..model.kinematics import crank_grid
 from ..problem.schema import Problem
+from ..solvers import what_broke
 from .march import march_profile
 from .simulate import CamKinematics, simulate_cam
 from .smoothing import polar_to_xy, smooth_convex
@@ -70,7 +71,8 @@ class CamOutcome:
 def run_cam(problem: Problem, design: Design, spec: CamSpec, verbose=False) -> CamOutcome:
     sol = synthesise(design, spec, verbose=verbose, max_iter=problem.solver.max_iter * 5)
     if not sol.success:
-        raise SolveFailed(f"{problem.name}: the cam transcription did not converge (IPOPT {sol.exit_status})")
+        raise SolveFailed(f"{problem.name}: the cam transcription did not converge "
+                          f"(IPOPT {sol.exit_status}){what_broke(sol.violations)}")
     judged = sol.design  # the design the cam works on (r3 = 0 under point bearing)
     march, misses = march_cam(judged, problem.cam.march_steps, spec)
     return CamOutcome(

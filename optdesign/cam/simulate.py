@@ -17,6 +17,7 @@ import casadi as ca
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from ..errors import NumericalError
 from ..geometry.support import FourierSupport
 from ..model import Design, drive_loop
 from ..model.kinematics import crank_grid
@@ -60,7 +61,7 @@ def solve_taut(profile: FourierSupport, alpha, side, r0, r3, d, L, x0=None, iter
                 break
         if ok:
             return y
-    raise ValueError("the cam's string loop does not close at every crank angle (profile too far from the circle?)")
+    raise NumericalError("the cam's string loop does not close at every crank angle (profile too far from the circle?)")
 
 
 def _newton(fn, x, alpha, coeffs, p, iters, tol):

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import cvxpy as cp
 import numpy as np
 
+from ..errors import NumericalError
+
 
 def polar_to_xy(rho):
     psi = 2 * np.pi * np.arange(rho.size) / rho.size
@@ -80,7 +82,7 @@ def smooth_convex(rho, min_radius_of_curvature: float = 0.0, eps: float = 1e-4, 
         prob = cp.Problem(cp.Minimize(cp.sum_squares(cp.multiply(w, u - u0))), cons)
         prob.solve(solver=cp.CLARABEL)
         if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
-            raise ValueError(f"no convex profile near the samples (QP {prob.status})")
+            raise NumericalError(f"no convex profile near the samples (QP {prob.status})")
         out = np.asarray(u.value, float)
         cert = certify(*polar_to_xy(1.0 / out), min_radius_of_curvature)
         if cert.convex and cert.meets_min_radius:

@@ -60,6 +60,7 @@ class CamSolution:
     peak_nlp_um: float  # the NLP's own peak (the simulator's figure is the one to trust)
     retreat_nodes: list
     design: Design
+    violations: tuple = ()  # a failed solve's broken named constraints, worst first
 
 
 def circle_nodes(design: Design, alpha):
@@ -157,6 +158,7 @@ def synthesise(design: Design, spec: CamSpec, verbose=False, max_iter=500) -> Ca
         profile=profile, success=sol.success, exit_status=sol.exit_status,
         iterations=sol.iterations, time_s=sol.time_s, theta=Xv[0], contact=Xv[1] - Xv[0],
         peak_nlp_um=float(sol.value(z)), retreat_nodes=retreat_nodes(Xv), design=base,
+        violations=tuple(sol.violations),
     )
 
 

@@ -5,7 +5,7 @@ import numpy as np
 from ..model import Design, GeometryError, simulate
 from ..model.symbolic import string_needed
 from ..problem.schema import VARIABLES, Problem
-from ..solvers import SolveResult
+from ..solvers import SolveResult, what_broke
 from .constraints import evaluate
 from .nlp import build
 from .objectives import Judged
@@ -73,7 +73,7 @@ def search(problem: Problem, objective: str | None = None, progress=iter, verbos
     """Best exact-feasible optimum over the starts, or an honest failure."""
     objective = objective or problem.objective
     row = get_objective(objective, "search")
-    best, tried, iters, elapsed, statuses = None, 0, 0, 0.0, []
+    best, tried, iters, elapsed, statuses, last_failed = None, 0, 0, 0.0, [], None
     nlp = build(problem, objective, nlp_string_length(problem))
     for start in progress(starts(problem)):
         sol, design = solve_from(problem, nlp, start, verbose)
@@ -82,6 +82,7 @@ def search(problem: Problem, objective: str | None = None, progress=iter, verbos
         elapsed += sol.time_s
         statuses.append(sol.exit_status)
         if not sol.success or design is None:
+            last_failed = sol
             continue
         try:
             k = simulate(design, 720)
@@ -95,7 +96,7 @@ def search(problem: Problem, objective: str | None = None, progress=iter, verbos
             best = (value, design, rows, sol.exit_status)
     unit = row.unit
     if best is None:
-        return diagnose(problem, objective, statuses, iters, elapsed, tried, verbose)
+        return diagnose(problem, objective, statuses, iters, elapsed, tried, verbose, last_failed)
     value, design, rows, status = best
     return SolveResult(
         success=True,
@@ -110,7 +111,7 @@ def search(problem: Problem, objective: str | None = None, progress=iter, verbos
     )
 
 
-def diagnose(problem, objective, statuses, iters, elapsed, tried, verbose=False) -> SolveResult:
+def diagnose(problem, objective, statuses, iters, elapsed, tried, verbose=False, last_failed=None) -> SolveResult:
     """No start gave a feasible optimum: find the least-violating design."""
     nlp = build(problem, objective, nlp_string_length(problem), elastic=True)
     sol, design = solve_from(problem, nlp, starts(problem)[0], verbose)
@@ -123,6 +124,7 @@ def diagnose(problem, objective, statuses, iters, elapsed, tried, verbose=False)
         )
     else:
         what = "IPOPT found no optimum from any start (" + ", ".join(sorted(set(statuses))) + ")"
+        what += what_broke(last_failed.violations if last_failed else ())
     return SolveResult(
         success=False,
         exit_status=statuses[0] if statuses else sol.exit_status,

@@ -30,6 +30,27 @@ class OptiSolution:
     time_s: float
     value: object  # callable: expression -> float or array at the final iterate
     stats: dict = field(repr=False, default_factory=dict)
+    violations: list = field(default_factory=list)  # failed solves: Violation, worst first
+
+    def what_broke(self, top: int = 3) -> str:
+        return what_broke(self.violations, top)
+
+
+def what_broke(violations, top: int = 3) -> str:
+    """'; worst: closure by 0.012 at 17, ...' for a failure message ('' when none)."""
+    if not violations:
+        return ""
+    return "; worst: " + ", ".join(str(v) for v in list(violations)[:top])
+
+
+@dataclass(frozen=True)
+class Violation:
+    name: str
+    amount: float  # in the constraint's own units
+    at: int | None = None  # the element of a vector constraint
+
+    def __str__(self) -> str:
+        return f"{self.name} by {self.amount:.4g}" + (f" at {self.at}" if self.at is not None else "")
 
 
 class Opti(ca.Opti):
@@ -91,14 +112,32 @@ class Opti(ca.Opti):
             raise KeyboardInterrupt
         elapsed = time.perf_counter() - t0
         stats = self.stats()
+        success = bool(stats.get("success", False))
         return OptiSolution(
-            success=bool(stats.get("success", False)),
+            success=success,
             exit_status=str(stats.get("return_status", "unknown")),
             iterations=int(stats.get("iter_count", 0)),
             time_s=elapsed,
             value=value,
             stats=stats,
+            violations=[] if success else self.violations(value),
         )
+
+    def violations(self, value, tol: float = 1e-6) -> list:
+        """The named constraints broken at the iterate ``value`` gives, worst
+        (by amount over ``tol`` times its scale) first."""
+        out = []
+        for c in self.named:
+            try:
+                g = np.atleast_1d(np.asarray(value(c.expr), dtype=float)).ravel()
+            except RuntimeError:
+                continue
+            amount = np.maximum(c.lower - g, g - c.upper)
+            amount = np.where(np.isnan(g), np.inf, amount)
+            i = int(np.argmax(amount))
+            if amount[i] > tol * c.scale:
+                out.append(Violation(c.name, float(amount[i]), i if g.size > 1 else None))
+        return sorted(out, key=lambda v: -v.amount)
 
 
 @contextmanager
