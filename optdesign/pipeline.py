@@ -102,6 +102,29 @@ def synthesise_cam(problem: Problem, which: str = "baseline", upstream: Outcome 
     return CamResult(problem, which, method, run_cam(problem, design, spec, verbose))
 
 
+def with_settings(problem: Problem, **sections) -> Problem:
+    """A copy of ``problem`` with some settings changed and validated again,
+    e.g. with_settings(p, solver={"starts": 2}, cam={"nodes": 72})."""
+    from .problem import parse_problem
+
+    data = problem.model_dump(exclude_unset=True)
+    for section, changes in sections.items():
+        data[section] = {**data.get(section, {}), **changes} if isinstance(changes, dict) else changes
+    return parse_problem(data, f"{problem.name} (with_settings)")
+
+
+def plot_kinematics(k: Kinematics, title: str = ""):
+    """The kinematics page of simulate's PDF as a matplotlib Figure."""
+    from .report.kinematics import plot_kinematics_page
+
+    class Keep(list):  # stands in for the PDF that the page is saved to
+        savefig = list.append
+
+    figures = Keep()
+    plot_kinematics_page(figures, k, title or "kinematics")
+    return figures[0]
+
+
 # --- run-all -----------------------------------------------------------------
 
 
