@@ -185,7 +185,7 @@ def main(argv=None) -> int:
         print(f"optdesign: error: {where}{exc}", file=sys.stderr)
         return EXIT_USER
     except KeyboardInterrupt:
-        print("optdesign: interrupted; nothing new written", file=sys.stderr)
+        print("optdesign: interrupted; no partial results written", file=sys.stderr)
         return 130
 
 
