@@ -10,6 +10,7 @@ from ..geometry.support import FourierSupport
 from ..model import Design
 from ..model.kinematics import crank_grid
 from ..problem.schema import Problem
+from ..solvers import what_broke
 from .march import march_profile
 from .simulate import CamKinematics, simulate_cam
 from .smoothing import fit_support_convex, polar_to_xy, smooth_convex
@@ -85,7 +86,8 @@ def run_cam(problem: Problem, design: Design, spec: CamSpec, verbose=False,
     ``waveform_tolerance_deg`` (default: the problem's cam.waveform_tolerance_deg)."""
     sol = synthesise(design, spec, verbose=verbose, max_iter=problem.solver.max_iter * 5)
     if not sol.success:
-        raise SolveFailed(f"{problem.name}: the cam transcription did not converge (IPOPT {sol.exit_status})")
+        raise SolveFailed(f"{problem.name}: the cam transcription did not converge "
+                          f"(IPOPT {sol.exit_status}){what_broke(sol.violations)}")
     judged = sol.design  # the design the cam works on (r3 = 0 under point bearing)
     circle = FourierSupport.circle(judged.r1)
     try:
