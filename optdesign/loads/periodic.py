@@ -1,0 +1,198 @@
+"""The periodic steady state of one crank turn as ONE NLP (direct collocation),
+and its judge: scipy's solve_ivp over several turns from the NLP's state.
+
+The crank angle is the independent variable: x(alpha) on N nodes of a full
+turn, X = opti.variable(n, N); compressed Hermite-Simpson closes the gap
+between consecutive nodes, and node N is node 0 (periodicity). Warm start:
+the kinematic solution (beta the mean of the two taut flapping angles, the
+crank at the set frequency or the motor's no-load speed).
+"""
+
+import time
+from dataclasses import dataclass
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..model.kinematics import crank_grid
+from .model import FIELDS, JET, MOTOR_FIELDS, OUTPUTS, STATE_NAMES, LoadModel, as_vector, jets, node_function, ode_function
+
+EXPAND = True  # the node function is small: an SX Hessian is the fast one
+
+
+def kinematic_beta(roller, alpha) -> np.ndarray:
+    """Mean of the two taut flapping angles: the quasi-static, lossless answer
+    when both loops are taut and equally stiff."""
+    th_l = np.asarray(roller.taut(alpha, "left")[0], float)
+    th_r = np.asarray(roller.taut(alpha, "right")[0], float)
+    return 0.5 * ((roller.theta0["left"] - th_l) + (th_r - roller.theta0["right"]))
+
+
+def spectral_derivative(y, period=2 * np.pi):
+    n = y.size
+    k = np.fft.rfftfreq(n, d=period / n) * 2 * np.pi
+    F = np.fft.rfft(y) * 1j * k
+    if n % 2 == 0:
+        F[-1] = 0.0
+    return np.fft.irfft(F, n)
+
+
+def no_load_speed(m: LoadModel) -> float:
+    mo = m.motor
+    i = mo.I0  # free running: k_t (i - I0) = b N omega, i = (V - k_e N omega) / R
+    for _ in range(20):
+        omega = (m.voltage - mo.R * i) / (1e-3 * mo.kt * mo.N)
+        i = mo.I0 + mo.b * mo.N * omega / mo.kt
+    return omega
+
+
+def warm_start(roller, m: LoadModel, alpha) -> np.ndarray:
+    beta = kinematic_beta(roller, alpha)
+    omega = 2 * np.pi * m.frequency if m.drive == "frequency" else 0.8 * no_load_speed(m)
+    rows = [beta, omega * spectral_derivative(beta)]
+    if m.drive == "voltage":
+        rows.append(np.full(alpha.size, omega))
+    return np.vstack(rows)
+
+
+@dataclass
+class Periodic:
+    alpha: np.ndarray  # nodes [rad]
+    x: np.ndarray  # states at the nodes (n x N)
+    out: np.ndarray  # OUTPUTS at the nodes (7 x N)
+    success: bool
+    exit_status: str
+    iterations: int
+    time_s: float
+    drive: str
+
+    def series(self, name):
+        return self.out[OUTPUTS.index(name)]
+
+
+# A square system: with a zero objective the Lagrangian's Hessian plays no part
+# in the Newton step, so none is built (building it cost 5 s at 360 nodes).
+IPOPT = {"ipopt.tol": 1e-10, "ipopt.sb": "yes", "ipopt.max_iter": 200, "print_time": False,
+         "ipopt.hessian_approximation": "limited-memory"}
+
+
+@lru_cache(maxsize=8)
+def _transcription(drive: str, N: int, verbose: bool = False):
+    """The NLP for one drive and node count, built once: jets, state scales and
+    the model's numbers are parameters, so sweeps and other designs only set
+    values. Unknowns: the scaled states at the nodes. The MX graph over a
+    mapped node function builds in 0.1 s (inlined SX: 3-5 s at 360 nodes)."""
+    n = len(STATE_NAMES[drive])
+    h = 2 * np.pi / N
+    f = node_function(drive)
+    xs = ca.MX.sym("x", n, N)
+    scale = ca.MX.sym("scale", n)
+    jet_k, jet_m = ca.MX.sym("jet_k", JET, N), ca.MX.sym("jet_m", JET, N)
+    P = ca.MX.sym("P", len(FIELDS) + len(MOTOR_FIELDS))
+    X = xs * ca.repmat(scale, 1, N)
+    Xn = ca.horzcat(X[:, 1:], X[:, :1])  # node k + 1; node N is node 0
+    Fk = f.map(N)(X, jet_k, P)[0]
+    Fn = ca.horzcat(Fk[:, 1:], Fk[:, :1])
+    Xm = 0.5 * (X + Xn) + h / 8 * (Fk - Fn)
+    Fm = f.map(N)(Xm, jet_m, P)[0]
+    gap = (Xn - X - h / 6 * (Fk + 4 * Fm + Fn)) / ca.repmat(scale * h, 1, N)  # Hermite-Simpson
+    opts = dict(IPOPT, **{"ipopt.print_level": 5 if verbose else 0})
+    nlp = {"x": ca.vec(xs), "p": ca.vertcat(scale, ca.vec(jet_k), ca.vec(jet_m), P), "g": ca.vec(gap)}
+    return ca.nlpsol("loads_periodic", "ipopt", nlp, opts)
+
+
+def collocation(roller, m: LoadModel, nodes: int = 360, x0=None, verbose=False) -> Periodic:
+    """The periodic state: every collocation gap closed (a square system; IPOPT
+    with a zero objective). The voltage drive keeps omega above 5 % of its start."""
+    N = nodes
+    alpha = crank_grid(N)
+    X0 = warm_start(roller, m, alpha) if x0 is None else np.asarray(x0, float)
+    n = X0.shape[0]
+    solver = _transcription(m.drive, N, bool(verbose))
+    sc = np.array([max(float(np.max(np.abs(X0[i]))), 1e-3) for i in range(n)])
+    jk = np.asarray(jets(roller, alpha))
+    jm = np.asarray(jets(roller, alpha + np.pi / N))
+    Pv = np.asarray(as_vector(m), float)
+    lbx = np.full((n, N), -np.inf)
+    if m.drive == "voltage":
+        lbx[2] = 0.05 * X0[2].min() / sc[2]
+    t0 = time.perf_counter()
+    r = solver(x0=(X0 / sc[:, None]).ravel(order="F"), p=np.concatenate([sc, jk.ravel(order="F"), jm.ravel(order="F"), Pv]),
+               lbg=0.0, ubg=0.0, lbx=lbx.ravel(order="F"))
+    elapsed = time.perf_counter() - t0
+    st = solver.stats()
+    Xv = np.asarray(r["x"], float).reshape(n, N, order="F") * sc[:, None]
+    out = np.asarray(node_function(m.drive).map(N)(Xv, jk, Pv)[1], float)
+    return Periodic(alpha, Xv, out, bool(st["success"]), str(st["return_status"]), int(st["iter_count"]),
+                    elapsed, m.drive)
+
+
+@dataclass
+class Judged:
+    alpha: np.ndarray
+    x: np.ndarray  # the last turn's states at the nodes
+    out: np.ndarray
+    time: np.ndarray  # time since the last turn began [s]
+    beta_error_deg: float  # max |beta_ivp - beta_nlp| over the last turn
+    tension_error: float  # max |T_ivp - T_nlp| / peak T_nlp
+    work: float  # crank work over the last turn [mJ]
+    dissipated: float  # energy dissipated over it [mJ]
+    energy_change: float  # change of the mechanism's energy over it [mJ]
+    turns: int
+
+    def series(self, name):
+        return self.out[OUTPUTS.index(name)]
+
+
+def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=1e-12):
+    """solve_ivp over ``turns`` crank turns from x0 at alpha = 0, with the crank's
+    work, the dissipated energy and time as extra states; the last turn sampled
+    at ``alpha``. A voltage drive is stiff (the motor's electrical damping
+    settles the crank speed in microseconds): Radau with the exact Jacobian."""
+    f = ode_function(roller, m)
+    n = len(x0)
+    a = ca.SX.sym("a")
+    y = ca.SX.sym("y", n + 3)
+    dx, out = f(a, y[:n])
+    dy = ca.vertcat(dx, out[2], out[4] * out[6], out[6])
+    F = ca.Function("aug", [a, y], [dy, ca.jacobian(dy, y)])
+    rhs = lambda t, z: np.asarray(F(t, z)[0]).ravel()  # noqa: E731
+    jac = lambda t, z: np.asarray(F(t, z)[1])  # noqa: E731
+    start = 2 * np.pi * (turns - 1)
+    t_eval = None if alpha is None else start + alpha
+    y0 = np.concatenate([np.asarray(x0, float), [0.0, 0.0, 0.0]])
+    kw = {"method": "DOP853"} if m.drive == "frequency" else {"method": "Radau", "jac": jac}
+    res = solve_ivp(rhs, (0.0, 2 * np.pi * turns), y0, rtol=rtol, atol=atol, t_eval=t_eval,
+                    dense_output=True, **kw)
+    if not res.success:
+        raise RuntimeError(f"solve_ivp failed: {res.message}")
+    return res, f
+
+
+def judge(roller, m: LoadModel, p: Periodic, turns: int = 4) -> Judged:
+    """Integrate from the NLP's state at alpha = 0 and compare the last turn."""
+    res, f = integrate(roller, m, p.x[:, 0], turns, p.alpha, rtol=1e-9 if m.drive == "frequency" else 1e-7)
+    n = p.x.shape[0]
+    x = res.y[:n]
+    out = np.asarray(f.map(p.alpha.size)(p.alpha.reshape(1, -1), x)[1], float)
+    start = res.sol(2 * np.pi * (turns - 1))
+    end = res.sol(2 * np.pi * turns)
+    e = lambda y: float(np.asarray(f(2 * np.pi * turns, y[:n])[1]).ravel()[5])  # noqa: E731
+    T_nlp = p.out[:2]
+    peak = float(np.max(T_nlp))
+    return Judged(
+        alpha=p.alpha, x=x, out=out, time=res.y[n + 2] - start[n + 2],
+        beta_error_deg=float(np.degrees(np.max(np.abs(x[0] - p.x[0])))),
+        tension_error=float(np.max(np.abs(out[:2] - T_nlp)) / peak) if peak > 0 else 0.0,
+        work=float(end[n] - start[n]), dissipated=float(end[n + 1] - start[n + 1]),
+        energy_change=e(end) - e(start), turns=turns,
+    )
+
+
+def solve_periodic(roller, m: LoadModel, nodes=360, verbose=False, turns=4):
+    t0 = time.perf_counter()
+    p = collocation(roller, m, nodes, verbose=verbose)
+    j = judge(roller, m, p, turns)
+    return p, j, time.perf_counter() - t0
