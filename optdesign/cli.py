@@ -42,16 +42,16 @@ def check_points(points: int) -> None:
         raise UserError(f"--points must be >= 8, got {points}")
 
 
-def parse_values(text: str) -> np.ndarray:
+def parse_values(text: str, option: str = "--values") -> np.ndarray:
     parts = text.split(":")
     try:
         start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
         if len(parts) != 3:
             raise ValueError
     except (ValueError, IndexError):
-        raise UserError(f"--values {text!r}: expected START:STOP:COUNT, e.g. 1.0:2.0:21") from None
+        raise UserError(f"{option} {text!r}: expected START:STOP:COUNT, e.g. 1.0:2.0:21") from None
     if count < 2 or not (np.isfinite(start) and np.isfinite(stop)) or start == stop:
-        raise UserError(f"--values {text!r}: need COUNT >= 2 and finite START != STOP")
+        raise UserError(f"{option} {text!r}: need COUNT >= 2 and finite START != STOP")
     return np.linspace(start, stop, count)
 
 
@@ -113,6 +113,29 @@ def cmd_cam(args) -> int:
     return EXIT_OK
 
 
+def cmd_loads(args) -> int:
+    from . import pipeline
+    from .report.output import OutputDir
+    from .report.stages import write_loads_result
+
+    problem = _load(args)
+    if args.frequency is not None and args.frequency <= 0:
+        raise UserError(f"--frequency: must be > 0 Hz, got {args.frequency:g}")
+    if args.voltage is not None and args.voltage <= 0:
+        raise UserError(f"--voltage: must be > 0 V, got {args.voltage:g}")
+    sweep = parse_values(args.sweep_frequency, "--sweep-frequency") if args.sweep_frequency else None
+    if sweep is not None and (sweep.min() <= 0 or args.voltage is not None):
+        raise UserError("--sweep-frequency: frequencies must be > 0 Hz, and it sets the frequency (no --voltage)")
+    sub = f"loads-{args.design}-{args.roller}" + ("-sweep" if sweep is not None else "")
+    r = pipeline.loads(problem, args.design, args.roller, frequency=args.frequency, voltage=args.voltage,
+                       sweep=sweep, verbose=args.verbose, where=str(args.problem),
+                       progress=pipeline.tqdm_progress(f"{problem.name}: loads"))
+    with OutputDir(_out_dir(args, problem, sub)) as out:
+        line = write_loads_result(out, r)
+    print(line)
+    return EXIT_OK
+
+
 def cmd_schema(args) -> int:
     import json
 
@@ -160,6 +183,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--waveform", metavar="FILE.csv", help="prescribed left flapping angle: alpha_deg,flap_deg")
     p.add_argument("--nodes", type=int, help="crank nodes of the transcription (default: problem's cam.nodes)")
     p.set_defaults(run=cmd_cam)
+
+    p = common(sub.add_parser("loads", help="string tension, crank torque and motor current over a periodic turn"))
+    p.add_argument("--design", choices=["baseline", "optimum"], default="baseline")
+    p.add_argument("--roller", choices=["circle", "cam"], default="circle",
+                   help="cam: the transcription cam that `optdesign cam` designs for the design")
+    drive = p.add_mutually_exclusive_group()
+    drive.add_argument("--frequency", type=float, metavar="HZ", help="set crank frequency")
+    drive.add_argument("--voltage", type=float, metavar="V", help="set motor voltage (crank speed is an output)")
+    drive.add_argument("--sweep-frequency", metavar="A:B:N", help="a frequency sweep: sweep.csv and sweep.pdf")
+    p.set_defaults(run=cmd_loads)
 
     p = sub.add_parser("run-all", help="optimize and make cams for every problem file in a folder")
     p.add_argument("folder", help="folder of problem YAML files")

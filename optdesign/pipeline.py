@@ -102,6 +102,18 @@ def synthesise_cam(problem: Problem, which: str = "baseline", upstream: Outcome 
     return CamResult(problem, which, method, run_cam(problem, design, spec, verbose))
 
 
+def loads(problem: Problem, which: str = "baseline", roller: str = "circle", upstream: Outcome | None = None, *,
+          frequency=None, voltage=None, sweep=None, cam_outcome=None, verbose=False, where="", progress=iter):
+    """The loads stage (optdesign/loads/run.py): a LoadsResult, or a list of them over ``sweep`` [Hz]."""
+    from .loads.run import loads as run_loads
+    from .loads.run import sweep_frequency
+
+    design = cam_design(problem, which, upstream, progress, verbose)
+    if sweep is not None:
+        return sweep_frequency(problem, design, sweep, which, roller, progress, verbose, where)
+    return run_loads(problem, design, which, roller, frequency, voltage, verbose, where, cam_outcome)
+
+
 # --- run-all -----------------------------------------------------------------
 
 
@@ -142,9 +154,24 @@ def cam_step(run: Run) -> str:
     return "\n".join(lines)
 
 
+def loads_step(run: Run) -> str:
+    """Loads at the problem's operating point: baseline and optimum, circle and cam."""
+    from .report.stages import write_loads_result
+
+    lines = []
+    for which in ("baseline", "optimum"):
+        for roller in ("circle", "cam"):
+            cam = run.results.get(f"cam-{which}")
+            r = loads(run.problem, which, roller, run.results.get("optimize"), verbose=run.verbose,
+                      where=run.where, cam_outcome=cam.outcome if cam and roller == "cam" else None)
+            lines.append(write_loads_result(run.out.sub(f"loads-{which}-{roller}"), r))
+    return "\n".join(lines)
+
+
 RUN_ALL = [
     Step("optimize", optimize_step),
     Step("cam", cam_step),
+    Step("loads", loads_step),
 ]
 
 

@@ -130,7 +130,8 @@ def crank_accel(m: LoadModel, omega, tau_crank):
 
 
 STATE_NAMES = {"frequency": ("beta", "v"), "voltage": ("beta", "v", "omega")}
-OUTPUTS = ("T_left", "T_right", "tau_crank", "current", "dissipated", "energy", "dt_dalpha")
+OUTPUTS = ("T_left", "T_right", "tau_crank", "current", "dissipated", "energy", "dt_dalpha",
+           "s_left", "s_right")
 FIELDS = ("k", "s0", "width", "loss_factor", "I_wing", "C_air", "lam", "omega0", "tau0",
           "frequency", "voltage")
 MOTOR_FIELDS = ("kt", "R", "I0", "Jm", "b", "N", "eta")
@@ -161,7 +162,7 @@ def node_rhs(roller, m: LoadModel, a, x):
         wdot, current = crank_accel(m, omega, mech["tau_crank"])
         rhs = ca.vertcat(x[1], mech["accel"], wdot) / omega
     out = ca.vertcat(mech["T"], mech["tau_crank"], current, mech["dissipated"],
-                     mech["energy"], 1.0 / omega)
+                     mech["energy"], 1.0 / omega, mech["s"])
     return rhs, out
 
 
@@ -171,7 +172,8 @@ def ode_function(roller, m: LoadModel) -> ca.Function:
     x = [beta, v (= dbeta/dt)] at a set frequency, plus omega (= dalpha/dt)
     at a set voltage; outputs OUTPUTS: both tensions [N], the crank's torque
     [N mm], the motor current [A], the dissipated power [mW], the mechanism's
-    energy (strings and wings; not the motor's rotor) [mJ], dt/dalpha [s]."""
+    energy (strings and wings; not the motor's rotor) [mJ], dt/dalpha [s],
+    both stretches [mm]."""
     a = ca.SX.sym("alpha")
     x = ca.SX.sym("x", len(STATE_NAMES[m.drive]))
     rhs, out = node_rhs(roller, m, a, x)

@@ -149,6 +149,69 @@ class Cam(Strict):
         return v
 
 
+
+# --- loads (optdesign loads; model notes section 7) ----------------------------
+
+
+class StringLoad(Strict):
+    """The drive strings as springs in tension only."""
+
+    stiffness: float = Field(20.0, gt=0, description="one loop's stiffness k = EA / length, frame compliance in series [N/mm]")
+    pretension_um: float = Field(20.0, description="assembly pretension s0: stretch at the taut angle [um]")
+    loss_factor: float = Field(0.05, ge=0, description="hysteresis loss factor of the string (viscous, at twice the crank frequency) [-]")
+    smoothing_um: float = Field(0.5, gt=0, description="width of the smooth max(s, 0) [um]")
+
+
+class WingLoad(Strict):
+    """What each roller carries: a rod (or a wing of that size) from the roller axis."""
+
+    length: float = Field(80.0, gt=0, description="rod length from the roller axis [mm]")
+    radius: float = Field(0.75, gt=0, description="rod radius [mm]; the chord is 2 radius")
+    density: float = Field(1550.0, gt=0, description="rod material density [kg/m^3]")
+
+
+class Air(Strict):
+    density: float = Field(1.2, ge=0, description="air density [kg/m^3]")
+    drag_coefficient: float = Field(1.1, ge=0, description="C_D of the rod in cross-flow [-]")
+
+
+class Losses(Strict):
+    friction_lever: float = Field(0.1, ge=0, description="Coulomb friction lever lambda: torque lambda T at bearing and axles [mm]")
+    smoothing_speed: float = Field(1.0, gt=0, description="friction smoothed by tanh(omega / this) [rad/s]")
+    drag_torque: float = Field(0.0, ge=0, description="constant drag torque on the crank [N mm]")
+
+
+class MotorBlock(Strict):
+    """A DC motor and gear (an 8 mm coreless class by default)."""
+
+    kt: float = Field(0.7, gt=0, description="torque constant [mN m/A]")
+    resistance: float = Field(1.5, gt=0, description="terminal resistance [ohm]")
+    no_load_current: float = Field(80.0, ge=0, description="no-load current I0 [mA]")
+    rotor_inertia: float = Field(0.1, ge=0, description="rotor inertia [g cm^2]")
+    viscous: float = Field(0.0, ge=0, description="viscous loss b [N mm s/rad]")
+    gear_ratio: float = Field(40.0, gt=0, description="motor turns per crank turn [-]")
+    efficiency: float = Field(0.8, gt=0, le=1, description="gear efficiency [-]")
+
+
+class Operating(Strict):
+    drive: Literal["frequency", "voltage"] = Field("frequency", description="set crank frequency, or set motor voltage")
+    frequency_hz: float = Field(10.0, gt=0, description="crank frequency (and the hysteresis' reference) [Hz]")
+    voltage: float = Field(2.0, gt=0, description="motor voltage under a voltage drive [V]")
+    nodes: int = Field(360, ge=16, le=20000, description="collocation nodes over one crank turn (even)")
+
+
+class Loads(Strict):
+    """The loads model's numbers (one section: the design search never reads them
+    unless its objective is a loads one)."""
+
+    string: StringLoad = StringLoad()
+    wing_load: WingLoad = WingLoad()
+    air: Air = Air()
+    losses: Losses = Losses()
+    motor: MotorBlock = MotorBlock()
+    operating: Operating = Operating()
+
+
 class Problem(Strict):
     """A prototype: what it must do, and the baseline design."""
 
@@ -170,6 +233,7 @@ class Problem(Strict):
         "min_mismatch", description=objectives.describe())
     solver: Solver = Solver()
     cam: Cam = Cam()
+    loads: Loads = Loads()
     plots: list[tuple[Literal[VARIABLES], Literal[VARIABLES]]] = Field(
         default_factory=lambda: [("r1", "r3"), ("r0", "r1")],
         description="variable pairs of the feasible-region plots",

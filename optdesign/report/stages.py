@@ -49,3 +49,10 @@ def write_cam_result(out, r) -> str:
     return (f"{r.problem.name} cam ({r.which}, {r.method}): peak stuck/slack circle {p['circle']:.1f}, "
             f"march {p['march']:.1f}, transcription {p['transcription']:.1f} um; "
             f"stroke {rec['stroke_deg']['circle']:.2f} -> {rec['stroke_deg']['cam']:.2f} deg -> {out.target}")
+
+
+def write_loads_result(out, r) -> str:
+    """A LoadsResult, or a frequency sweep (a list of them)."""
+    from .loads_report import write_loads, write_loads_sweep
+
+    return write_loads_sweep(out, r) if isinstance(r, list) else write_loads(out, r)

@@ -1,0 +1,83 @@
+"""The loads stage's files: loads.csv, summary.json, loads.pdf; and a
+frequency sweep's sweep.csv and sweep.pdf. Every figure is the judge's."""
+
+import numpy as np
+
+from .style import crank_axis, new_figure, pdf_pages, save
+
+
+def loads_columns(r) -> dict:
+    j = r.judged
+    omega = 1.0 / j.series("dt_dalpha")
+    tau = j.series("tau_crank")
+    return {
+        "alpha_deg": np.degrees(j.alpha),
+        "time_s": j.time,
+        "beta_deg": np.degrees(j.x[0]),
+        "tension_left_N": j.series("T_left"),
+        "tension_right_N": j.series("T_right"),
+        "crank_torque_Nmm": tau,
+        "current_mA": 1e3 * j.series("current"),
+        "power_mW": tau * omega,
+    }
+
+
+def write_loads(out, r) -> str:
+    cols = loads_columns(r)
+    s = r.summary()
+    out.write_csv("loads.csv", cols)
+    out.write_json("summary.json", {"problem": r.problem.name, **s})
+    a = cols["alpha_deg"]
+    with pdf_pages(out.path("loads.pdf")) as pages:
+        fig, (top, mid, bottom) = new_figure(3, 1, sharex=True)
+        top.plot(a, cols["tension_left_N"], label="left loop")
+        top.plot(a, cols["tension_right_N"], "--", label="right loop")
+        top.set_ylabel("tension [N]")
+        top.set_title(f"{r.title}: {s['frequency_hz']:.2f} Hz, peak {s['tension_peak_N']:.3g} N")
+        top.legend(loc="upper right")
+        mid.plot(a, cols["crank_torque_Nmm"])
+        mid.set_ylabel("crank torque [N mm]")
+        bottom.plot(a, cols["current_mA"])
+        bottom.set_ylabel("motor current [mA]")
+        for ax in (top, mid, bottom):
+            crank_axis(ax)
+        save(pages, fig)
+        fig, ax = new_figure()
+        ax.plot(a, np.degrees(r.kinematic_beta()), "--", label=f"kinematic ({s['stroke_kinematic_deg']:.1f}°)")
+        ax.plot(a, cols["beta_deg"], label=f"loaded ({s['stroke_loaded_deg']:.1f}°)")
+        ax.set_ylabel("flapping angle β [deg]")
+        ax.set_title(f"{r.title}: loaded against kinematic flapping angle")
+        ax.legend(loc="upper right")
+        crank_axis(ax)
+        save(pages, fig)
+    return (f"{r.title}: {s['frequency_hz']:.2f} Hz, peak tension {s['tension_peak_N']:.3g} N, "
+            f"RMS crank torque {s['crank_torque_rms_Nmm']:.3g} N mm, RMS current {s['current_rms_mA']:.1f} mA, "
+            f"stroke {s['stroke_kinematic_deg']:.1f} -> {s['stroke_loaded_deg']:.1f} deg "
+            f"(judge: {s['judge']['beta_max_diff_deg']:.2g} deg, {100 * s['judge']['tension_max_diff_of_peak']:.2g} % of peak)"
+            f" -> {out.target}")
+
+
+SWEEP_COLUMNS = ("frequency_hz", "stroke_loaded_deg", "stroke_kinematic_deg", "tension_peak_N", "tension_rms_N",
+                 "crank_torque_rms_Nmm", "current_rms_mA", "power_mean_mW", "slack_fraction")
+
+
+def write_loads_sweep(out, results) -> str:
+    rows = [r.summary() for r in results]
+    cols = {c: [row[c] for row in rows] for c in SWEEP_COLUMNS}
+    cols["judge_beta_diff_deg"] = [row["judge"]["beta_max_diff_deg"] for row in rows]
+    cols["judge_tension_diff_of_peak"] = [row["judge"]["tension_max_diff_of_peak"] for row in rows]
+    out.write_csv("sweep.csv", cols)
+    f = cols["frequency_hz"]
+    with pdf_pages(out.path("sweep.pdf")) as pages:
+        fig, axes = new_figure(3, 1, sharex=True)
+        for ax, key, label in zip(axes, ("stroke_loaded_deg", "tension_peak_N", "current_rms_mA"),
+                                  ("loaded stroke [deg]", "peak tension [N]", "RMS current [mA]")):
+            ax.plot(f, cols[key], "o-")
+            ax.set_ylabel(label)
+            ax.grid(True, alpha=0.3)
+        axes[0].axhline(rows[0]["stroke_kinematic_deg"], color="0.5", ls="--", label="kinematic")
+        axes[0].legend(loc="best")
+        axes[0].set_title(f"{results[0].title}: frequency sweep")
+        axes[-1].set_xlabel("crank frequency [Hz]")
+        save(pages, fig)
+    return f"{results[0].title}: {len(rows)} frequencies {f[0]:g}-{f[-1]:g} Hz -> {out.target}"
