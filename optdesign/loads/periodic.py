@@ -196,3 +196,24 @@ def solve_periodic(roller, m: LoadModel, nodes=360, verbose=False, turns=4):
     p = collocation(roller, m, nodes, verbose=verbose)
     j = judge(roller, m, p, turns)
     return p, j, time.perf_counter() - t0
+
+
+def quasi_static(roller, m: LoadModel, alpha, iters: int = 30):
+    """No inertia, no speed: beta(alpha) with dU/dbeta = 0 (Newton on the
+    mechanics' own derivatives); returns (beta, T [2 x n], dU/dalpha)."""
+    from .model import mechanics
+
+    a, b = ca.SX.sym("a"), ca.SX.sym("b")
+    mech = mechanics(roller, m.lossless(), a, b, 0.0, 0.0)
+    g = -mech["accel"] * 2 * m.I_wing  # dU/dbeta
+    f = ca.Function("qs", [a, b], [g, ca.jacobian(g, b), mech["T"], mech["tau_crank"]]).map(len(alpha))
+    beta = kinematic_beta(roller, alpha)
+    row = np.asarray(alpha, float).reshape(1, -1)
+    for _ in range(iters):
+        g_, dg, _, _ = f(row, beta.reshape(1, -1))
+        step = np.asarray(g_).ravel() / np.asarray(dg).ravel()
+        beta = beta - step
+        if np.max(np.abs(step)) < 1e-14:
+            break
+    _, _, T, tau = f(row, beta.reshape(1, -1))
+    return beta, np.asarray(T), np.asarray(tau).ravel()

@@ -1,0 +1,64 @@
+"""Quasi-static claims of the loads model (model notes, section 7)."""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from optdesign.loads.model import smax
+from optdesign.loads.periodic import kinematic_beta, quasi_static
+from optdesign.model import simulate
+from optdesign.model.kinematics import crank_grid
+
+
+def test_both_taut_beta_is_the_mean_and_tension_follows_stuck_slack(circle, model):
+    """With no inertia, air or losses, and a pretension above half the peak
+    stuck/slack (both loops taut), beta is the mean of the two taut flapping
+    angles and each tension is k (s0 - stuck_slack / 2).
+
+    The sign: simulate calls stuck_slack > 0 'stuck' (stretched), but under the
+    stretch s = s0 + 2 r1 (theta - theta_taut) of the closure model, where
+    simulate reports +x both loops are *slack* by x / 2. The test holds the loads
+    model to its own definition and pins the relation, so a change on either
+    side shows here (see the report of issue 8)."""
+    k = simulate(circle.design, 720)
+    m = model.with_(s0=1e-3 * (0.5 * 1e3 * k.stuck_slack_peak + 20.0))  # 20 um above half the peak
+    alpha = crank_grid(720)
+    beta, T, _ = quasi_static(circle, m, alpha)
+    assert_allclose(beta, 0.5 * (k.flap_left + k.flap_right), rtol=0, atol=1e-9)
+    assert_allclose(beta, kinematic_beta(circle, alpha), rtol=0, atol=1e-9)
+    stretch = m.s0 - 0.5 * k.stuck_slack
+    expected = m.k * stretch
+    # the smooth max adds at most k w^2 / (4 s) at stretch s >= 20 um: 6.3e-5 N here
+    bound = m.k * m.width**2 / (4 * stretch.min())
+    for side in (0, 1):
+        assert_allclose(T[side], m.k * smax(stretch, m.width), rtol=1e-9, atol=0)
+        assert np.all((T[side] - expected >= 0) & (T[side] - expected <= 1.001 * bound))
+
+
+def test_elastic_stretch_alone_costs_no_crank_work(circle, model):
+    """Lossless and quasi-static: the crank torque dU/dalpha integrates to zero
+    over a turn (periodic trapezoid, spectrally accurate), to 1e-6 of the
+    work it moves back and forth."""
+    alpha = crank_grid(720)
+    _, _, tau = quasi_static(circle, model.lossless(), alpha)
+    h = 2 * np.pi / alpha.size
+    moved = np.sum(np.abs(tau)) * h
+    assert moved > 1e-3  # there is torque ripple to cancel
+    assert abs(np.sum(tau) * h) < 1e-6 * moved
+
+
+def test_stretch_of_the_circle_is_the_closure_model(circle):
+    """s = s0 + 2 r1 (theta - theta_taut): zero at the taut angle, 2 r1 per radian."""
+    alpha = crank_grid(36)
+    th, _, _ = circle.taut(alpha, "left")
+    assert_allclose(circle.stretch(alpha, th, "left", 0.0), 0.0, rtol=0, atol=1e-15)
+    assert_allclose(circle.stretch(alpha, th + 0.01, "left", 0.003), 0.003 + 0.024, rtol=1e-12)
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_the_loops_pull_against_each_other(circle, model, side):
+    """A larger beta stretches the right loop and slackens the left one."""
+    alpha = np.array([0.3])
+    sl0, sr0 = circle.stretches(alpha, 0.1, model.s0)
+    sl1, sr1 = circle.stretches(alpha, 0.11, model.s0)
+    assert sl1 < sl0 and sr1 > sr0
