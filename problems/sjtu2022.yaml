@@ -40,3 +40,10 @@ solver: {starts: 8, seed: 0, max_iter: 300, nodes: 90}
 plots:
   - [r1, r3]
   - [r0, r1]
+loads:                     # optdesign loads; every number an assumption unless marked
+  string: {stiffness: 20.0, pretension_um: 20.0, loss_factor: 0.05, smoothing_um: 0.5}   # assumption
+  wing_load: {length: 80.0, radius: 0.75, density: 1550.0}   # assumption: the article's test rod [Y23, Section 5]
+  air: {density: 1.2, drag_coefficient: 1.1}   # sea-level air; cylinder in cross-flow C_D 1.0-1.2
+  losses: {friction_lever: 0.1, smoothing_speed: 1.0, drag_torque: 0.1}   # assumption
+  motor: {kt: 0.7, resistance: 1.5, no_load_current: 80.0, rotor_inertia: 0.1, viscous: 0.0, gear_ratio: 40.0, efficiency: 0.8}   # assumption: 8 mm coreless class
+  operating: {drive: frequency, frequency_hz: 10.0, voltage: 2.0, nodes: 360}   # assumption

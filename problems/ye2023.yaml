@@ -7,6 +7,7 @@ sources:
   - "[T2] Ye et al. 2023, Table 2: r0, r1, r3, d, l_w"
   - "[S3] Ye et al. 2023, Section 3: stroke fixed at 160 deg; collision margin 0.75 (Eq. 10); r1, r3 >= 0.8 (Eq. 12)"
   - "[S4] Ye et al. 2023, Section 4: string length L = 34.7"
+  - "[S5] Ye et al. 2023, Section 5 (Table 5): 8 cm, 0.75 mm radius carbon fibre rod on each roller; 2 V and 2.5 V; low flapping speed"
 notes: >
   The article's numbers disagree. Under the physical reading of Eq. 8
   (tip_mirror) theta_allow_max = 197.6 deg at Table 2, so its redundancy 0.7
@@ -59,3 +60,33 @@ plots:
   - [r1, r3]
   - [r0, r1]
   - [r0, d]
+loads:                     # optdesign loads (model notes section 7)
+  string:
+    stiffness: 20.0        # assumption [N/mm]: EA/L of a 0.2 mm line is 1e4-1e5 N/m; frame compliance in series
+    pretension_um: 20.0    # assumption: assembly pretension
+    loss_factor: 0.05      # assumption: hysteresis of a polymer/aramid line
+    smoothing_um: 0.5      # assumption: width of the smooth max(s, 0)
+  wing_load:               # [S5] Table 5 test: an 8 cm carbon fibre rod of radius 0.75 mm on each roller
+    length: 80.0           # [S5]
+    radius: 0.75           # [S5]
+    density: 1550.0        # assumption: carbon fibre/epoxy, 1500-1600 kg/m^3
+  air:
+    density: 1.2           # sea-level air [kg/m^3]
+    drag_coefficient: 1.1  # circular cylinder in cross-flow, Re ~ 1e2-1e3: C_D ~ 1.0-1.2 (White, Fluid Mechanics, Fig. 7.16)
+  losses:
+    friction_lever: 0.1    # assumption: axle radius ~0.5 mm times friction coefficient ~0.2 [mm]
+    smoothing_speed: 1.0   # assumption [rad/s], well below the crank's ~60 rad/s
+    drag_torque: 0.1       # assumption: gear train drag on the crank [N mm]
+  motor:                   # assumption: an 8 mm coreless class (8x20 mm, 3.7 V, ~48000 rpm free, ~2.5 A stall)
+    kt: 0.7                # assumption [mN m/A]
+    resistance: 1.5        # assumption [ohm]
+    no_load_current: 80.0  # assumption [mA]
+    rotor_inertia: 0.1     # assumption [g cm^2]
+    viscous: 0.0           # assumption: in the no-load current
+    gear_ratio: 40.0       # assumption
+    efficiency: 0.8        # assumption: two spur stages
+  operating:
+    drive: frequency       # the article's Table 5 used a set voltage (benchmarks/table5.py)
+    frequency_hz: 10.0     # assumption: "a relatively low flapping speed" [S5]
+    voltage: 2.0           # [S5] Table 5's lower voltage
+    nodes: 360
