@@ -19,7 +19,7 @@ from scipy.optimize import least_squares
 from optdesign.cam.run import cam_spec
 from optdesign.cam.transcription import synthesise
 from optdesign.loads.params import load_model
-from optdesign.loads.periodic import collocation
+from optdesign.loads.periodic import robust_collocation
 from optdesign.loads.rollers import CamRoller, CircleRoller
 from optdesign.loads.run import solve_loads
 from optdesign.problem import design_of, load_problem
@@ -61,9 +61,9 @@ def main():
         out = {}
         for v in volts:
             for r in rollers:
-                p = collocation(rollers[r], m.with_(voltage=v), x0=last.get((v, r)))
+                p = robust_collocation(rollers[r], m.with_(voltage=v), x0=last.get((v, r)))
                 if not p.success:  # from the kinematic start instead
-                    p = collocation(rollers[r], m.with_(voltage=v))
+                    p = robust_collocation(rollers[r], m.with_(voltage=v))
                 out[(v, r)] = rms(p) if p.success else np.nan
                 if p.success and (v, r) not in last:
                     last[(v, r)] = p.x
@@ -83,7 +83,7 @@ def main():
     judged = {}
     for v in (2.0, 2.5):
         for r in rollers:
-            res = solve_loads(problem, rollers[r], m.with_(voltage=v)).summary()
+            res = solve_loads(problem, rollers[r], m.with_(voltage=v), x0=last.get((v, r))).summary()
             judged[(v, r)] = res["current_rms_mA"]
             tag = "fitted" if v == 2.0 else "PREDICTED"
             print(f"{v:4.1f} {r:>7} {res['current_rms_mA']:9.1f} {MEASURED[(v, r)]:9.1f} {res['frequency_hz']:6.2f} "

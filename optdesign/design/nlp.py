@@ -68,8 +68,8 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False) -> 
     b = problem.bounds
     starters = []
 
-    def variable(guess, scale, lower=None, upper=None):
-        v = opti.variable(init=0.0, scale=scale, lower=lower, upper=upper)
+    def variable(guess, scale, lower=None, upper=None, n=1):
+        v = opti.variable(init=0.0, scale=scale, lower=lower, upper=upper, n=n)
         starters.append((v, guess))
         return v
 

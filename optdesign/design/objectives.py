@@ -108,6 +108,12 @@ def _max_stroke_term(t):
     return t.stroke_deg, -t.stroke_deg / 180.0
 
 
+def _min_peak_tension_term(t):
+    from ..loads.design_term import peak_tension_term
+
+    return peak_tension_term(t)
+
+
 # --- exact values ------------------------------------------------------------
 
 
@@ -121,6 +127,16 @@ def _least_margin(j: Judged) -> float:
 
 def _stroke_deg(j: Judged) -> float:
     return float(np.degrees(j.kinematics.stroke_left))
+
+
+def _peak_tension(j: Judged) -> float:
+    """The loads stage's judged peak tension (solve_ivp from the periodic state)."""
+    from ..loads.params import load_model
+    from ..loads.rollers import CircleRoller
+    from ..loads.run import solve_loads
+
+    r = solve_loads(j.problem, CircleRoller(j.design), load_model(j.problem, "frequency"))
+    return r.summary()["tension_peak_N"]
 
 
 def _centre(problem, result):
@@ -147,6 +163,9 @@ _ROWS = (
               lambda j: 2 * (j.design.r0 + j.design.r3), _min_width_term),
     Objective("max_stroke", "deg", "max", "largest stroke (the target is a minimum)",
               _stroke_deg, _max_stroke_term, stroke_is_minimum=True),
+    Objective("min_peak_tension", "N", "min",
+              "smallest peak string tension of the circle at loads.operating's frequency (loads model in the NLP)",
+              _peak_tension, _min_peak_tension_term),
     Objective("max_tolerance", "mm", "max", "largest manufacturing tolerance t",
               lambda j: j.tolerance.t_mm, searched_as="max_margin", refine=_centre,
               stages=("optimize", "cam")),

@@ -217,3 +217,19 @@ def quasi_static(roller, m: LoadModel, alpha, iters: int = 30):
             break
     _, _, T, tau = f(row, beta.reshape(1, -1))
     return beta, np.asarray(T), np.asarray(tau).ravel()
+
+
+def robust_collocation(roller, m: LoadModel, nodes: int = 360, x0=None, verbose=False, turns: int = 4) -> Periodic:
+    """collocation from x0 (or the kinematic start); if IPOPT fails, from the
+    ODE's own state after ``turns`` turns from that start (the attracting
+    orbit, when damping makes one)."""
+    p = collocation(roller, m, nodes, x0=x0, verbose=verbose)
+    if p.success:
+        return p
+    alpha = crank_grid(nodes)
+    start = warm_start(roller, m, alpha)[:, 0] if x0 is None else np.asarray(x0, float)[:, 0]
+    try:
+        res, _ = integrate(roller, m, start, turns, alpha, rtol=1e-6, atol=1e-9)
+    except RuntimeError:
+        return p
+    return collocation(roller, m, nodes, x0=res.y[: start.size], verbose=verbose)

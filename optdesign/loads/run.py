@@ -11,7 +11,7 @@ from ..model import Design
 from ..problem.schema import Problem
 from .model import LoadModel
 from .params import load_model
-from .periodic import Judged, Periodic, collocation, judge, kinematic_beta
+from .periodic import Judged, Periodic, judge, kinematic_beta, robust_collocation
 from .rollers import CamRoller, CircleRoller
 
 ROLLERS = ("circle", "cam")
@@ -105,7 +105,7 @@ def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", no
     nodes = nodes or problem.loads.operating.nodes
     if nodes % 2 or nodes < 16:
         raise UserError(f"loads.operating.nodes: must be even and >= 16, got {nodes}")
-    p = collocation(roller, model, nodes, x0=x0, verbose=verbose)
+    p = robust_collocation(roller, model, nodes, x0=x0, verbose=verbose)
     if not p.success:
         raise SolveFailed(f"{problem.name}: the periodic loads NLP did not converge (IPOPT {p.exit_status})")
     try:

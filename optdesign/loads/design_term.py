@@ -1,0 +1,77 @@
+"""The loads objective inside the design NLP: the periodic collocation of
+loads/periodic.py written on the design's own CasADi variables, for the
+circle at a set frequency (loads.operating.frequency_hz). Unknowns added to
+the design search: the states at DESIGN_NODES crank nodes, the right roller's
+assembly offset (a design choice here) and the peak tension's epigraph."""
+
+import casadi as ca
+import numpy as np
+
+from ..model.kinematics import crank_grid
+from .model import FIELDS, JET, MOTOR_FIELDS, as_vector, node_function
+from .params import load_model
+from .periodic import warm_start
+from .rollers import CircleRoller
+
+DESIGN_NODES = 120  # fewer than the loads stage's 360: the judge re-solves the optimum at 360
+
+
+class _Symbolic(CircleRoller):
+    """A circle whose dimensions and right offset are CasADi symbols (theta_left0 = 0:
+    beta's origin is free)."""
+
+    def __init__(self, p, offset):
+        self.p, self.theta0 = p, {"left": 0.0, "right": offset}
+
+
+def _start(problem, start, L, m, alpha):
+    """Warm start at a start design (numbers: a start need not close): its best
+    assembly (the centred mismatch) and kinematic solution."""
+    p = [start["r0"], start["r1"], start["r3"], start["d"], L]
+    fine = crank_grid(720)
+    pair = _Symbolic(p, 0.0).taut(fine, "left")[0] + _Symbolic(p, 0.0).taut(fine, "right")[0]
+    offset = 0.5 * (float(np.max(pair)) + float(np.min(pair)))
+    return offset, warm_start(_Symbolic(p, offset), m, alpha)
+
+
+def peak_tension_term(t):
+    m = load_model(t.problem, "frequency")
+    N = DESIGN_NODES
+    alpha = crank_grid(N)
+    h = 2 * np.pi / N
+    cache = {}
+
+    def start_of(s):
+        key = tuple(sorted(s.items()))
+        if key not in cache:
+            cache[key] = _start(t.problem, s, t.L, m, alpha)
+        return cache[key]
+
+    offset = t.variable(lambda s: start_of(s)[0], 1.0)
+    scales = [1.0, 2 * np.pi * m.frequency * 1.5]
+    rows = [t.variable(lambda s, i=i: start_of(s)[1][i], scales[i], n=N) for i in range(2)]
+    X = ca.horzcat(*rows).T
+    a, p, off = ca.MX.sym("a"), ca.MX.sym("p", 5), ca.MX.sym("off")
+    roller = _Symbolic(p, off)
+    jet = []
+    for side in ("left", "right"):
+        for f in roller.taut(a, side):
+            f = ca.MX(f) if not isinstance(f, ca.MX) else f
+            jet += [f, ca.jacobian(f, a)]
+    jet += [ca.MX(0.0), off]
+    jf = ca.Function("jet", [a, p, off], [ca.vertcat(*jet)]).map(N)
+    jk = jf(alpha.reshape(1, -1), t.p, offset)
+    jm = jf((alpha + 0.5 * h).reshape(1, -1), t.p, offset)
+    assert jk.shape[0] == JET
+    P = np.asarray(as_vector(m), float)
+    assert P.size == len(FIELDS) + len(MOTOR_FIELDS)
+    f = node_function("frequency").map(N)
+    Fk, out = f(X, jk, P)
+    Xn, Fn = ca.horzcat(X[:, 1:], X[:, :1]), ca.horzcat(Fk[:, 1:], Fk[:, :1])
+    Xm = 0.5 * (X + Xn) + h / 8 * (Fk - Fn)
+    Fm = f(Xm, jm, P)[0]
+    gap = (Xn - X - h / 6 * (Fk + 4 * Fm + Fn)) / ca.repmat(ca.DM(scales) * h, 1, N)
+    t.constrain("loads_collocation", ca.vec(gap), lower=0.0, upper=0.0)
+    z = t.variable(lambda s: 5.0, 1.0, lower=0.0)
+    t.constrain("peak_tension_epigraph", ca.vec(z - out[:2, :]), lower=0.0)
+    return z, z
