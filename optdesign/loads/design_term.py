@@ -8,6 +8,7 @@ import casadi as ca
 import numpy as np
 
 from ..model.kinematics import crank_grid
+from ..model.symbolic import pair_sum_function
 from .model import FIELDS, JET, MOTOR_FIELDS, as_vector, node_function
 from .params import load_model
 from .periodic import warm_start
@@ -25,13 +26,15 @@ class _Symbolic(CircleRoller):
 
 
 def _start(problem, start, L, m, alpha):
-    """Warm start at a start design (numbers: a start need not close): its best
-    assembly (the centred mismatch) and kinematic solution."""
+    """Warm start at a start design (numbers: a start need not close): the
+    crank angles of the extremes of S, and the kinematic solution at the best
+    assembly."""
     p = [start["r0"], start["r1"], start["r3"], start["d"], L]
-    fine = crank_grid(720)
-    pair = _Symbolic(p, 0.0).taut(fine, "left")[0] + _Symbolic(p, 0.0).taut(fine, "right")[0]
-    offset = 0.5 * (float(np.max(pair)) + float(np.min(pair)))
-    return offset, warm_start(_Symbolic(p, offset), m, alpha)
+    fine = np.linspace(0.0, np.pi, 360, endpoint=False)
+    S = np.asarray(pair_sum_function().map(fine.size)(fine.reshape(1, -1), p)[0]).ravel()
+    a_hi, a_lo = fine[int(np.argmax(S))], fine[int(np.argmin(S))]
+    offset = 0.5 * (S.max() + S.min()) + np.pi
+    return (a_hi, a_lo), warm_start(_Symbolic(p, offset), m, alpha)
 
 
 def peak_tension_term(t):
@@ -47,7 +50,17 @@ def peak_tension_term(t):
             cache[key] = _start(t.problem, s, t.L, m, alpha)
         return cache[key]
 
-    offset = t.variable(lambda s: start_of(s)[0], 1.0)
+    # The kinematic best assembly, as the loads stage and its judge use it:
+    # theta_right0 = (max S + min S) / 2 + pi, S = theta_L(a) + theta_L(a - pi),
+    # its extremes held at dS/dalpha = 0 (as the stroke's turning points are).
+    S = pair_sum_function()
+    ext = [t.variable(lambda s, i=i: start_of(s)[0][i], 1.0) for i in range(2)]
+    hi, lo = S(ext[0], t.p), S(ext[1], t.p)
+    t.constrain("assembly_max_of_S", hi[1], lower=0.0, upper=0.0)
+    t.constrain("assembly_min_of_S", lo[1], lower=0.0, upper=0.0)
+    t.constrain("assembly_max_is_max", hi[2], upper=0.0)
+    t.constrain("assembly_min_is_min", lo[2], lower=0.0)
+    offset = 0.5 * (hi[0] + lo[0]) + np.pi
     scales = [1.0, 2 * np.pi * m.frequency * 1.5]
     rows = [t.variable(lambda s, i=i: start_of(s)[1][i], scales[i], n=N) for i in range(2)]
     X = ca.horzcat(*rows).T
