@@ -1,0 +1,67 @@
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from optdesign.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+YE = ROOT / "problems" / "ye2023.yaml"
+COLUMNS = ["alpha_deg", "time_s", "beta_deg", "tension_left_N", "tension_right_N",
+           "crank_torque_Nmm", "current_mA", "power_mW"]
+SUMMARY = ("tension_peak_N", "tension_rms_N", "crank_torque_peak_Nmm", "crank_torque_rms_Nmm",
+           "current_rms_mA", "power_mean_mW", "frequency_hz", "stroke_loaded_deg",
+           "stroke_kinematic_deg", "slack_fraction")
+
+
+def test_loads_writes_its_files_and_two_runs_agree(tmp_path):
+    for name in ("a", "b"):
+        assert main(["loads", str(YE), "--voltage", "2.0", "-o", str(tmp_path / name)]) == 0
+    out = tmp_path / "a"
+    with open(out / "loads.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert list(rows[0]) == COLUMNS and len(rows) == 360
+    s = json.loads((out / "summary.json").read_text())
+    for key in SUMMARY:
+        assert isinstance(s[key], float), key
+    assert 0 <= s["slack_fraction"] <= 1
+    assert s["parameters"]["voltage_V"] == 2.0 and s["parameters"]["drive"] == "voltage"
+    # the summary's RMS current is the time-weighted RMS of the CSV's column
+    t = np.array([float(r["time_s"]) for r in rows])
+    i = np.array([float(r["current_mA"]) for r in rows])
+    dt = np.diff(np.append(t, 1.0 / s["frequency_hz"]))
+    assert np.sqrt(np.sum(i * i * dt) / np.sum(dt)) == pytest.approx(s["current_rms_mA"], rel=2e-3)
+    assert s["judge"]["beta_max_diff_deg"] < 0.1 and s["judge"]["tension_max_diff_of_peak"] < 0.01
+    assert (out / "loads.pdf").read_bytes()[:5] == b"%PDF-"
+    for f in ("loads.csv", "summary.json", "loads.pdf"):
+        assert (out / f).read_bytes() == (tmp_path / "b" / f).read_bytes(), f
+
+
+def test_frequency_sweep_writes_sweep_files(tmp_path):
+    out = tmp_path / "s"
+    assert main(["loads", str(YE), "--sweep-frequency", "6:12:3", "-o", str(out)]) == 0
+    with open(out / "sweep.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [float(r["frequency_hz"]) for r in rows] == pytest.approx([6.0, 9.0, 12.0], rel=1e-9)
+    assert (out / "sweep.pdf").read_bytes()[:5] == b"%PDF-"
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--frequency", "-3"], "--frequency"),
+    (["--sweep-frequency", "5:x:3"], "--sweep-frequency"),
+    (["--sweep-frequency", "0:10:3"], "--sweep-frequency"),
+])
+def test_bad_loads_options_exit_2_with_one_line(tmp_path, capsys, args, words):
+    assert main(["loads", str(YE), "-o", str(tmp_path / "x"), *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert words in err and "\n" not in err
+    assert not (tmp_path / "x").exists()
+
+
+def test_bad_loads_section_names_the_field(tmp_path, capsys):
+    p = tmp_path / "bad.yaml"
+    p.write_text(YE.read_text().replace("gear_ratio: 40.0", "gear_ratio: -4"))
+    assert main(["loads", str(p), "-o", str(tmp_path / "x")]) == 2
+    assert "loads.motor.gear_ratio" in capsys.readouterr().err
