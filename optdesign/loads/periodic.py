@@ -173,7 +173,7 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
 
 def judge(roller, m: LoadModel, p: Periodic, turns: int = 4) -> Judged:
     """Integrate from the NLP's state at alpha = 0 and compare the last turn."""
-    res, f = integrate(roller, m, p.x[:, 0], turns, p.alpha, rtol=1e-9 if m.drive == "frequency" else 1e-7)
+    res, f = integrate(roller, m, p.x[:, 0], turns, p.alpha, rtol=1e-8)
     n = p.x.shape[0]
     x = res.y[:n]
     out = np.asarray(f.map(p.alpha.size)(p.alpha.reshape(1, -1), x)[1], float)

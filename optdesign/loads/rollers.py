@@ -29,7 +29,7 @@ from ..geometry.support import FourierSupport
 from ..model import Design, drive_loop, simulate
 from ..model.kinematics import crank_grid
 
-FIT_POINTS = 3600  # forward-simulator samples behind a cam's Fourier series
+FIT_POINTS = 1440  # forward-simulator samples behind a cam's Fourier series (even)
 FIT_HARMONICS = 120
 DTHETA = 0.01  # rad, the central difference of the cam's length residual
 

@@ -25,10 +25,18 @@ def make_roller(problem: Problem, design: Design, kind: str, verbose=False, wher
         return CircleRoller(design)
     if kind != "cam":
         raise UserError(f"--roller {kind!r}: use circle or cam")
-    from ..cam.run import cam_spec, run_cam
+    if cam_outcome is not None:
+        o = cam_outcome
+        return CamRoller(o.solution.profile, o.design, o.transcription.L)
+    # The cam stage's transcription and its best assembly, without its march.
+    from ..cam.run import cam_spec
+    from ..cam.simulate import best_length
+    from ..cam.transcription import synthesise
 
-    o = cam_outcome or run_cam(problem, design, cam_spec(problem, design, where=where), verbose)
-    return CamRoller(o.solution.profile, o.design, o.transcription.L)
+    sol = synthesise(design, cam_spec(problem, design, where=where), verbose, problem.solver.max_iter * 5)
+    if not sol.success:
+        raise SolveFailed(f"{problem.name}: the cam transcription did not converge (IPOPT {sol.exit_status})")
+    return CamRoller(sol.profile, sol.design, best_length(sol.profile, sol.design))
 
 
 @dataclass
