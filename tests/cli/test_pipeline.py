@@ -58,4 +58,4 @@ def test_run_all_searches_each_problem_once_and_the_cam_takes_that_optimum(tmp_p
 
 
 def test_run_all_steps_are_a_list_of_named_stages():
-    assert [s.name for s in pipeline.RUN_ALL] == ["optimize", "cam"]
+    assert [s.name for s in pipeline.RUN_ALL] == ["optimize", "cam", "loads"]
