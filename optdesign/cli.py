@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import limits
 from .errors import SolveFailed, UserError
 from .model import GeometryError
 
@@ -19,6 +20,8 @@ def _load(args):
 
 
 def _out_dir(args, problem, default_sub: str = "") -> Path:
+    if args.output == "":
+        raise UserError("-o: empty path; name an output folder")
     if args.output is not None:
         return Path(args.output)
     return Path(args.results) / problem.name / default_sub
@@ -26,20 +29,15 @@ def _out_dir(args, problem, default_sub: str = "") -> Path:
 
 def cmd_simulate(args) -> int:
     from . import pipeline
-    from .report.output import OutputDir
+    from .report.output import OutputDir, keep_all_but
     from .report.stages import write_simulate
 
     problem = _load(args)
-    check_points(args.points)
-    with OutputDir(_out_dir(args, problem)) as out:
+    limits.SIMULATE_POINTS.check(args.points, "--points")
+    with OutputDir(_out_dir(args, problem), keep=keep_all_but(*pipeline.SIMULATE_FILES)) as out:
         line = write_simulate(out, problem, pipeline.simulate(problem, points=args.points))
     print(line)
     return EXIT_OK
-
-
-def check_points(points: int) -> None:
-    if points < 8:
-        raise UserError(f"--points must be >= 8, got {points}")
 
 
 def parse_values(text: str, option: str = "--values") -> np.ndarray:
@@ -50,8 +48,9 @@ def parse_values(text: str, option: str = "--values") -> np.ndarray:
             raise ValueError
     except (ValueError, IndexError):
         raise UserError(f"{option} {text!r}: expected START:STOP:COUNT, e.g. 1.0:2.0:21") from None
-    if count < 2 or not (np.isfinite(start) and np.isfinite(stop)) or start == stop:
-        raise UserError(f"{option} {text!r}: need COUNT >= 2 and finite START != STOP")
+    if not (np.isfinite(start) and np.isfinite(stop)) or start == stop:
+        raise UserError(f"{option} {text!r}: need finite START != STOP")
+    limits.SWEEP_COUNT.check(count, f"{option} {text!r}: COUNT")
     return np.linspace(start, stop, count)
 
 
@@ -62,7 +61,7 @@ def cmd_sweep(args) -> int:
 
     problem = _load(args)
     values = parse_values(args.values)
-    check_points(args.points)
+    limits.SWEEP_POINTS.check(args.points, "--points")
     with OutputDir(_out_dir(args, problem, f"sweep-{args.param}")) as out:
         s = pipeline.sweep(problem, args.param, values, args.points, pipeline.tqdm_progress(f"sweep {args.param}"))
         line = write_sweep_result(out, problem, s)
@@ -72,11 +71,11 @@ def cmd_sweep(args) -> int:
 
 def cmd_optimize(args) -> int:
     from . import pipeline
-    from .report.output import OutputDir
+    from .report.output import OutputDir, keep_matching
     from .report.stages import write_optimize
 
     problem = _load(args)
-    with OutputDir(_out_dir(args, problem)) as out:
+    with OutputDir(_out_dir(args, problem), keep=keep_matching(*pipeline.OPTIMIZE_KEEPS)) as out:
         o = pipeline.optimize(problem, pipeline.tqdm_progress(f"{problem.name}: starts"), args.verbose)
         line = write_optimize(out, o)
     print(line)
@@ -102,15 +101,62 @@ def cmd_cam(args) -> int:
     from .report.stages import write_cam_result
 
     problem = _load(args)
+    check_waveform_tolerance(args.waveform_tolerance)
+    if args.nodes is not None:
+        limits.CAM_NODES.check(args.nodes, "--nodes")
     wave = load_waveform(args.waveform) if args.waveform else None
     with OutputDir(_out_dir(args, problem, f"cam-{args.design}")) as out:
         r = pipeline.synthesise_cam(problem, args.design, method=args.method, nodes=args.nodes,
                                     point_bearing=args.point_bearing, waveform=wave, verbose=args.verbose,
-                                    where=str(args.problem),
+                                    where=str(args.problem), waveform_tolerance=args.waveform_tolerance,
                                     progress=pipeline.tqdm_progress(f"{problem.name}: starts"))
         line = write_cam_result(out, r)
     print(line)
+    r.outcome.check_waveform(problem.name)  # written (summary and cam.pdf say by how much), then exit 3
     return EXIT_OK
+
+def cmd_animate(args) -> int:
+    """mechanism.gif of one design, circle or cam rollers (issue 9)."""
+    from . import pipeline
+    from .report.animate import animation_frames, write_animation
+    from .report.output import OutputDir
+
+    problem = _load(args)
+    target = _out_dir(args, problem, f"animation-{args.design}-{args.roller}")
+    design = pipeline.cam_design(problem, args.design, progress=pipeline.tqdm_progress(f"{problem.name}: starts"),
+                                 verbose=args.verbose)
+    frames = animation_frames(problem, design, args.roller, args.verbose)
+    with OutputDir(target) as out:
+        n = write_animation(out.path("mechanism.gif"), frames, f"{problem.name} ({args.design})")
+    print(f"{problem.name}: {n} frames, {args.roller} rollers ({args.design}) -> {target / 'mechanism.gif'}")
+    return EXIT_OK
+
+
+def add_waveform_tolerance(p) -> None:
+    p.add_argument("--waveform-tolerance", type=float, metavar="DEG",
+                   help="largest peak tracking error of --waveform [deg] (default: cam.waveform_tolerance_deg, 1)")
+
+
+def check_waveform_tolerance(value):
+    from .problem.schema import WAVEFORM_TOLERANCE_MAX_DEG as top
+
+    if value is not None and not 0 < value <= top:
+        raise UserError(f"--waveform-tolerance must be in (0, {top:g}] deg, got {value:g}")
+    return value
+
+
+def add_animate(sub, common) -> None:
+    p = common(sub.add_parser("animate", help="mechanism.gif: the drive through one crank turn"))
+    p.add_argument("--design", choices=["baseline", "optimum"], default="baseline")
+    p.add_argument("--roller", choices=["circle", "cam"], default="circle",
+                   help="circular rollers, or the transcription's cam for the design")
+    p.set_defaults(run=cmd_animate)
+
+
+def add_version(parser) -> None:
+    from . import __version__
+
+    parser.add_argument("--version", action="version", version=f"optdesign {__version__}")
 
 
 def cmd_loads(args) -> int:
@@ -182,6 +228,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--point-bearing", action="store_true", help="bearing as a point (the article's simplification)")
     p.add_argument("--waveform", metavar="FILE.csv", help="prescribed left flapping angle: alpha_deg,flap_deg")
     p.add_argument("--nodes", type=int, help="crank nodes of the transcription (default: problem's cam.nodes)")
+    add_waveform_tolerance(p)
     p.set_defaults(run=cmd_cam)
 
     p = common(sub.add_parser("loads", help="string tension, crank torque and motor current over a periodic turn"))
@@ -202,6 +249,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("schema", help="print the problem file's JSON Schema")
     p.set_defaults(run=cmd_schema)
+    add_animate(sub, common)
+    add_version(parser)
     return parser
 
 
