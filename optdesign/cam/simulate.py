@@ -172,7 +172,7 @@ def _simulate(profile, design, points, L):
     hi_r, lo_r = parabolic_extreme(th_r, np.argmax), parabolic_extreme(-th_r, np.argmax)
     return CamKinematics(
         alpha=alpha, theta_left=th_l, theta_right=th_r, flap_left=flap_l, flap_right=flap_r,
-        mismatch=mismatch, arm=w, stuck_slack=-w * mismatch,
+        mismatch=mismatch, arm=w, stuck_slack=w * mismatch,
         stroke_left=hi_l + lo_l, stroke_right=hi_r + lo_r, L=L,
         contact_left=xl[1] - xl[0],
     )

@@ -6,10 +6,15 @@ Conventions (model notes, section 3):
 - theta_right0 is the best assembly: it centres the mismatch, so the peak
   stuck/slack is as small as the string lengths can make it;
 - mismatch = flap_left - flap_right of the two taut angles;
-- stuck_slack = 2 r1 (flap_right - flap_left): string length the phase-keeper
+- stuck_slack = 2 r1 (flap_left - flap_right): string length the phase-keeper
   coupling is short of (> 0, stuck: strings stretched) or has to spare
-  (< 0, slack: play in the wing), since each radian of a roller pays out r1
-  on each of its two strands.
+  (< 0, slack: play in the wing). Why this sign: a loop held at a roller angle
+  theta needs the length L + 2 r1 (theta - theta_taut) (model notes, section 7:
+  each radian pays out r1 on each strand, and E sits further counter-clockwise
+  the longer the string). When flap_left > flap_right, the common flapping
+  angle lies between the two taut ones, which turns BOTH rollers past their
+  taut angles: both loops are stretched, by r1 * mismatch each at the best
+  split, 2 r1 * mismatch in all.
 """
 
 from dataclasses import dataclass
@@ -123,7 +128,7 @@ def simulate(design: Design, points: int = 3600) -> Kinematics:
         flap_left=flap_l,
         flap_right=flap_r,
         mismatch=mismatch,
-        stuck_slack=-2.0 * design.r1 * mismatch,
+        stuck_slack=2.0 * design.r1 * mismatch,
         left=left,
         right=right,
         pair_sum_extremes=(a_hi, a_lo),

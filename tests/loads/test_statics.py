@@ -13,20 +13,17 @@ from optdesign.model.kinematics import crank_grid
 def test_both_taut_beta_is_the_mean_and_tension_follows_stuck_slack(circle, model):
     """With no inertia, air or losses, and a pretension above half the peak
     stuck/slack (both loops taut), beta is the mean of the two taut flapping
-    angles and each tension is k (s0 - stuck_slack / 2).
-
-    The sign: simulate calls stuck_slack > 0 'stuck' (stretched), but under the
-    stretch s = s0 + 2 r1 (theta - theta_taut) of the closure model, where
-    simulate reports +x both loops are *slack* by x / 2. The test holds the loads
-    model to its own definition and pins the relation, so a change on either
-    side shows here (see the report of issue 8)."""
+    angles and each tension is k (s0 + stuck_slack / 2), with stuck_slack as
+    simulate reports it (> 0 stuck). This pins simulate's sign convention to the
+    stretch s = s0 + 2 r1 (theta - theta_taut) of the loads model: a flipped
+    sign on either side fails here."""
     k = simulate(circle.design, 720)
     m = model.with_(s0=1e-3 * (0.5 * 1e3 * k.stuck_slack_peak + 20.0))  # 20 um above half the peak
     alpha = crank_grid(720)
     beta, T, _ = quasi_static(circle, m, alpha)
     assert_allclose(beta, 0.5 * (k.flap_left + k.flap_right), rtol=0, atol=1e-9)
     assert_allclose(beta, kinematic_beta(circle, alpha), rtol=0, atol=1e-9)
-    stretch = m.s0 - 0.5 * k.stuck_slack
+    stretch = m.s0 + 0.5 * k.stuck_slack
     expected = m.k * stretch
     # the smooth max adds at most k w^2 / (4 s) at stretch s >= 20 um: 6.3e-5 N here
     bound = m.k * m.width**2 / (4 * stretch.min())

@@ -75,7 +75,7 @@ def test_mismatch_is_the_even_harmonic_of_one_roller(table2):
 
 def test_stuck_slack_is_string_length_for_the_best_assembly(table2):
     k = simulate(table2)
-    np.testing.assert_allclose(k.stuck_slack, -2 * table2.r1 * k.mismatch, atol=1e-15)
+    np.testing.assert_allclose(k.stuck_slack, 2 * table2.r1 * k.mismatch, atol=1e-15)
     # Centred on the exact extremes; the 0.1 deg grid's own extremes lie
     # inside them by O(h^2), about 1e-7 mm here.
     assert k.stuck_slack.max() == pytest.approx(-k.stuck_slack.min(), abs=1e-6)
