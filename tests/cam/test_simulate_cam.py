@@ -11,10 +11,12 @@ def test_a_circle_agrees_with_the_closure_model(table2, r3):
     design = table2.with_(r3=r3)
     ck = simulate_cam(FourierSupport.circle(1.2, 6), design)
     k = simulate(design)
-    np.testing.assert_allclose(ck.theta_left, k.theta_left, atol=1e-9)
-    np.testing.assert_allclose(ck.theta_right, k.theta_right, atol=1e-9)
-    assert ck.stroke_left == pytest.approx(k.stroke_left, abs=1e-9)
-    assert ck.stuck_slack_peak == pytest.approx(k.stuck_slack_peak, abs=1e-6)  # grid vs Newton extremes
+    # Measured today: angles 6.2e-15 rad, stroke 1.1e-12 rad, peak 7.3e-8 mm
+    # (the simulator's grid extremes against the model's Newton-refined ones).
+    np.testing.assert_allclose(ck.theta_left, k.theta_left, rtol=0, atol=2e-14)
+    np.testing.assert_allclose(ck.theta_right, k.theta_right, rtol=0, atol=2e-14)
+    assert ck.stroke_left == pytest.approx(k.stroke_left, abs=3e-12)
+    assert ck.stuck_slack_peak == pytest.approx(k.stuck_slack_peak, abs=2.5e-7)
 
 
 def test_right_roller_is_the_point_symmetric_copy(table2):
@@ -22,8 +24,9 @@ def test_right_roller_is_the_point_symmetric_copy(table2):
     b = np.zeros(7)
     a[0], a[2], b[3] = 1.2, 0.05, 0.02
     ck = simulate_cam(FourierSupport(a, b), table2, 720)
-    np.testing.assert_allclose(ck.theta_right, np.roll(ck.theta_left, 360) + np.pi, atol=1e-12)
-    assert ck.stroke_right == pytest.approx(ck.stroke_left, abs=1e-12)
+    # Measured today: 5.3e-15 rad and 8.9e-16 rad.
+    np.testing.assert_allclose(ck.theta_right, np.roll(ck.theta_left, 360) + np.pi, rtol=0, atol=2e-14)
+    assert ck.stroke_right == pytest.approx(ck.stroke_left, abs=3e-15)
 
 
 def test_a_polyline_circle_simulates_as_the_circle(table2):
@@ -31,8 +34,9 @@ def test_a_polyline_circle_simulates_as_the_circle(table2):
     prof = fit_support(1.2 * np.cos(t), 1.2 * np.sin(t), 24)
     ck = simulate_cam(prof, table2, 720)
     k = simulate(table2, 720)
-    # the 720-gon's support function lies within r (1 - cos(pi / 720)) = 1e-5 mm of the circle
-    np.testing.assert_allclose(ck.theta_left, k.theta_left, atol=3e-5)
+    # the 720-gon's support function lies within r (1 - cos(pi / 720)) = 1e-5 mm
+    # of the circle; the angles differ by 1.5e-5 rad today (bound 3e-5)
+    np.testing.assert_allclose(ck.theta_left, k.theta_left, rtol=0, atol=3e-5)
 
 
 def test_an_eccentric_circle_turns_like_a_circle_about_a_shifted_axis(table2):

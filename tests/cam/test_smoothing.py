@@ -28,14 +28,17 @@ def test_a_dented_profile_comes_out_convex_and_near():
     out = smooth_convex(rho, min_radius_of_curvature=0.2)
     cert = certify(*polar_to_xy(out), 0.2)
     assert cert.convex and cert.meets_min_radius
+    # No sample needs to move by more than the dent's depth (0.1 mm): filling
+    # it is convex. That is a bound, not a measured figure (today 0.061 mm).
     assert np.max(np.abs(out - rho)) < 0.1
-    assert np.max(np.abs(out[200:300] - 1.2)) < 0.02  # far from the dent, little moves
+    # Far from the dent nothing moves, to the QP's precision: 2.3e-13 mm today.
+    np.testing.assert_allclose(out[200:300], 1.2, rtol=0, atol=1e-12)
 
 
 def test_a_convex_profile_is_left_unchanged():
     rho = ellipse_polar(1.3, 1.1, 720)
     out = smooth_convex(rho, min_radius_of_curvature=0.3)
-    np.testing.assert_allclose(out, rho, atol=1e-7)
+    np.testing.assert_allclose(out, rho, rtol=0, atol=1e-12)  # 3.3e-13 mm today
 
 
 def test_certificate_catches_a_reflex_vertex_and_a_sharp_corner():
@@ -45,4 +48,4 @@ def test_certificate_catches_a_reflex_vertex_and_a_sharp_corner():
     sq = np.array([0, 1, 1, 0.0]), np.array([0, 0, 1, 1.0])
     cert = certify(*sq, 1.0)
     assert cert.convex and not cert.meets_min_radius
-    assert cert.min_radius_of_curvature == pytest.approx(np.sqrt(2) / 2)
+    assert cert.min_radius_of_curvature == pytest.approx(np.sqrt(2) / 2, abs=1e-15)

@@ -15,24 +15,28 @@ def test_every_constraint_carries_a_name_and_an_article_equation(ye2023):
 
 
 def test_table2_clearance_reading_gives_197_6_degrees(ye2023):
+    # The article rounds to 0.1 deg: we get 197.639 and 138.347 (errors 0.039, 0.047).
     assert theta_allow_max_deg(ye2023, 10.15, 1.2) == pytest.approx(197.6, abs=0.05)
     assert 0.7 * theta_allow_max_deg(ye2023, 10.15, 1.2) == pytest.approx(138.3, abs=0.05)
 
 
 def test_table2_margins(ye2023, table2):
     rows = {r["name"]: r for r in evaluate(ye2023, table2)}
-    assert rows["bearing_width"]["margin"] == pytest.approx(7.5 - 7.2)
-    assert rows["collision"]["margin"] == pytest.approx(0.75 * 10.15 - 4.8)
+    assert rows["bearing_width"]["margin"] == pytest.approx(7.5 - 7.2, abs=1e-12)
+    assert rows["collision"]["margin"] == pytest.approx(0.75 * 10.15 - 4.8, abs=1e-12)
+    # From the article's rounded 197.6 deg and our 159.34 deg: 8.62; we get
+    # 8.655 (the article's 0.05 deg rounding times 0.85, plus the stroke's).
     assert rows["wingtip_clearance"]["margin"] == pytest.approx(0.85 * 197.6 - 159.34, abs=0.1)
     assert not any(r["violated"] for r in rows.values())
 
 
 def test_eq14_fast_model_agrees_with_the_exact_model_near_table2():
     """Eq. 14 was fitted by the article near Table 2 (r3 = 1.785, d = 10.15):
-    within 0.6 deg there, over k_r from 1.1 to 1.8."""
+    within 0.12 deg there, over k_r from 1.1 to 1.8: the worst error today is
+    0.038 deg, so the tolerance is about 3x it."""
     for kr in np.linspace(1.1, 1.8, 8):
         exact = np.degrees(simulate(Design(kr * 1.285, 1.285, 1.785, 10.15, 40), 720).stroke_left)
-        assert eq14_stroke_deg(kr * 1.285, 1.285) == pytest.approx(exact, abs=0.6)
+        assert eq14_stroke_deg(kr * 1.285, 1.285) == pytest.approx(exact, abs=0.12)
 
 
 def test_eq14_drifts_where_it_was_not_fitted():

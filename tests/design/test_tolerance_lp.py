@@ -11,7 +11,7 @@ SQUARE = (np.array([[1, 0], [0, 1], [-1, 0], [0, -1]]), np.array([1, 1, 0, 0]))
 def test_unit_square_centre_and_half_width():
     t, c, binding = chebyshev_box(*SQUARE)
     assert t == pytest.approx(0.5, abs=1e-7)
-    np.testing.assert_allclose(c, [0.5, 0.5], atol=1e-6)
+    np.testing.assert_allclose(c, [0.5, 0.5], rtol=0, atol=1e-6)
     assert sorted(binding) == [0, 1, 2, 3]
 
 
@@ -26,12 +26,12 @@ def test_triangle_box_touches_the_hypotenuse_with_both_corners():
     A = np.array([[-1, 0], [0, -1], [1, 1]])
     t, c, _ = chebyshev_box(A, np.array([0, 0, 1]))
     assert t == pytest.approx(0.25, abs=1e-7)
-    np.testing.assert_allclose(c, [0.25, 0.25], atol=1e-6)
+    np.testing.assert_allclose(c, [0.25, 0.25], rtol=0, atol=1e-6)
 
 
 def test_trust_region_limits_the_move():
     t, c, _ = chebyshev_box(*SQUARE, center=[0.1, 0.5], trust=0.1)
-    np.testing.assert_allclose(c, [0.2, 0.5], atol=1e-6)
+    np.testing.assert_allclose(c, [0.2, 0.5], rtol=0, atol=1e-6)
     assert t == pytest.approx(0.2, abs=1e-7)
 
 

@@ -17,14 +17,16 @@ def test_tangent_line_touches_both_circles_on_the_stated_sides(crossed):
     r_from, r_to = rng.uniform(0.5, 2, n), rng.uniform(0, 2, n)
     t = common_tangent(dx, dy, r_from, r_to, crossed)
     x0, y0 = r_from * np.cos(t.psi), r_from * np.sin(t.psi)  # touching point on "from"
+    # Errors today over the 500 pairs: 4.4e-16, 2.9e-15 and 3.6e-15 mm; the
+    # tolerances are about 3x.
     # "from" (at the origin) lies on the right: signed distance -r_from.
-    np.testing.assert_allclose(signed_distance(0, 0, t.psi, x0, y0), -r_from, atol=1e-12)
+    np.testing.assert_allclose(signed_distance(0, 0, t.psi, x0, y0), -r_from, rtol=0, atol=1.5e-15)
     side = 1.0 if crossed else -1.0
-    np.testing.assert_allclose(signed_distance(dx, dy, t.psi, x0, y0), side * r_to, atol=1e-12)
+    np.testing.assert_allclose(signed_distance(dx, dy, t.psi, x0, y0), side * r_to, rtol=0, atol=9e-15)
     # The length runs to the foot of the other centre's perpendicular.
     ux, uy = np.sin(t.psi), -np.cos(t.psi)  # direction of travel
     along = (dx - x0) * ux + (dy - y0) * uy
-    np.testing.assert_allclose(along, t.length, atol=1e-12)
+    np.testing.assert_allclose(along, t.length, rtol=0, atol=1.1e-14)
 
 
 def test_reference_angle_keeps_psi_continuous_through_pi():
@@ -34,5 +36,6 @@ def test_reference_angle_keeps_psi_continuous_through_pi():
 
 
 def test_relative_angle_is_signed():
-    assert relative_angle(1, 0, 0, 1) == pytest.approx(np.pi / 2)
-    assert relative_angle(1, 0, 0, -1) == pytest.approx(-np.pi / 2)
+    assert relative_angle(1, 0, 0, 1) == pytest.approx(np.pi / 2, abs=1e-15)
+    assert relative_angle(1, 0, 0, -1) == pytest.approx(-np.pi / 2, abs=1e-15)
+    assert relative_angle(1, 0, -1, 1e-300) == pytest.approx(np.pi, abs=1e-15)  # (-pi, pi]

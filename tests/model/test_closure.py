@@ -44,9 +44,10 @@ def test_rebuilt_string_has_length_L(table2, side, alpha):
     theta = loop.theta
     wound = r1 * (theta - psi_a) + r1 * (theta - psi_d)  # both strands, same sense
     total = np.linalg.norm(Bp - A) + np.linalg.norm(Cp - D) + r3 * wrap + wound
-    assert total == pytest.approx(L, abs=1e-12)
-    assert loop.psi_ext == pytest.approx(psi_a, abs=1e-12)
-    assert loop.psi_crossed == pytest.approx(psi_d, abs=1e-12)
+    # Errors today, worst of the 12 cases: 7.1e-15 mm, 8.9e-16 and 2.2e-16 rad.
+    assert total == pytest.approx(L, abs=2.2e-14)
+    assert loop.psi_ext == pytest.approx(psi_a, abs=3e-15)
+    assert loop.psi_crossed == pytest.approx(psi_d, abs=3e-15)
 
 
 def test_loops_leave_the_top_of_the_left_and_bottom_of_the_right_roller(table2):
@@ -73,7 +74,7 @@ def test_point_bearing_is_one_string_of_half_length(table2):
     tangent = np.sqrt(dist**2 - point.r1**2)
     expected = np.arctan2(y, x) + np.arccos(point.r1 / dist) + (point.L / 2 - tangent) / point.r1
     got = drive_loop(alpha, "left", *point.as_vector()).theta
-    np.testing.assert_allclose(got, expected, atol=1e-12)
+    np.testing.assert_allclose(got, expected, rtol=0, atol=1.1e-14)  # 3.6e-15 rad today
 
 
 def test_r3_to_zero_is_continuous(table2):
@@ -87,11 +88,6 @@ def test_r3_to_zero_is_continuous(table2):
     # First order in r3: each tenfold step shrinks the gap about tenfold.
     ratios = np.array(errs[:-1]) / np.array(errs[1:])
     assert np.all((ratios > 8) & (ratios < 12))
-
-
-def test_symbols_and_arrays_share_one_definition(table2):
-    loop = drive_loop(np.zeros(3), "left", *table2.as_vector())
-    assert np.shape(loop.theta) == (3,)
 
 
 def test_bad_side_is_refused(table2):

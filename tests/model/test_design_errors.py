@@ -55,11 +55,35 @@ def test_near_limit_designs_give_finite_numbers_not_nan():
 def test_the_string_is_shortest_of_reach_at_crank_angle_zero(r3):
     """check_closes and string_needed test one angle; the whole turn agrees."""
     from optdesign.model.closure import drive_loop
-    from optdesign.model.symbolic import string_needed
 
     design = Design(1.7, 1.2, r3, 10.15, 34.7)
     alpha = np.linspace(0, 2 * np.pi, 7200, endpoint=False)
     spare = drive_loop(alpha, "left", *design.as_vector()).spare
     assert np.argmin(spare) == 0
-    assert design.L - spare.min() == pytest.approx(string_needed(1.7, 1.2, r3, 10.15), abs=1e-12)
-    assert spare.min() == pytest.approx(drive_loop(alpha, "right", *design.as_vector()).spare.min(), abs=1e-9)
+    # 3.6e-15 mm today: the right roller reaches as far, half a turn later.
+    assert spare.min() == pytest.approx(drive_loop(alpha, "right", *design.as_vector()).spare.min(), abs=1.1e-14)
+
+
+@pytest.mark.parametrize("r3", [0.0, 0.5, 1.9])
+def test_string_needed_is_the_loop_rebuilt_with_E_at_the_external_touching_point(r3):
+    """Rebuilt by hand at crank angle 0 (bearing at x = r0): both straight
+    strands, the bearing's far-side arc, and the crossed strand's wound arc
+    from D round to A, where E sits. With a point bearing both strands are
+    the one tangent from the pin: 2 sqrt((d + r0)^2 - r1^2). Errors today are
+    at most 7.1e-15 mm (r3 = 1.9)."""
+    from optdesign.model.symbolic import string_needed
+    from tests.model.test_closure import touching_angle
+
+    r0, r1, d = 1.7, 1.2, 10.15
+    if r3 == 0.0:
+        need = 2 * np.sqrt((d + r0) ** 2 - r1**2)
+    else:
+        psi_a = touching_angle(-d, 0, r0, 0, r1, r3, -1)
+        psi_d = touching_angle(-d, 0, r0, 0, r1, r3, +1)
+        A = np.array([-d + r1 * np.cos(psi_a), r1 * np.sin(psi_a)])
+        D = np.array([-d + r1 * np.cos(psi_d), r1 * np.sin(psi_d)])
+        Bp = np.array([r0 + r3 * np.cos(psi_a), r3 * np.sin(psi_a)])
+        Cp = np.array([r0 - r3 * np.cos(psi_d), -r3 * np.sin(psi_d)])
+        wrap = (np.arctan2(Bp[1], Bp[0] - r0) - np.arctan2(Cp[1], Cp[0] - r0)) % (2 * np.pi)
+        need = np.linalg.norm(Bp - A) + np.linalg.norm(Cp - D) + r3 * wrap + r1 * (psi_a - psi_d)
+    assert string_needed(r0, r1, r3, d) == pytest.approx(need, abs=2.2e-14)

@@ -6,15 +6,17 @@ from optdesign.model.closure import drive_loop
 
 
 def test_left_and_right_sides_are_point_symmetric(table2):
-    """Right side at alpha = left side at alpha - pi, turned by pi."""
+    """Right side at alpha = left side at alpha - pi, turned by pi. Errors
+    today: 5.3e-15 rad (angles), 8.9e-16 rad (stroke), 0 (turning points);
+    the tolerances are about 3x, or a few ulps where the error is 0."""
     alpha = np.linspace(0, 2 * np.pi, 1000, endpoint=False)
     p = table2.as_vector()
     right = drive_loop(alpha, "right", *p).theta
     left_shifted = drive_loop(alpha - np.pi, "left", *p).theta + np.pi
-    np.testing.assert_allclose(right, left_shifted, atol=1e-12)
+    np.testing.assert_allclose(right, left_shifted, rtol=0, atol=2e-14)
     k = simulate(table2)
-    assert k.stroke_right == pytest.approx(k.stroke_left, abs=1e-11)
-    assert (k.right.alpha_max - k.left.alpha_max) % (2 * np.pi) == pytest.approx(np.pi, abs=1e-9)
+    assert k.stroke_right == pytest.approx(k.stroke_left, abs=3e-15)
+    assert (k.right.alpha_max - k.left.alpha_max) % (2 * np.pi) == pytest.approx(np.pi, abs=2e-15)
 
 
 def test_far_field_stroke_is_2_r0_over_r1():
@@ -33,11 +35,12 @@ def test_point_bearing_stroke_is_exactly_2_r0_over_r1_at_any_d(d):
     string (its level sets are involutes of the roller), and the pin's circle
     meets a tangent line through its centre at two opposite points, so the
     stroke is exactly the diameter 2 r0 over r1, and the turning points are
-    half a turn apart."""
+    half a turn apart. Errors today: stroke 1.9e-14 rad at worst (d = 1e3),
+    half turn 4.4e-16 rad."""
     design = Design(r0=1.7, r1=1.2, r3=0.0, d=d, L=2 * d + 10)
     k = simulate(design, 720)
-    assert k.stroke_left == pytest.approx(2 * 1.7 / 1.2, abs=1e-12)
-    assert (k.left.alpha_max - k.left.alpha_min) % (2 * np.pi) == pytest.approx(np.pi, abs=1e-9)
+    assert k.stroke_left == pytest.approx(2 * 1.7 / 1.2, abs=6e-14)
+    assert (k.left.alpha_max - k.left.alpha_min) % (2 * np.pi) == pytest.approx(np.pi, abs=2e-15)
 
 
 def test_far_field_needs_no_cam():
@@ -65,35 +68,48 @@ def test_turning_points_are_stationary(table2):
 
 
 def test_mismatch_is_the_even_harmonic_of_one_roller(table2):
-    """Both strings taut at once exactly when theta_L(a) + theta_L(a - pi) is constant."""
+    """Both strings taut at once exactly when theta_L(a) + theta_L(a - pi) is
+    constant. Errors today: 4.6e-15 and 5.3e-15 rad."""
     k = simulate(table2, 720)
     p = table2.as_vector()
     s = k.theta_left + drive_loop(k.alpha - np.pi, "left", *p).theta
-    np.testing.assert_allclose(k.mismatch - k.mismatch.mean(), -(s - s.mean()), atol=1e-12)
-    np.testing.assert_allclose(k.mismatch[:360], k.mismatch[360:], atol=1e-12)  # pi-periodic
+    np.testing.assert_allclose(k.mismatch - k.mismatch.mean(), -(s - s.mean()), rtol=0, atol=1.6e-14)
+    np.testing.assert_allclose(k.mismatch[:360], k.mismatch[360:], rtol=0, atol=1.6e-14)  # pi-periodic
 
 
-def test_stuck_slack_is_string_length_for_the_best_assembly(table2):
+def test_stuck_slack_is_centred_for_the_best_assembly(table2):
     k = simulate(table2)
-    np.testing.assert_allclose(k.stuck_slack, -2 * table2.r1 * k.mismatch, atol=1e-15)
     # Centred on the exact extremes; the 0.1 deg grid's own extremes lie
-    # inside them by O(h^2), about 1e-7 mm here.
-    assert k.stuck_slack.max() == pytest.approx(-k.stuck_slack.min(), abs=1e-6)
-    assert k.stuck_slack_peak == pytest.approx(np.max(np.abs(k.stuck_slack)), abs=1e-6)
+    # inside them by O(h^2): 1.1e-7 mm (centring) and 1.7e-8 mm (peak) today.
+    assert k.stuck_slack.max() == pytest.approx(-k.stuck_slack.min(), abs=3.5e-7)
+    assert k.stuck_slack_peak == pytest.approx(np.max(np.abs(k.stuck_slack)), abs=5e-8)
     assert k.stuck_slack_peak >= np.max(np.abs(k.stuck_slack))
+    # Peak = r1 times the spread of S = theta_L(a) + theta_L(a - pi), from the
+    # closure alone on a fine grid (1e-3 deg: O(h^2) ~ 1e-11 mm).
+    fine = np.linspace(0, np.pi, 180001)
+    p = table2.as_vector()
+    S = drive_loop(fine, "left", *p).theta + drive_loop(fine - np.pi, "left", *p).theta
+    assert k.stuck_slack_peak == pytest.approx(table2.r1 * np.ptp(S), abs=1e-10)
     coarse = simulate(table2, 36)  # refinement makes the peak independent of the grid
-    assert coarse.stuck_slack_peak == pytest.approx(k.stuck_slack_peak, abs=1e-12)
+    assert coarse.stuck_slack_peak == pytest.approx(k.stuck_slack_peak, abs=7e-15)  # 2.2e-15 today
 
 
-def test_flapping_angles_are_mirror_images_within_the_mismatch(table2):
+def test_flapping_angles_are_point_symmetric_and_centred(table2):
+    """The right wing does what the left did half a turn earlier:
+    flap_right(a) + flap_left(a - pi) is constant (1.2e-14 rad spread today).
+    The left flaps about zero (mid-stroke): its grid extremes are +-stroke/2
+    to O(h^2), 1.3e-7 rad today."""
     k = simulate(table2)
-    np.testing.assert_allclose(k.flap_left - k.flap_right, k.mismatch, atol=1e-12)
-    assert np.ptp(k.flap_left) == pytest.approx(k.stroke_left, abs=1e-5)
+    assert np.ptp(k.flap_right + np.roll(k.flap_left, k.alpha.size // 2)) < 4e-14
+    assert k.flap_left.max() == pytest.approx(k.stroke_left / 2, abs=4e-7)
+    assert -k.flap_left.min() == pytest.approx(k.stroke_left / 2, abs=4e-7)
 
 
 def test_string_length_only_shifts_the_angle(table2):
+    """dl more string turns the roller back by dl / (2 r1) (two strands).
+    Errors today: 2.2e-15 rad, 0, 6.4e-15 mm."""
     a = simulate(table2, 720)
     b = simulate(table2.with_(L=40.0), 720)
-    np.testing.assert_allclose(b.theta_left - a.theta_left, (40.0 - 34.7) / (2 * 1.2), atol=1e-12)
-    assert b.stroke_left == pytest.approx(a.stroke_left, abs=1e-12)
-    np.testing.assert_allclose(b.stuck_slack, a.stuck_slack, atol=1e-12)
+    np.testing.assert_allclose(b.theta_left - a.theta_left, (40.0 - 34.7) / (2 * 1.2), rtol=0, atol=7e-15)
+    assert b.stroke_left == pytest.approx(a.stroke_left, abs=2e-15)
+    np.testing.assert_allclose(b.stuck_slack, a.stuck_slack, rtol=0, atol=2e-14)
