@@ -1,3 +1,4 @@
+import numpy as np
 import pytest
 
 from optdesign.design.constraints import evaluate
@@ -14,14 +15,20 @@ def test_max_tolerance_moves_to_a_feasible_centre_with_more_tolerance(ye2023):
     assert t > 3 * o.baseline.tolerance.t_mm
     # The stroke band (+-1 deg) is what limits it: both of its sides bind.
     assert set(o.optimum.tolerance.binding) == {"stroke_min", "stroke_max"}
+    # So the stroke sits mid-band and t = 1 deg / |grad stroke|_1, the
+    # gradient by central differences of the exact model (3.0e-9 relative
+    # apart today).
+    from tests.design.test_tolerance_exact import stroke_gradient_fd
+
+    g = stroke_gradient_fd(o.optimum.design)
+    assert t == pytest.approx(1.0 / np.abs(g).sum(), rel=1e-8)
 
 
 def test_reported_tolerance_holds_at_the_box_corners(ye2023, table2):
-    """Every corner of the +-t box keeps the linearised margins >= 0, and
-    the exact ones too, to second order."""
+    """Every corner of the +-t box keeps the linearised margins >= 0, and t
+    is the closed form of the box LP at a fixed centre. (The exact margins
+    at the corners: test_tolerance_exact.py.)"""
     import itertools
-
-    import numpy as np
 
     tol = tolerance_at(ye2023, table2)
     x0, A, b, names = linearised(ye2023, table2)

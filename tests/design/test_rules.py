@@ -1,0 +1,89 @@
+"""Rules that no other test ran: the clearance readings, the string-length
+rule, the max_margin objective's value, units, and the region slices' tie of
+d to the span limit. Expected values are worked by hand from the problem."""
+
+import numpy as np
+import pytest
+
+from optdesign.design.constraints import constraints_for, evaluate
+from optdesign.design.search import STRING_ALLOWANCE, objective_value, string_length
+from optdesign.report.regions import slice_margins, ties_d_to_span
+
+
+def with_wing(problem, **changes):
+    return problem.model_copy(update={"wing": problem.wing.model_copy(update=changes)})
+
+
+def test_fixed_clearance_reading_uses_the_given_angle(ye2023, table2):
+    problem = with_wing(ye2023, clearance_reading="fixed", theta_allow_max_deg=190.0)
+    rows = {r["name"]: r for r in evaluate(problem, table2)}
+    w = rows["wingtip_clearance"]
+    assert w["bound"] == pytest.approx(0.85 * 190.0, abs=1e-12)  # d and r1 play no part
+    assert w["margin"] == pytest.approx(0.85 * 190.0 - w["value"], abs=1e-12)
+    assert w["value"] == pytest.approx(159.34, abs=0.01)  # the stroke
+
+
+def test_no_clearance_reading_drops_the_rule(ye2023, table2):
+    problem = with_wing(ye2023, clearance_reading="none")
+    names = [c.name for c in constraints_for(problem)]
+    assert "wingtip_clearance" not in names
+    assert len(names) == len(constraints_for(ye2023)) - 1
+
+
+def test_units_and_senses_of_every_constraint(ye2023):
+    deg = {"wingtip_clearance", "stroke_min", "stroke_max"}
+    for c in constraints_for(ye2023):
+        assert c.unit == ("deg" if c.name in deg else "mm"), c.name
+        assert c.sense == (">=" if c.name in {"roller_min", "bearing_min", "stroke_min"} else "<="), c.name
+        assert c.kind == {"stroke_min": "requirement", "stroke_max": "requirement",
+                          "string_reaches": "closure"}.get(c.name, "sizing"), c.name
+
+
+def test_max_stroke_drops_the_upper_stroke_limit(ye2023):
+    names = {c.name for c in constraints_for(ye2023, "max_stroke")}
+    assert "stroke_min" in names and "stroke_max" not in names
+
+
+def test_max_margin_value_is_the_smallest_normalised_sizing_margin(ye2023, table2):
+    """Table 2 in ye2023: bearing width (7.5 - 2 (1.7 + 1.9)) / 7.5 = 0.04 is
+    the smallest of the sizing margins; next come flapping span
+    (160 - 2 (65 + 10.15 + 1.2)) / 160 = 0.0456 and wingtip clearance; the
+    stroke margins (requirements, 0.0019) do not count."""
+    assert objective_value(ye2023, "max_margin", table2) == pytest.approx(0.3 / 7.5, abs=1e-12)
+    rows = {r["name"]: r for r in evaluate(ye2023, table2, "max_margin")}
+    assert rows["flapping_span"]["normalised_margin"] == pytest.approx(7.3 / 160, abs=1e-12)
+    assert rows["stroke_min"]["normalised_margin"] < 0.04
+
+
+def test_string_length_keeps_the_baseline_or_reaches_with_an_allowance(ye2023):
+    """Point bearing: the shortest string is 2 sqrt((d + r0)^2 - r1^2)."""
+    b = ye2023.bounds.L
+    assert (b.lower, b.upper) == (20.0, 40.0)
+    assert string_length(ye2023, 1.7, 1.2, 0.0, 10.15) == 34.7  # 23.58 mm needed: the baseline's L
+    short = ye2023.model_copy(update={"design": ye2023.design.model_copy(update={"L": 20.0})})
+    need = 2 * np.sqrt((12.0 + 3.0) ** 2 - 1.2**2)  # 29.904 mm > 20
+    assert string_length(short, 3.0, 1.2, 0.0, 12.0) == pytest.approx(need + STRING_ALLOWANCE, abs=1e-12)
+    assert STRING_ALLOWANCE == 1.0
+    assert 2 * np.sqrt(23.0**2 - 1.2**2) > 40.0  # d = 20 needs more than bounds.L allows: clipped
+    assert string_length(short, 3.0, 1.2, 0.0, 20.0) == 40.0
+    high = short.model_copy(update={"bounds": short.bounds.model_copy(update={"L": b.model_copy(update={"lower": 35.0})})})
+    assert string_length(high, 3.0, 1.2, 0.0, 12.0) == 35.0  # and up to its lower end
+
+
+def test_region_slices_tie_d_to_the_span_only_where_it_binds(ye2023):
+    span = ye2023.envelope.D_span
+    at_limit = {"r0": 1.2, "r1": 0.8, "r3": 2.5, "d": span / 2 - 0.8}
+    inside = dict(at_limit, d=at_limit["d"] - 0.5)
+    assert ties_d_to_span(ye2023, at_limit, "r0", "r1")
+    assert ties_d_to_span(ye2023, at_limit, "r1", "r3")
+    assert not ties_d_to_span(ye2023, at_limit, "r0", "d")  # d on an axis
+    assert not ties_d_to_span(ye2023, at_limit, "r0", "r3")  # r1 fixed: nothing to follow
+    assert not ties_d_to_span(ye2023, inside, "r0", "r1")
+    X, Y, stroke, margins = slice_margins(ye2023, "min_mismatch", at_limit, "r0", "r1", n=9)
+    closes = np.isfinite(stroke)
+    assert closes.sum() > 20
+    # d = D_span/2 - r1 everywhere: the span constraint holds with equality.
+    np.testing.assert_allclose(margins["span"][closes], 0.0, rtol=0, atol=1e-12)
+    X, Y, stroke, margins = slice_margins(ye2023, "min_mismatch", inside, "r0", "r1", n=9)
+    closes = np.isfinite(stroke)
+    np.testing.assert_allclose(margins["span"][closes], span - 2 * (inside["d"] + Y[closes]), rtol=0, atol=1e-12)

@@ -1,0 +1,19 @@
+"""Loaded only by `make mutants` (pyproject's [tool.mutmut] pytest_add_cli_args).
+
+mutmut forks each mutant's run from a process that has already run the
+tests, so CasADi Functions built once and cached (model/symbolic.py,
+design/tolerance.py) would keep the unmutated code and hide every mutant in
+the code that builds them. Clear those caches before each test."""
+
+import pytest
+
+
+@pytest.fixture(autouse=True)
+def _fresh_casadi_functions():
+    from optdesign.design import tolerance
+    from optdesign.model import symbolic
+
+    for fn in (symbolic.theta_function, symbolic.pair_sum_function, symbolic.stroke_function,
+               symbolic.peak_gradient_function, tolerance._margin_function):
+        fn.cache_clear()
+    yield
