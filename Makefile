@@ -5,7 +5,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed
 BIN := $(VENV)/bin
 
-.PHONY: optimize test benchmark clean-venv
+.PHONY: optimize test benchmark clean-venv mutants
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -21,6 +21,15 @@ test: $(STAMP)
 
 benchmark: $(STAMP)
 	for b in benchmarks/*.py; do $(BIN)/python $$b || exit 1; done
+
+# Mutation testing of geometry/, model/ and design/constraints.py with the
+# fast tests ([tool.mutmut] in pyproject.toml); slow, so not part of CI.
+# Survivors: `$(BIN)/mutmut results`, one diff: `$(BIN)/mutmut show NAME`.
+mutants: $(STAMP)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[test,mutation]'
+	rm -rf mutants
+	$(BIN)/mutmut run --max-children 2
+	$(BIN)/mutmut export-cicd-stats && cat mutants/mutmut-cicd-stats.json
 
 clean-venv:
 	rm -rf $(VENV)

@@ -43,22 +43,24 @@ def recover(truth, design, nodes, harmonics):
 def test_recovers_an_eccentric_circle(table2):
     truth = FourierSupport.circle(1.25, 4, dx=0.06, dy=0.03)
     contact, wave = recover(truth, table2, 72, 4)
-    assert contact < 1e-6 and wave < 1e-8
+    # 4.3e-8 mm and 2.0e-11 rad today (IPOPT's tolerance 1e-10): about 3x.
+    assert contact < 1.3e-7 and wave < 6e-11
 
 
 def test_error_falls_geometrically_with_nodes():
     """Claim: with K = N / 12 harmonics the error falls geometrically in N, as
     the ellipse's Fourier coefficients do (by ((a - b)/(a + b))^2 per two
     harmonics), until IPOPT's tolerance: the re-simulated waveform more than
-    tenfold per doubling of N, the contact curve more than threefold, to 1 um
-    at N = 96. (The contact curve converges less cleanly, and beyond K ~ 12
+    tenfold per doubling of N, the contact curve more than threefold. Today
+    at N = 48 / 96: contact 1.1e-3 / 2.4e-4 mm (4.6x), waveform 3.2e-7 /
+    1.4e-9 rad (220x); the N = 96 bounds are 3x those. (The contact curve converges less cleanly, and beyond K ~ 12
     not at all: the waveform pins the profile down only where the string
     touches it, so the inverse problem is ill-conditioned.)"""
     design = Design(1.7, 1.2, 1.9, 10.15, 34.7)
     truth = ellipse()
     (c48, w48), (c96, w96) = (recover(truth, design, n, n // 12) for n in (48, 96))
     assert c96 < c48 / 3 and w96 < w48 / 10
-    assert c96 < 1e-3 and w96 < 1e-7
+    assert c96 < 7.2e-4 and w96 < 4.3e-9
 
 
 def test_cam_beats_the_circle_at_equal_stroke(table2):

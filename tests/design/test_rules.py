@@ -87,3 +87,76 @@ def test_region_slices_tie_d_to_the_span_only_where_it_binds(ye2023):
     X, Y, stroke, margins = slice_margins(ye2023, "min_mismatch", inside, "r0", "r1", n=9)
     closes = np.isfinite(stroke)
     np.testing.assert_allclose(margins["span"][closes], span - 2 * (inside["d"] + Y[closes]), rtol=0, atol=1e-12)
+
+
+def test_constraint_texts_state_the_article_rules(ye2023):
+    """What reports and failure messages print, for ye2023 (Table 1's
+    envelope, redundancy 0.85, stroke 160 +- 1 deg, bounds.L up to 40)."""
+    texts = {c.name: (c.equation, c.text) for c in constraints_for(ye2023)}
+    assert texts == {
+        "bearing_width": ("Eq. 10", "2 (r0 + r3) <= D_width"),
+        "roller_width": ("Eq. 10", "2 r1 <= D_width"),
+        "span": ("Eq. 10", "2 (d + r1) <= D_span"),
+        "collision": ("Eq. 10", "r0 + r3 + r1 <= 0.75 d"),
+        "wingtip_clearance": ("Eqs. 7-8", "stroke <= 0.85 theta_allow_max (tip_mirror)"),
+        "flapping_span": ("Eq. 9", "2 (l_w + d + r1) <= D_flapping_span"),
+        "roller_min": ("Eq. 12", "r1 >= 0.8"),
+        "bearing_min": ("Eq. 12", "r3 >= 0.8"),
+        "stroke_min": ("Eq. 11", "stroke >= 159 deg"),
+        "stroke_max": ("Eq. 11", "stroke <= 161 deg"),
+        "string_reaches": ("Eqs. 1, 4", "shortest string that reaches <= 40"),
+    }
+
+
+def test_every_row_of_evaluate_by_hand(ye2023, table2):
+    rows = {r["name"]: r for r in evaluate(ye2023, table2)}
+    r = rows["roller_min"]  # a ">=" row: margin = value - bound
+    assert (r["value"], r["bound"], r["margin"]) == pytest.approx((1.2, 0.8, 0.4), abs=1e-12)
+    assert r["normalised_margin"] == pytest.approx(0.4, abs=1e-12)  # scale 1 mm
+    assert r["sense"] == ">=" and r["unit"] == "mm" and r["kind"] == "sizing"
+    assert r["equation"] == "Eq. 12" and r["text"] == "r1 >= 0.8"
+    assert not r["active"] and not r["violated"]
+    s = rows["stroke_min"]
+    assert s["value"] == pytest.approx(159.338, abs=5e-4) and s["bound"] == 159.0
+    assert s["normalised_margin"] == pytest.approx(s["margin"] / 180.0, abs=1e-15)
+    reach = rows["string_reaches"]
+    assert reach["value"] == pytest.approx(30.2394086, abs=1e-7)  # rebuilt by hand in test_design_errors
+
+
+def test_a_stroke_short_by_a_thousandth_of_a_degree_is_active_not_violated(ye2023, table2):
+    """Normalised by 180 deg, 1e-3 deg is 5.6e-6 < ACTIVE_TOL = 1e-5: active;
+    1e-2 deg (5.6e-5) is violated."""
+    from scipy.optimize import brentq
+
+    from optdesign.model import simulate
+
+    def at(stroke):
+        r0 = brentq(lambda r0: np.degrees(simulate(table2.with_(r0=r0), 720).stroke_left) - stroke, 1.6, 1.75, xtol=1e-14)
+        return {r["name"]: r for r in evaluate(ye2023, table2.with_(r0=r0))}["stroke_min"]
+
+    near = at(159.0 - 1e-3)
+    assert near["margin"] == pytest.approx(-1e-3, abs=1e-9)
+    assert near["active"] and not near["violated"]
+    far = at(159.0 - 1e-2)
+    assert far["violated"] and not far["active"]
+    inside = at(159.0 + 1e-2)
+    assert not inside["violated"] and not inside["active"]
+
+
+def test_without_a_stroke_section_the_baseline_stroke_is_required_within_half_a_degree(ye2023, table2):
+    from optdesign.design.constraints import required_stroke
+
+    problem = ye2023.model_copy(update={"stroke": None})
+    target, tol = required_stroke(problem)
+    assert target == pytest.approx(159.338, abs=5e-4) and tol == 0.5
+    rows = {r["name"]: r for r in evaluate(problem, table2)}
+    assert rows["stroke_min"]["margin"] == pytest.approx(0.5, abs=1e-9)
+    assert rows["stroke_max"]["margin"] == pytest.approx(0.5, abs=1e-9)
+
+
+def test_fast_stroke_model_judges_by_eq14(ye2023, table2):
+    from optdesign.design.constraints import design_quantities
+
+    fast = ye2023.model_copy(update={"stroke": ye2023.stroke.model_copy(update={"model": "fast"})})
+    assert design_quantities(fast, table2).stroke_deg == pytest.approx(112.5 * 1.7 / 1.2 + 0.3, abs=1e-12)
+    assert design_quantities(ye2023, table2).stroke_deg == pytest.approx(159.338, abs=5e-4)

@@ -39,3 +39,13 @@ def test_relative_angle_is_signed():
     assert relative_angle(1, 0, 0, 1) == pytest.approx(np.pi / 2, abs=1e-15)
     assert relative_angle(1, 0, 0, -1) == pytest.approx(-np.pi / 2, abs=1e-15)
     assert relative_angle(1, 0, -1, 1e-300) == pytest.approx(np.pi, abs=1e-15)  # (-pi, pi]
+    s = np.sqrt(0.5)  # from a unit vector off the axes: (s, s) to (0, 1) is +45 deg, to (1, 0) -45 deg
+    assert relative_angle(s, s, 0, 1) == pytest.approx(np.pi / 4, abs=1e-15)
+    assert relative_angle(s, s, 2, 0) == pytest.approx(-np.pi / 4, abs=1e-15)
+
+
+def test_default_reference_is_the_x_axis():
+    """Without ref_angle, psi is measured from +x: a circle 1.2 rad below the
+    axis gives psi = -1.2 + acos(offset / dist), not that plus 2 pi."""
+    t = common_tangent(10 * np.cos(-1.2), 10 * np.sin(-1.2), 1.0, 0.5, False)
+    assert t.psi == pytest.approx(-1.2 + np.arccos(0.5 / 10), abs=1e-15)

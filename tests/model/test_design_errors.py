@@ -87,3 +87,21 @@ def test_string_needed_is_the_loop_rebuilt_with_E_at_the_external_touching_point
         wrap = (np.arctan2(Bp[1], Bp[0] - r0) - np.arctan2(Cp[1], Cp[0] - r0)) % (2 * np.pi)
         need = np.linalg.norm(Bp - A) + np.linalg.norm(Cp - D) + r3 * wrap + r1 * (psi_a - psi_d)
     assert string_needed(r0, r1, r3, d) == pytest.approx(need, abs=2.2e-14)
+
+
+def test_string_too_short_names_its_shortfall():
+    """Table 2 needs 30.2394 mm (rebuilt by hand in the test above)."""
+    with pytest.raises(GeometryError, match=r"L = 20 mm is 10\.24 mm short"):
+        Design(1.7, 1.2, 1.9, 10.15, 20.0)
+    with pytest.raises(GeometryError, match=r"is 0\.001 mm short"):  # checked where it is shortest
+        Design(1.7, 1.2, 1.9, 10.15, 30.239408608822615 - 1e-3)
+    Design(1.7, 1.2, 1.9, 10.15, 30.239408608822615 + 1e-9)
+
+
+def test_crank_grid_needs_eight_points():
+    from optdesign.model.kinematics import crank_grid
+
+    with pytest.raises(ValueError, match="points must be >= 8, got 7"):
+        crank_grid(7)
+    g = crank_grid(8)
+    np.testing.assert_allclose(g, np.arange(8) * np.pi / 4, rtol=0, atol=1e-15)  # no 2 pi end point

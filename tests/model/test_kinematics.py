@@ -29,7 +29,7 @@ def test_far_field_stroke_is_2_r0_over_r1():
     assert errors[0] > 50 * errors[1] > 2500 * errors[2]  # falls like 1/d^2
 
 
-@pytest.mark.parametrize("d", [4.0, 10.15, 1e3])
+@pytest.mark.parametrize("d", [3.0, 4.0, 10.15, 1e3])  # d = 3: the pin swings 0.6 rad off the axis
 def test_point_bearing_stroke_is_exactly_2_r0_over_r1_at_any_d(d):
     """With r3 = 0 the taut angle changes by 1/r1 per mm along the pin's
     string (its level sets are involutes of the roller), and the pin's circle
