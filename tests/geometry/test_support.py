@@ -59,3 +59,31 @@ def test_derivatives_match_finite_differences(ellipse):
 def test_support_of_a_square_is_exact():
     x, y = np.array([1, -1, -1, 1.0]), np.array([1, 1, -1, -1.0])
     np.testing.assert_allclose(support_of_points(x, y, PHI), np.abs(np.cos(PHI)) + np.abs(np.sin(PHI)), rtol=0, atol=1e-15)
+
+
+def test_a_three_lobed_profile_in_closed_form():
+    """h = 1 + 0.04 cos 3 phi + 0.03 sin 3 phi: h' and h'' by hand, and the
+    arc antiderivative H with H' = h + h'' = 1 - 8 (0.04 cos 3 phi + 0.03 sin 3 phi),
+    so H(phi) - H(0) = phi - (8/3) (0.04 sin 3 phi - 0.03 cos 3 phi + 0.03)."""
+    a, b = np.zeros(4), np.zeros(4)
+    a[0], a[3], b[3] = 1.0, 0.04, 0.03
+    p = FourierSupport(a, b)
+    c, s = np.cos(3 * PHI), np.sin(3 * PHI)
+    np.testing.assert_allclose(p.h(PHI), 1 + 0.04 * c + 0.03 * s, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(p.dh(PHI), 3 * (0.03 * c - 0.04 * s), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(p.d2h(PHI), -9 * (0.04 * c + 0.03 * s), rtol=0, atol=2e-15)
+    H = p.arc(PHI) - p.arc(0.0)
+    np.testing.assert_allclose(H, PHI - 8 / 3 * (0.04 * s - 0.03 * c + 0.03), rtol=0, atol=1e-14)
+
+
+def test_support_of_a_triangle_and_a_fitted_off_centre_circle():
+    """Triangle (0, 0), (1, 0), (0, 2): h = max(0, cos, 2 sin). A 2000-gon of
+    the circle of radius 1 at (0.2, -0.1): a1 = 0.2, b1 = -0.1 and no higher
+    harmonics to 1e-16; a0 = 1 less the polygon's mean sagitta, 4.1e-7 mm."""
+    h = support_of_points(np.array([0, 1, 0.0]), np.array([0, 0, 2.0]), PHI)
+    np.testing.assert_allclose(h, np.maximum.reduce([0 * PHI, np.cos(PHI), 2 * np.sin(PHI)]), rtol=0, atol=1e-15)
+    t = np.linspace(0, 2 * np.pi, 2000, endpoint=False)
+    f = fit_support(0.2 + np.cos(t), -0.1 + np.sin(t), 4)
+    assert f.a[0] == pytest.approx(1.0, abs=1.2e-6)
+    np.testing.assert_allclose([f.a[1], f.b[1]], [0.2, -0.1], rtol=0, atol=3e-16)
+    np.testing.assert_allclose(np.r_[f.a[2:], f.b[2:]], 0.0, rtol=0, atol=3e-17)
