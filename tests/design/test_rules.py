@@ -160,3 +160,43 @@ def test_fast_stroke_model_judges_by_eq14(ye2023, table2):
     fast = ye2023.model_copy(update={"stroke": ye2023.stroke.model_copy(update={"model": "fast"})})
     assert design_quantities(fast, table2).stroke_deg == pytest.approx(112.5 * 1.7 / 1.2 + 0.3, abs=1e-12)
     assert design_quantities(ye2023, table2).stroke_deg == pytest.approx(159.338, abs=5e-4)
+
+
+def test_table2_values_bounds_and_normalised_margins_by_hand(ye2023, table2):
+    """Table 2 in ye2023 (D_width 7.5, D_span 25, D_flapping_span 160,
+    l_w 65, collision margin 0.75, minima 0.8, bounds.L up to 40). Each
+    margin is normalised by the constraint's natural size: the envelope
+    dimension, D_span / 2 for the collision rule, 1 mm for the minima,
+    180 deg for angles, the L bound for the string."""
+    from optdesign.model import simulate
+
+    stroke = float(np.degrees(simulate(table2, 720).stroke_left))
+    allow = 0.85 * (360 - 2 * np.degrees(np.arccos(10.15 / 66.2)))
+    need = 30.239408608822615  # rebuilt by hand in test_design_errors
+    expected = {  # name: (value, bound, scale)
+        "bearing_width": (7.2, 7.5, 7.5),
+        "roller_width": (2.4, 7.5, 7.5),
+        "span": (22.7, 25.0, 25.0),
+        "collision": (4.8, 0.75 * 10.15, 12.5),
+        "wingtip_clearance": (stroke, allow, 180.0),
+        "flapping_span": (152.7, 160.0, 160.0),
+        "roller_min": (1.2, 0.8, 1.0),
+        "bearing_min": (1.9, 0.8, 1.0),
+        "stroke_min": (stroke, 159.0, 180.0),
+        "stroke_max": (stroke, 161.0, 180.0),
+        "string_reaches": (need, 40.0, 40.0),
+    }
+    rows = {r["name"]: r for r in evaluate(ye2023, table2)}
+    assert set(rows) == set(expected)
+    for name, (value, bound, scale) in expected.items():
+        r = rows[name]
+        margin = value - bound if r["sense"] == ">=" else bound - value
+        got = (r["value"], r["bound"], r["margin"], r["normalised_margin"])
+        assert got == pytest.approx((value, bound, margin, margin / scale), abs=1e-10), name
+
+
+def test_a_stroke_without_tolerance_is_only_a_minimum(ye2023, table2):
+    problem = ye2023.model_copy(update={"stroke": ye2023.stroke.model_copy(update={"tolerance_deg": None})})
+    rows = {r["name"]: r for r in evaluate(problem, table2)}
+    assert "stroke_max" not in rows
+    assert rows["stroke_min"]["bound"] == 160.0
