@@ -39,9 +39,10 @@ def test_units_and_senses_of_every_constraint(ye2023):
                           "string_reaches": "closure"}.get(c.name, "sizing"), c.name
 
 
-def test_max_stroke_drops_the_upper_stroke_limit(ye2023):
+def test_max_stroke_drops_the_upper_stroke_limit(ye2023, table2):
     names = {c.name for c in constraints_for(ye2023, "max_stroke")}
     assert "stroke_min" in names and "stroke_max" not in names
+    assert "stroke_max" not in {r["name"] for r in evaluate(ye2023, table2, "max_stroke")}
 
 
 def test_max_margin_value_is_the_smallest_normalised_sizing_margin(ye2023, table2):

@@ -28,6 +28,9 @@ def test_off_centre_circle():
     np.testing.assert_allclose(c.radius_of_curvature(PHI), 1.3, rtol=0, atol=1e-15)
     np.testing.assert_allclose(c.arc(PHI), 1.3 * PHI, rtol=0, atol=1e-15)
     assert c.order == 3
+    assert FourierSupport.circle(1.0).order == 0  # a plain circle has no harmonics
+    first = FourierSupport.circle(1.0, 1, dx=0.1, dy=0.2)  # order 1 carries the centre
+    assert (first.a[1], first.b[1]) == (0.1, 0.2)
     with pytest.raises(ValueError, match="order >= 1"):
         FourierSupport.circle(1.0, 0, dx=0.1)
 

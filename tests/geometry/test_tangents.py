@@ -45,7 +45,8 @@ def test_relative_angle_is_signed():
 
 
 def test_default_reference_is_the_x_axis():
-    """Without ref_angle, psi is measured from +x: a circle 1.2 rad below the
-    axis gives psi = -1.2 + acos(offset / dist), not that plus 2 pi."""
-    t = common_tangent(10 * np.cos(-1.2), 10 * np.sin(-1.2), 1.0, 0.5, False)
-    assert t.psi == pytest.approx(-1.2 + np.arccos(0.5 / 10), abs=1e-15)
+    """Without ref_angle, psi is measured from +x, in (-pi, pi] about it: a
+    circle 2.5 rad below the axis gives psi = -2.5 + acos(offset / dist),
+    not that plus 2 pi."""
+    t = common_tangent(10 * np.cos(-2.5), 10 * np.sin(-2.5), 1.0, 0.5, False)
+    assert t.psi == pytest.approx(-2.5 + np.arccos(0.5 / 10), abs=1e-15)

@@ -90,6 +90,12 @@ def test_stuck_slack_is_centred_for_the_best_assembly(table2):
     p = table2.as_vector()
     S = drive_loop(fine, "left", *p).theta + drive_loop(fine - np.pi, "left", *p).theta
     assert k.stuck_slack_peak == pytest.approx(table2.r1 * np.ptp(S), abs=1e-10)
+    # The sign convention from the flapping angles' definitions alone:
+    # stuck_slack = 2 r1 (flap_right - flap_left) = 2 r1 (S(a) - mid S), > 0
+    # (stuck) where both rollers have turned furthest counter-clockwise.
+    S_grid = drive_loop(k.alpha, "left", *p).theta + drive_loop(k.alpha - np.pi, "left", *p).theta
+    mid = 0.5 * (S.max() + S.min())
+    np.testing.assert_allclose(k.stuck_slack, 2 * table2.r1 * (S_grid - mid), rtol=0, atol=3.5e-11)  # 1.1e-11 mm today
     coarse = simulate(table2, 36)  # refinement makes the peak independent of the grid
     assert coarse.stuck_slack_peak == pytest.approx(k.stuck_slack_peak, abs=7e-15)  # 2.2e-15 today
 

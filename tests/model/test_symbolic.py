@@ -85,3 +85,19 @@ def test_point_bearing_stroke_gradient_is_that_of_2_r0_over_r1():
     r0, r1 = 2.5, 0.9
     exact = np.asarray(jac([r0, r1, 0.0, 6.0, 30.0])).ravel()
     np.testing.assert_allclose(exact, [2 / r1, -2 * r0 / r1**2, 0, 0, 0], rtol=0, atol=1e-14)
+
+
+@pytest.mark.parametrize("d", [4.0, 10.15])
+def test_turning_guesses_are_the_point_bearings_turning_points(d):
+    """Numbers in, numbers out (the NLP's start): for r3 = 0 the guesses are
+    exact, pi - asin(r1/d) and -asin(r1/d) for the left roller (the pin on
+    the roller's tangents through the gear centre); the right roller's are
+    half a turn on."""
+    from optdesign.model.symbolic import turning_guesses
+
+    lag = np.arcsin(1.2 / d)
+    assert turning_guesses("left", 1.2, d) == pytest.approx((np.pi - lag, -lag), abs=1e-15)
+    assert turning_guesses("right", 1.2, d) == pytest.approx((2 * np.pi - lag, np.pi - lag), abs=1e-15)
+    k = simulate(Design(1.7, 1.2, 0.0, d, 2 * d + 10), 720)
+    assert k.left.alpha_max == pytest.approx(np.pi - lag, abs=2e-15)
+    assert k.left.alpha_min == pytest.approx(2 * np.pi - lag, abs=2e-15)
