@@ -17,14 +17,16 @@ def test_tangent_line_touches_both_circles_on_the_stated_sides(crossed):
     r_from, r_to = rng.uniform(0.5, 2, n), rng.uniform(0, 2, n)
     t = common_tangent(dx, dy, r_from, r_to, crossed)
     x0, y0 = r_from * np.cos(t.psi), r_from * np.sin(t.psi)  # touching point on "from"
+    # Errors today over the 500 pairs: 4.4e-16, 2.9e-15 and 3.6e-15 mm; the
+    # tolerances are about 3x.
     # "from" (at the origin) lies on the right: signed distance -r_from.
-    np.testing.assert_allclose(signed_distance(0, 0, t.psi, x0, y0), -r_from, atol=1e-12)
+    np.testing.assert_allclose(signed_distance(0, 0, t.psi, x0, y0), -r_from, rtol=0, atol=1.5e-15)
     side = 1.0 if crossed else -1.0
-    np.testing.assert_allclose(signed_distance(dx, dy, t.psi, x0, y0), side * r_to, atol=1e-12)
+    np.testing.assert_allclose(signed_distance(dx, dy, t.psi, x0, y0), side * r_to, rtol=0, atol=9e-15)
     # The length runs to the foot of the other centre's perpendicular.
     ux, uy = np.sin(t.psi), -np.cos(t.psi)  # direction of travel
     along = (dx - x0) * ux + (dy - y0) * uy
-    np.testing.assert_allclose(along, t.length, atol=1e-12)
+    np.testing.assert_allclose(along, t.length, rtol=0, atol=1.1e-14)
 
 
 def test_reference_angle_keeps_psi_continuous_through_pi():
@@ -34,5 +36,17 @@ def test_reference_angle_keeps_psi_continuous_through_pi():
 
 
 def test_relative_angle_is_signed():
-    assert relative_angle(1, 0, 0, 1) == pytest.approx(np.pi / 2)
-    assert relative_angle(1, 0, 0, -1) == pytest.approx(-np.pi / 2)
+    assert relative_angle(1, 0, 0, 1) == pytest.approx(np.pi / 2, abs=1e-15)
+    assert relative_angle(1, 0, 0, -1) == pytest.approx(-np.pi / 2, abs=1e-15)
+    assert relative_angle(1, 0, -1, 1e-300) == pytest.approx(np.pi, abs=1e-15)  # (-pi, pi]
+    s = np.sqrt(0.5)  # from a unit vector off the axes: (s, s) to (0, 1) is +45 deg, to (1, 0) -45 deg
+    assert relative_angle(s, s, 0, 1) == pytest.approx(np.pi / 4, abs=1e-15)
+    assert relative_angle(s, s, 2, 0) == pytest.approx(-np.pi / 4, abs=1e-15)
+
+
+def test_default_reference_is_the_x_axis():
+    """Without ref_angle, psi is measured from +x, in (-pi, pi] about it: a
+    circle 2.5 rad below the axis gives psi = -2.5 + acos(offset / dist),
+    not that plus 2 pi."""
+    t = common_tangent(10 * np.cos(-2.5), 10 * np.sin(-2.5), 1.0, 0.5, False)
+    assert t.psi == pytest.approx(-2.5 + np.arccos(0.5 / 10), abs=1e-15)
