@@ -38,6 +38,17 @@ bounds:                    # assumption
   L: {lower: 20.0, upper: 45.0}
 objective: min_mismatch
 solver: {starts: 8, seed: 0, max_iter: 300, nodes: 90}
+tolerances:                # assumption: none published; a 19 g production vehicle of moulded
+                           # and machined parts, so normal errors with sigma = t/3 (a +-t process band)
+  r0: 0.005                # assumption: as ye2023's machined parts
+  r1: 0.005                # assumption
+  r3: 0.005                # assumption
+  d: 0.01                  # assumption: frame bores of a moulded fuselage, twice the turned parts
+  L: 0.02                  # assumption: a Vectran string stretches more than a machined part errs
+  distribution: normal     # assumption: production process, errors cluster at nominal
+  samples: 20000
+  seed: 0
+  yield: 0.95              # assumption
 plots:
   - [r1, r3]
   - [r0, r1]

@@ -37,6 +37,17 @@ bounds:                    # assumption
   L: {lower: 20.0, upper: 50.0}
 objective: min_mismatch
 solver: {starts: 8, seed: 0, max_iter: 300, nodes: 90}
+tolerances:                # assumption: none published; a laboratory prototype of 3D-printed
+                           # frame and machined gears, so uniform errors, larger where printed
+  r0: 0.005                # assumption: machined gear
+  r1: 0.01                 # assumption: printed refined pulley
+  r3: 0.005                # assumption: machined bearing
+  d: 0.01                  # assumption: printed frame bores
+  L: 0.02                  # assumption: string stretch and knotting
+  distribution: uniform    # assumption
+  samples: 20000
+  seed: 0
+  yield: 0.95              # assumption
 plots:
   - [r1, r3]
   - [r0, r1]

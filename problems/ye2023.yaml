@@ -55,6 +55,16 @@ solver:
   seed: 0
   max_iter: 300
   nodes: 90
+tolerances:                # assumption: +-0.005 mm, uniform, for small machined parts (no source gives them)
+  r0: 0.005                # assumption: bearing-pin position on a machined gear
+  r1: 0.005                # assumption: turned roller
+  r3: 0.005                # assumption: bearing bore/outer radius
+  d: 0.005                 # assumption: bored roller-axle position in the frame
+  L: 0.005                 # assumption: string cut and knotted to length; only closure depends on L
+  distribution: uniform    # assumption: machined parts inside a +-t band, none favoured
+  samples: 20000           # Wilson 95 % half-width ~0.3 % at 95 % yield
+  seed: 0
+  yield: 0.95              # assumption: a designer's usual target
 plots:
   - [r1, r3]
   - [r0, r1]

@@ -48,6 +48,10 @@ class Constraint:
     unit: str
     scale: float  # natural size, for normalised margins and NLP scaling
     kind: str  # "sizing" (Eqs. 6-12), "requirement" (the stroke), "closure"
+    # A limit on the drawing, not on the part as built (what can be made, a
+    # search bound): Monte Carlo does not judge it and the robust search
+    # does not back it off. The built part's closure is judged instead.
+    nominal: bool = False
 
     def margin(self, q):
         v, b = self.value(q), self.bound(q)
@@ -88,9 +92,9 @@ def constraints_for(problem: Problem, objective: str | None = None) -> list[Cons
                    lambda q: 2 * (wing.length + q.d + q.r1), lambda q: env.D_flapping_span,
                    "<=", "mm", env.D_flapping_span, "sizing"),
         Constraint("roller_min", "Eq. 12", f"r1 >= {man.r1_min:g}",
-                   lambda q: q.r1, lambda q: man.r1_min, ">=", "mm", 1.0, "sizing"),
+                   lambda q: q.r1, lambda q: man.r1_min, ">=", "mm", 1.0, "sizing", True),
         Constraint("bearing_min", "Eq. 12", f"r3 >= {man.r3_min:g}",
-                   lambda q: q.r3, lambda q: man.r3_min, ">=", "mm", 1.0, "sizing"),
+                   lambda q: q.r3, lambda q: man.r3_min, ">=", "mm", 1.0, "sizing", True),
     ]
     target, tol = required_stroke(problem)
     lo = target - (tol or 0.0)
@@ -103,8 +107,19 @@ def constraints_for(problem: Problem, objective: str | None = None) -> list[Cons
     L_hi = problem.bounds.L.upper
     c.append(Constraint("string_reaches", "Eqs. 1, 4", f"shortest string that reaches <= {L_hi:g}",
                         lambda q: string_needed(q.r0, q.r1, q.r3, q.d), lambda q: L_hi,
-                        "<=", "mm", L_hi, "closure"))
+                        "<=", "mm", L_hi, "closure", True))
     return c
+
+
+def margins_on(constraints, q: Quantities, closes) -> dict:
+    """Each constraint's margin over arrays of quantities; NaN where no loop closes."""
+    out = {}
+    with np.errstate(invalid="ignore"):
+        for c in constraints:
+            m = np.asarray(c.margin(q), dtype=float) * np.ones(np.shape(closes))
+            m[~closes] = np.nan
+            out[c.name] = m
+    return out
 
 
 def required_stroke(problem: Problem) -> tuple[float, float | None]:

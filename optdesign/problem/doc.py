@@ -30,7 +30,7 @@ def _default(field) -> str:
 
 def rows(model=Problem, prefix=""):
     for name, field in model.model_fields.items():
-        path = prefix + name
+        path = prefix + (field.alias or name)  # the key a problem file uses
         sub = _model_of(field.annotation)
         doc = (sub.__doc__ or "").strip().splitlines() if sub else []
         desc = field.description or (doc[0] if doc else "")

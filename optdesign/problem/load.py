@@ -20,7 +20,7 @@ def _allowed_keys(model: type[BaseModel], loc: tuple) -> list[str]:
             model = ann
         else:
             return []
-    return list(model.model_fields)
+    return [f.alias or n for n, f in model.model_fields.items()]
 
 
 def _describe(err: dict) -> str:

@@ -119,7 +119,7 @@ class Solver(Strict):
 class Cam(Strict):
     """Settings of the cam synthesis (`optdesign cam`)."""
 
-    designs: list[Literal["optimum", "baseline"]] = Field(
+    designs: list[Literal["optimum", "baseline", "robust"]] = Field(
         default_factory=lambda: ["optimum"], description="designs that make optimize gives a cam"
     )
     nodes: int = Field(360, ge=16, le=20000, description="crank nodes of the transcription (even)")
@@ -145,6 +145,26 @@ class Cam(Strict):
         if v % 2:
             raise ValueError(f"nodes must be even, got {v}")
         return v
+
+
+class Tolerances(Strict):
+    """Manufacturing tolerances of the built parts: Monte Carlo yield and the robust search."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True, populate_by_name=True)
+
+    r0: float = Field(0.005, ge=0, le=1, description="error of r0, +-t [mm]")
+    r1: float = Field(0.005, ge=0, le=1, description="error of r1, +-t [mm]")
+    r3: float = Field(0.005, ge=0, le=1, description="error of r3, +-t [mm]")
+    d: float = Field(0.005, ge=0, le=1, description="error of d, +-t [mm]")
+    L: float = Field(0.005, ge=0, le=5, description="error of L (string stretch, assembly), +-t [mm]")
+    distribution: Literal["uniform", "normal"] = Field(
+        "uniform", description="uniform on +-t, or normal with sigma = t/3"
+    )
+    samples: int = Field(20000, ge=100, le=10_000_000, description="Monte Carlo samples of the final verdict")
+    seed: int = Field(0, ge=0, description="seed of the Monte Carlo samples")
+    target_yield: float = Field(
+        0.95, gt=0, lt=1, alias="yield", description="yield the robust design must reach [-]"
+    )
 
 
 class Problem(Strict):
@@ -175,6 +195,7 @@ class Problem(Strict):
     )
     solver: Solver = Solver()
     cam: Cam = Cam()
+    tolerances: Tolerances = Tolerances()
     plots: list[tuple[Literal[VARIABLES], Literal[VARIABLES]]] = Field(
         default_factory=lambda: [("r1", "r3"), ("r0", "r1")],
         description="variable pairs of the feasible-region plots",
