@@ -38,6 +38,19 @@ class Design:
         return replace(self, **changes)
 
 
+def closes_mask(P):
+    """check_closes' conditions on the columns [r0, r1, r3, d, L] of a (5, N)
+    array at once: True where a loop closes (for Monte Carlo builds)."""
+    import numpy as np
+
+    r0, r1, r3, d, L = np.asarray(P, dtype=float)
+    ok = np.all(np.isfinite(P), axis=0) & (r0 > 0) & (r1 > 0) & (d > 0) & (L > 0) & (r3 >= 0)
+    ok &= r0 + r3 + r1 < d
+    with np.errstate(invalid="ignore"):
+        spare = drive_loop(0.0, "left", r0, r1, r3, d, L).spare
+    return ok & (spare >= 0)
+
+
 def check_closes(design: Design) -> None:
     """Raise GeometryError naming the first condition under which no loop closes."""
     for name in PARAMS:

@@ -1,0 +1,112 @@
+"""First-order propagation of the tolerances through exact CasADi derivatives.
+
+For each constraint margin g(p), p = (r0, r1, r3, d, L), and independent
+errors of standard deviation s_i: sigma_g = sqrt(sum_i (dg/dp_i s_i)^2).
+The stroke enters through the crank angles of its turning points, where
+dtheta/dalpha = 0, so its derivative is dtheta/dp at fixed alpha (envelope
+theorem): the margins are written as functions of (p, a_max, a_min) and
+differentiated in p alone. The same Function serves the robust NLP (on its
+own turning-point unknowns) and the numbers at a simulated design.
+"""
+
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from ..model import PARAMS, Design, simulate
+from ..model.symbolic import peak_gradient_function, theta_function, unpack
+from ..problem.schema import Problem, Tolerances
+from .constraints import DEG, Quantities, constraints_for, eq14_stroke_deg, uses_fast_stroke
+
+EPS = 1e-12  # inside the square root: sigma stays differentiable where every dg/dp is 0
+
+
+def sigmas(tol: Tolerances) -> np.ndarray:
+    """Standard deviation of each dimension's error [mm], in PARAMS order:
+    t / sqrt(3) for uniform on +-t, t / 3 for normal."""
+    t = np.array([getattr(tol, n) for n in PARAMS], dtype=float)
+    return t / np.sqrt(3.0) if tol.distribution == "uniform" else t / 3.0
+
+
+def judged(problem: Problem, objective: str | None = None) -> list:
+    """The constraints a built part must meet (not the drawing's limits)."""
+    return [c for c in constraints_for(problem, objective) if not c.nominal]
+
+
+@lru_cache(maxsize=32)
+def _margins(problem_json: str, objective: str):
+    problem = Problem.model_validate_json(problem_json)
+    p = ca.SX.sym("p", len(PARAMS))
+    a_max, a_min = ca.SX.sym("a_max"), ca.SX.sym("a_min")
+    q = unpack(p)
+    stroke = eq14_stroke_deg(q["r0"], q["r1"]) if uses_fast_stroke(problem) else turning_stroke(p, a_max, a_min)
+    cons = judged(problem, objective)
+    g = ca.vertcat(*[c.margin(Quantities(**q, stroke_deg=stroke)) for c in cons])
+    fn = ca.Function("margins", [p, a_max, a_min], [g, ca.jacobian(g, p)], ["p", "a_max", "a_min"], ["g", "J"])
+    return fn, tuple(c.name for c in cons)
+
+
+def margin_function(problem: Problem, objective: str | None = None):
+    """(CasADi Function (p, a_max, a_min) -> (g, dg/dp), constraint names)."""
+    return _margins(problem.model_dump_json(), objective or problem.objective)
+
+
+def sigma_of(J, s):
+    """sigma_g of every row of J (numbers or CasADi), for std devs s."""
+    if isinstance(J, (ca.SX, ca.MX)):
+        Js = J @ ca.diag(ca.DM(s))
+        return ca.sqrt(ca.sum2(Js * Js) + EPS)
+    Js = np.asarray(J) * np.asarray(s)[None, :]
+    return np.sqrt(np.sum(Js * Js, axis=1))
+
+
+def first_order(problem: Problem, design: Design, kinematics=None, objective=None) -> dict:
+    """sigma of every judged margin, and the variance shares of the stroke and
+    the peak stuck/slack by dimension, at ``design``."""
+    k = kinematics or simulate(design, 720)
+    fn, names = margin_function(problem, objective)
+    p = design.as_vector()
+    _, J = fn(p, k.left.alpha_max, k.left.alpha_min)
+    J = np.asarray(J)
+    s = sigmas(problem.tolerances)
+    stroke_grad = _stroke_gradient(p, k.left.alpha_max, k.left.alpha_min)
+    a_hi, a_lo = k.pair_sum_extremes
+    peak_grad = 1e3 * np.asarray(peak_gradient_function()(p, a_hi, a_lo)).ravel()
+    return {
+        "sigma": dict(zip(names, map(float, sigma_of(J, s)))),
+        "constraints": {n: _shares(J[i], s, c.unit) for i, (n, c) in enumerate(zip(names, judged(problem, objective)))},
+        "stroke": _shares(stroke_grad, s, "deg"),
+        "stuck_slack_peak": _shares(peak_grad, s, "um"),
+    }
+
+
+def turning_stroke(p, a_max, a_min):
+    """Stroke [deg] from theta at the two turning-point crank angles."""
+    th = theta_function("left")
+    return DEG * (th(a_max, p)[0] - th(a_min, p)[0])
+
+
+@lru_cache(maxsize=1)
+def _stroke_jacobian():
+    p = ca.SX.sym("p", len(PARAMS))
+    a_max, a_min = ca.SX.sym("a_max"), ca.SX.sym("a_min")
+    stroke = turning_stroke(p, a_max, a_min)
+    return ca.Function("dstroke", [p, a_max, a_min], [ca.gradient(stroke, p)])
+
+
+def _stroke_gradient(p, a_max, a_min) -> np.ndarray:
+    """d(stroke)/dp [deg/mm] at the turning points (envelope theorem)."""
+    return np.asarray(_stroke_jacobian()(p, a_max, a_min)).ravel()
+
+
+def _shares(grad, s, unit) -> dict:
+    """sigma of a figure and each dimension's share of its variance."""
+    terms = (np.asarray(grad) * s) ** 2
+    total = float(terms.sum())
+    return {
+        "sigma": float(np.sqrt(total)),
+        "unit": unit,
+        "gradient_per_mm": dict(zip(PARAMS, map(float, grad))),
+        "share": dict(zip(PARAMS, (float(t / total) if total > 0 else 0.0 for t in terms))),
+    }

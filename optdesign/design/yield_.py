@@ -1,0 +1,182 @@
+"""Monte Carlo yield: builds drawn within the tolerances, each judged by the exact model.
+
+Vectorised over samples x crank angles (model/batch.stroke_and_peak), in
+chunks that bound memory; seeded (numpy default_rng), so a seed gives the
+same builds, and the first n builds of a larger sample are the n-sample
+draw. A build that cannot close (check_closes' conditions) is a failed
+build, not an error.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model import PARAMS, Design
+from ..model.batch import stroke_and_peak
+from ..model.dimensions import closes_mask
+from ..problem.schema import Problem
+from .constraints import Quantities, margins_on
+from .propagation import judged
+
+MC_POINTS = 180  # crank grid that locates the extremes; values are exact (see batch._vertex)
+CHUNK = 1 << 18  # samples x crank angles per chunk: 2 MB a working array
+Z95 = 1.959963984540054
+PERCENTILES = (1, 50, 99)
+
+
+def draw(design: Design, problem: Problem, n: int, seed: int | None = None) -> np.ndarray:
+    """(5, n) builds [r0, r1, r3, d, L]: the design plus independent errors."""
+    tol = problem.tolerances
+    rng = np.random.default_rng(tol.seed if seed is None else seed)
+    t = np.array([getattr(tol, k) for k in PARAMS], dtype=float)
+    if tol.distribution == "uniform":
+        e = rng.uniform(-1.0, 1.0, size=(n, len(PARAMS))) * t
+    else:
+        e = rng.standard_normal(size=(n, len(PARAMS))) * (t / 3.0)
+    return np.asarray(design.as_vector(), dtype=float)[:, None] + e.T
+
+
+def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float]:
+    """Wilson score interval of a proportion k / n."""
+    if n == 0:
+        return 0.0, 1.0
+    p = k / n
+    den = 1.0 + z * z / n
+    mid = (p + z * z / (2 * n)) / den
+    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
+    return float(max(0.0, mid - half)), float(min(1.0, mid + half))
+
+
+@dataclass
+class Builds:
+    """Per-build figures: NaN where the build does not close."""
+
+    P: np.ndarray  # (5, n) dimensions
+    closes: np.ndarray  # bool (n,)
+    stroke_deg: np.ndarray
+    peak_um: np.ndarray
+    margins: dict  # constraint name -> margin (n,), >= 0 met
+
+    @property
+    def passed(self) -> np.ndarray:
+        ok = self.closes.copy()
+        for m in self.margins.values():
+            ok &= np.nan_to_num(m, nan=-1.0) >= 0
+        return ok
+
+
+def judge_builds(problem: Problem, P: np.ndarray, objective=None, points=MC_POINTS, progress=iter) -> Builds:
+    """Stroke, peak stuck/slack and every judged margin of each build
+    (always the exact stroke, also when the search used Eq. 14)."""
+    P = np.asarray(P, dtype=float)
+    n = P.shape[1]
+    closes = closes_mask(P)
+    stroke, peak = np.full(n, np.nan), np.full(n, np.nan)
+    idx = np.flatnonzero(closes)
+    step = max(1, CHUNK // points)
+    for i in progress(range(0, idx.size, step)):
+        j = idx[i : i + step]
+        s, k = stroke_and_peak(P[:, j], points)
+        stroke[j], peak[j] = np.degrees(s), 1e3 * k
+    margins = margins_on(judged(problem, objective), Quantities(*P, stroke_deg=stroke), closes)
+    return Builds(P, closes, stroke, peak, margins)
+
+
+@dataclass
+class YieldResult:
+    design: Design
+    builds: Builds
+    samples: int
+    passed: int
+
+    @property
+    def value(self) -> float:
+        return self.passed / self.samples
+
+    @property
+    def interval(self) -> tuple[float, float]:
+        return wilson(self.passed, self.samples)
+
+    def constraint_yields(self) -> dict:
+        """Each judged constraint on its own (a build that does not close fails all)."""
+        b = self.builds
+        out = {"closes": float(b.closes.mean())}
+        for name, m in b.margins.items():
+            out[name] = float(np.mean(np.nan_to_num(m, nan=-1.0) >= 0))
+        return out
+
+    def limiting(self) -> tuple[str, float]:
+        """The constraint with the lowest yield on its own, and that yield."""
+        name, y = min(self.constraint_yields().items(), key=lambda kv: kv[1])
+        return name, y
+
+    def percentiles(self) -> dict:
+        b = self.builds
+        figures = {"stroke_deg": b.stroke_deg, "stuck_slack_peak_um": b.peak_um}
+        if "wingtip_clearance" in b.margins:
+            figures["wingtip_clearance_margin_deg"] = b.margins["wingtip_clearance"]
+        out = {}
+        for key, v in figures.items():
+            v = v[np.isfinite(v)]
+            out[key] = {f"p{q}": float(np.percentile(v, q)) if v.size else None for q in PERCENTILES}
+        return out
+
+    def summary(self) -> dict:
+        lo, hi = self.interval
+        name, y = self.limiting()
+        return {"yield": self.value, "interval_95": [lo, hi], "samples": self.samples,
+                "limiting": {"name": name, "yield": y}}
+
+
+def monte_carlo(problem: Problem, design: Design, samples: int | None = None, seed: int | None = None,
+                objective=None, points=MC_POINTS, progress=iter) -> YieldResult:
+    """Yield of ``design`` under the problem's tolerances."""
+    n = samples or problem.tolerances.samples
+    builds = judge_builds(problem, draw(design, problem, n, seed), objective, points, progress)
+    return YieldResult(design, builds, n, int(builds.passed.sum()))
+
+
+def regression_shares(builds: Builds, values: np.ndarray, design: Design) -> dict:
+    """Monte Carlo check of the first-order variance shares: least-squares
+    slopes of ``values`` on the errors, each slope^2 var(error) over var(values)."""
+    ok = np.isfinite(values)
+    E = (builds.P[:, ok] - np.asarray(design.as_vector())[:, None]).T
+    y = values[ok] - values[ok].mean()
+    E = E - E.mean(axis=0)
+    slope, *_ = np.linalg.lstsq(E, y, rcond=None)
+    var = float(np.var(y))
+    terms = slope**2 * np.var(E, axis=0)
+    return {
+        "sigma": float(np.sqrt(var)),
+        "gradient_per_mm": dict(zip(PARAMS, map(float, slope))),
+        "share": dict(zip(PARAMS, (float(t / var) if var > 0 else 0.0 for t in terms))),
+    }
+
+
+@dataclass
+class YieldStudy:
+    """The `yield` stage: a design's Monte Carlo yield, with the first-order
+    variance shares (exact CasADi gradients) and their Monte Carlo check."""
+
+    which: str
+    mc: YieldResult
+    first_order: dict
+    mc_shares: dict  # regression_shares of the stroke and the peak
+
+    def influential(self, count: int = 2) -> list[str]:
+        """The dimensions with the largest first-order share of the limiting
+        constraint's variance (of the stroke when every build passes or none closes)."""
+        name, y = self.mc.limiting()
+        fo = self.first_order
+        shares = fo["constraints"][name]["share"] if name in fo["constraints"] and y < 1 else fo["stroke"]["share"]
+        return sorted(shares, key=lambda n: -shares[n])[:count]
+
+
+def yield_study(problem: Problem, design: Design, which: str, samples=None, progress=iter) -> YieldStudy:
+    from .propagation import first_order
+
+    mc = monte_carlo(problem, design, samples, progress=progress)
+    b = mc.builds
+    shares = {"stroke": regression_shares(b, b.stroke_deg, design),
+              "stuck_slack_peak": regression_shares(b, b.peak_um, design)}
+    return YieldStudy(which, mc, first_order(problem, design), shares)
