@@ -15,6 +15,7 @@ from ..model.symbolic import pair_sum_function, theta_function, turning_guesses
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import Opti
 from .constraints import DEG, Quantities, constraints_for, eq14_stroke_deg, uses_fast_stroke
+from .propagation import margin_function, sigma_of, sigmas
 
 OBJECTIVE_UNITS = {
     "min_mismatch": "um",
@@ -35,6 +36,7 @@ class DesignNLP:
     slacks: dict  # constraint name -> elastic slack (elastic mode only)
     L: float
     starters: list = field(default_factory=list)  # (variable, start -> initial value)
+    backoff: object = None  # Opti parameter k of the robust NLP (None: nominal)
 
     def start_from(self, start: dict) -> None:
         for var, guess in self.starters:
@@ -45,10 +47,13 @@ def _p0(start, L):
     return [start[n] for n in VARIABLES] + [L]
 
 
-def build(problem: Problem, objective: str, L: float, elastic: bool = False) -> DesignNLP:
+def build(problem: Problem, objective: str, L: float, elastic: bool = False, robust: bool = False) -> DesignNLP:
     """The NLP. ``elastic``: every constraint may be broken by a slack >= 0 and
     the weighted sum of slacks is minimised, which names the constraints that
-    make a problem infeasible and by how much."""
+    make a problem infeasible and by how much. ``robust``: every constraint a
+    built part must meet is held with a back-off, margin - k sigma_g >= 0,
+    sigma_g the first-order propagation of the tolerances (propagation.py);
+    k is the parameter ``backoff`` (set it with opti.set_value)."""
     opti = Opti()
     b = problem.bounds
     starters = []
@@ -79,9 +84,19 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False) -> 
         stroke_deg = DEG * (hi[0] - lo[0])
 
     q = Quantities(x["r0"], x["r1"], x["r3"], x["d"], L, stroke_deg)
+    backoff, sigma = None, {}
+    if robust:
+        backoff = opti.parameter()
+        opti.set_value(backoff, 0.0)
+        fn, names = margin_function(problem, objective)
+        turning = (a_max, a_min) if not uses_fast_stroke(problem) else (0.0, 0.0)
+        sig = sigma_of(fn(p, *turning)[1], sigmas(problem.tolerances))
+        sigma = {n: sig[i] for i, n in enumerate(names)}
     sizing, slacks, penalty = [], {}, 0
     for c in constraints_for(problem, objective):
         g = c.margin(q)  # >= 0 when met
+        if c.name in sigma:
+            g = g - backoff * sigma[c.name]
         if elastic:
             slacks[c.name] = variable(lambda s, c=c: c.scale, c.scale, lower=0.0)
             weight = REQUIREMENT_WEIGHT if c.kind == "requirement" else 1.0
@@ -91,7 +106,7 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False) -> 
         if c.kind == "sizing":
             sizing.append(g / c.scale)
 
-    nlp = DesignNLP(opti, x, q, None, slacks, L, starters)
+    nlp = DesignNLP(opti, x, q, None, slacks, L, starters, backoff)
     if elastic:
         nlp.objective = penalty
         opti.minimize(penalty)

@@ -8,6 +8,7 @@ from ..model import Design, Kinematics, simulate
 from ..problem.schema import Problem
 from ..solvers import SolveResult
 from .constraints import evaluate
+from .robust import Robustness, robustness
 from .search import baseline_design, objective_value, search
 from .sensitivity import sensitivities
 from .tolerance import Tolerance, centre_design, tolerance_at
@@ -57,6 +58,7 @@ class Outcome:
     result: SolveResult
     optimum: Assessment | None
     baseline: Assessment
+    robust: Robustness | None = None  # None when there is no nominal optimum
 
 
 def optimize(problem: Problem, progress=iter, verbose=False) -> Outcome:
@@ -75,4 +77,5 @@ def optimize(problem: Problem, progress=iter, verbose=False) -> Outcome:
         result = search(problem, objective, progress, verbose)
     baseline = assess(problem, baseline_design(problem), objective)
     optimum = assess(problem, result.design, objective) if result.success else None
-    return Outcome(problem, result, optimum, baseline)
+    robust = robustness(problem, result.design, verbose) if result.success else None
+    return Outcome(problem, result, optimum, baseline, robust)

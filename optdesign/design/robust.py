@@ -1,0 +1,234 @@
+"""The robust design search: constraints held with a back-off k sigma_g in
+the one NLP, k raised until the Monte Carlo yield meets the target.
+
+Only the Monte Carlo yield counts as success, never the NLP's word. Each
+round starts from the previous round's design (the first from the nominal
+optimum), and the baseline; intermediate rounds are judged on a quarter of
+the samples, the verdict on all of them.
+"""
+
+from dataclasses import dataclass, field
+from statistics import NormalDist
+
+from ..model import Design, simulate
+from ..problem.schema import VARIABLES, Problem
+from .constraints import evaluate
+from .nlp import build
+from .search import MAXIMISED, baseline_design, nlp_string_length, objective_value, solve_from
+from .yield_ import YieldResult, monte_carlo
+
+MAX_ROUNDS = 12  # back-off rounds per target
+MIN_STEP = 0.1  # smallest rise of k while no design meets the target
+K_TOL = 0.02  # bracket on k at which the smallest passing k is taken
+K_MAX = 8.0
+TRADEOFF_YIELDS = (0.5, 0.7, 0.8, 0.9, 0.95, 0.99, 0.999)
+
+
+def probit(y: float, n: int) -> float:
+    """Normal quantile of a yield, kept finite at 0 and 1 (half a build)."""
+    return NormalDist().inv_cdf(min(max(y, 0.5 / n), 1.0 - 0.5 / n))
+
+
+@dataclass
+class Point:
+    """One robust optimum at back-off k, judged by Monte Carlo."""
+
+    k: float
+    design: Design
+    objective: float  # exact model, the problem's objective
+    mc: YieldResult
+
+    peak_um: float  # nominal peak stuck/slack, exact model
+
+    def row(self) -> dict:
+        lo, hi = self.mc.interval
+        name, y = self.mc.limiting()
+        return {"k": self.k, **self.design.as_dict(), "objective": self.objective,
+                "stuck_slack_peak_um": self.peak_um, "yield": self.mc.value, "yield_lo": lo,
+                "yield_hi": hi, "samples": self.mc.samples, "limiting": name, "limiting_yield": y}
+
+
+@dataclass
+class Robust:
+    success: bool
+    target: float
+    message: str
+    point: Point | None  # the robust design and its verdict on every sample (None: none found)
+    history: list = field(default_factory=list)  # every Point tried, by k (quick samples)
+    iterations: int = 0
+
+
+class RobustSearch:
+    """The back-off NLP, built once; robust optima by k, each judged by a
+    quick Monte Carlo and kept, so several targets share the work."""
+
+    def __init__(self, problem: Problem, nominal: Design, verbose=False):
+        self.problem, self.nominal, self.verbose = problem, nominal, verbose
+        self.objective = problem.objective if problem.objective != "max_tolerance" else "max_margin"
+        self.nlp = build(problem, self.objective, nlp_string_length(problem), robust=True)
+        self.quick = max(1000, problem.tolerances.samples // 4)
+        self.points: dict[float, Point | None] = {}  # None: no design holds that back-off
+        self.iterations = 0
+
+    def at(self, k: float) -> Point | None:
+        """Robust optimum at back-off k (from the nearest k solved, and the
+        baseline), judged by Monte Carlo on the quick sample."""
+        k = round(float(k), 6)
+        if k in self.points:
+            return self.points[k]
+        done = [q for q in self.points.values() if q is not None]
+        near = min(done, key=lambda q: abs(q.k - k)).design if done else self.nominal
+        found = self._solve(k, [near]) or self._solve(k, [baseline_design(self.problem)])
+        point = None
+        if found is not None:
+            design, value = found
+            peak = 1e3 * simulate(design, 720).stuck_slack_peak
+            point = Point(k, design, value, monte_carlo(self.problem, design, self.quick), peak)
+        self.points[k] = point
+        return point
+
+    def _solve(self, k: float, starts: list[Design]):
+        """Best exact-feasible optimum at back-off k over ``starts``, or None."""
+        self.nlp.opti.set_value(self.nlp.backoff, k)
+        best = None
+        for s in starts:
+            sol, design = solve_from(self.problem, self.nlp, {n: getattr(s, n) for n in VARIABLES}, self.verbose)
+            self.iterations += sol.iterations
+            if not sol.success or design is None:
+                continue
+            if any(r["violated"] for r in evaluate(self.problem, design, self.objective)):
+                continue
+            value = objective_value(self.problem, self.objective, design)
+            better = best is None or (value > best[1] if self.objective in MAXIMISED else value < best[1])
+            if better:
+                best = (design, value)
+        return best
+
+    def smallest_k(self, target: float) -> tuple[Point | None, float]:
+        """The robust optimum of smallest k whose quick yield meets ``target``:
+        k rises by the probit gap until one does, then the bracket closes by
+        regula falsi on probit(yield) (Illinois: a kept end's weight halves),
+        until it is K_TOL wide or the passing yield is within one standard
+        error of the target. Returns (point or None, k reached)."""
+        z = lambda q: probit(q.mc.value, q.mc.samples) - probit(target, self.quick)  # noqa: E731
+        k, last, scale = max(0.0, probit(target, self.quick)), None, {"lo": 1.0, "hi": 1.0}
+        for _ in range(MAX_ROUNDS):
+            if self.at(k) is None and not self._passing(target):
+                return None, k
+            lo, hi = self._bracket(target)
+            if hi is None:
+                k = lo.k + max(MIN_STEP, -z(lo))
+                if k > K_MAX:
+                    return None, k
+                continue
+            se = (target * (1 - target) / hi.mc.samples) ** 0.5
+            if lo is None or hi.k - lo.k <= K_TOL or hi.mc.value - target <= se:
+                return hi, hi.k
+            if last is not None:  # Illinois: an end kept twice running counts half
+                for side, now, before in (("lo", lo.k, last[0]), ("hi", hi.k, last[1])):
+                    scale[side] = scale[side] * 0.5 if now == before else 1.0
+            last = (lo.k, hi.k)
+            zl, zh = z(lo) * scale["lo"], z(hi) * scale["hi"]
+            w = hi.k - lo.k
+            k = lo.k - zl * w / (zh - zl) if zh != zl else lo.k + 0.5 * w
+            k = min(max(k, lo.k + 0.05 * w), hi.k - 0.05 * w)
+        lo, hi = self._bracket(target)
+        return hi, (hi.k if hi else k)
+
+    def _passing(self, target):
+        return [q for q in self.points.values() if q is not None and q.mc.value >= target]
+
+    def _bracket(self, target):
+        """(largest failing k below the smallest passing k, smallest passing k)."""
+        passing = self._passing(target)
+        hi = min(passing, key=lambda q: q.k) if passing else None
+        failing = [q for q in self.points.values() if q is not None and q.mc.value < target
+                   and (hi is None or q.k < hi.k)]
+        lo = max(failing, key=lambda q: q.k) if failing else None
+        return lo, hi
+
+    def history(self) -> list[Point]:
+        return sorted((q for q in self.points.values() if q is not None), key=lambda q: q.k)
+
+
+def robust_search(problem: Problem, nominal: Design, target: float | None = None, verbose=False,
+                  searcher: RobustSearch | None = None) -> Robust:
+    """The robust design at ``target`` (default tolerances.yield): the smallest
+    back-off whose optimum's Monte Carlo yield, on every sample, meets it."""
+    tol = problem.tolerances
+    target = tol.target_yield if target is None else target
+    rs = searcher or RobustSearch(problem, nominal, verbose)
+    for _ in range(MAX_ROUNDS):
+        point, k = rs.smallest_k(target)
+        if point is None:
+            return Robust(False, target, _why_not(rs, target, k), None, rs.history(), rs.iterations)
+        mc = monte_carlo(problem, point.design, tol.samples)  # the verdict, on every sample
+        if mc.value >= target:
+            final = Point(point.k, point.design, point.objective, mc, point.peak_um)
+            lo, hi = mc.interval
+            msg = (f"Monte Carlo yield {100 * mc.value:.2f} % [{100 * lo:.2f}, {100 * hi:.2f}] of "
+                   f"{mc.samples} builds >= target {100 * target:g} % at back-off k = {point.k:.3g}")
+            return Robust(True, target, msg, final, rs.history(), rs.iterations)
+        point.mc = mc  # the full sample says no: that k fails, search on above it
+    return Robust(False, target, _why_not(rs, target, k), None, rs.history(), rs.iterations)
+
+
+def _why_not(rs: RobustSearch, target: float, k: float) -> str:
+    """Name the constraint that limits the yield, and by how much."""
+    done = rs.history()
+    best = max(done, key=lambda q: q.mc.value) if done else None
+    mc = best.mc if best else monte_carlo(rs.problem, rs.nominal, rs.quick)
+    name, alone = mc.limiting()
+    lo, hi = mc.interval
+    where = f"the best robust design (k = {best.k:.3g})" if best else "the nominal optimum"
+    return (f"no design reaches yield {100 * target:g} %: {name} limits it; {where} has Monte Carlo yield "
+            f"{100 * mc.value:.2f} % [{100 * lo:.2f}, {100 * hi:.2f}] ({name} alone {100 * alone:.2f} %), "
+            f"{100 * (target - mc.value):.2f} points short; at back-off k = {k:.3g} no design meets every "
+            "backed-off constraint")
+
+
+def tradeoff(rs: RobustSearch, yields=TRADEOFF_YIELDS, progress=iter) -> list[tuple[float, Point | None]]:
+    """(target, robust optimum of smallest k that meets it on the quick
+    sample, or None) for each target yield: objective against yield."""
+    return [(y, rs.smallest_k(y)[0]) for y in progress(yields)]
+
+
+@dataclass
+class Robustness:
+    """The robust stage's outcome: the robust design, the trade-off, and the
+    baseline's and nominal optimum's yields at the same tolerances."""
+
+    search: Robust
+    tradeoff: list  # (target, Point or None)
+    baseline: YieldResult
+    nominal: YieldResult
+
+
+def robustness(problem: Problem, nominal: Design, verbose=False, progress=iter) -> Robustness:
+    rs = RobustSearch(problem, nominal, verbose)
+    found = robust_search(problem, nominal, searcher=rs)
+    curve = tradeoff(rs, progress=progress)
+    return Robustness(found, curve, monte_carlo(problem, baseline_design(problem)),
+                      monte_carlo(problem, nominal))
+
+
+DESIGNS = ("baseline", "optimum", "robust")
+
+
+def design_for(problem: Problem, which: str, progress=iter, verbose=False) -> Design:
+    """The baseline, the nominal optimum, or the robust design; a search that
+    fails raises SolveFailed (exit 3) with its reason."""
+    from ..errors import SolveFailed
+    from .search import search
+
+    if which == "baseline":
+        return baseline_design(problem)
+    r = search(problem, progress=progress, verbose=verbose)
+    if not r.success:
+        raise SolveFailed(f"{problem.name}: no optimum: {r.message}")
+    if which == "optimum":
+        return r.design
+    found = robust_search(problem, r.design, verbose=verbose)
+    if not found.success:
+        raise SolveFailed(f"{problem.name}: no robust design: {found.message}")
+    return found.point.design
