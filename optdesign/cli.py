@@ -101,11 +101,16 @@ def run_optimize(problem, target: Path, verbose: bool) -> int:
         write_design_outputs(out, o)
         out.remove("failure.json")
     f = o.optimum.figures()
+    rb = o.robust.search
+    robust = (f"robust {rb.point.peak_um:.1f} um at yield {100 * rb.point.mc.value:.2f} %"
+              if rb.success else "NO robust design")
     print(
         f"{problem.name}: {r.objective['name']} = {r.objective['value']:.6g} {r.objective['unit']}; "
         f"stroke {f['stroke_deg']:.3f} deg, peak stuck/slack {f['stuck_slack_peak_um']:.1f} um "
-        f"(baseline {o.baseline.figures()['stuck_slack_peak_um']:.1f}) -> {target}"
+        f"(baseline {o.baseline.figures()['stuck_slack_peak_um']:.1f}; {robust}) -> {target}"
     )
+    if not rb.success:  # the nominal results stand; the robust block says why not
+        raise SolveFailed(f"{problem.name}: {rb.message}")
     return EXIT_OK
 
 
@@ -137,22 +142,37 @@ def cmd_run_all(args) -> int:
     return worst
 
 
+def cmd_yield(args) -> int:
+    from .design.robust import design_for
+    from .design.yield_ import yield_study
+    from .report.output import OutputDir
+    from .report.robust_report import write_yield
+
+    problem = _load(args)
+    if args.samples is not None and args.samples < 100:
+        raise UserError(f"--samples must be >= 100, got {args.samples}")
+    design = design_for(problem, args.design, progress(f"{problem.name}: starts"), args.verbose)
+    study = yield_study(problem, design, args.design, args.samples, progress(f"{problem.name}: Monte Carlo"))
+    target = Path(args.output) if args.output else Path(args.results) / problem.name / f"yield-{args.design}"
+    with OutputDir(target) as out:
+        rec = write_yield(out, problem, study)
+    lo, hi = rec["interval_95"]
+    print(f"{problem.name} ({args.design}): yield {100 * rec['yield']:.2f} % [{100 * lo:.2f}, {100 * hi:.2f}] "
+          f"of {rec['samples']} builds, limited by {rec['limiting']['name']}; most influential: "
+          f"{', '.join(rec['most_influential'])} -> {target}")
+    return EXIT_OK
+
+
 def run_cam_stage(problem, which: str, method: str, target: Path, verbose=False, nodes=None,
                   point_bearing=False, waveform=None, where: str = "") -> int:
     from .cam.run import cam_spec, run_cam
     from .cam.waveform import load_waveform
-    from .design.search import baseline_design, search
+    from .design.robust import design_for
     from .report.cam_report import write_cam
     from .report.output import OutputDir
 
     wave = load_waveform(waveform) if waveform else None
-    if which == "optimum":
-        r = search(problem, progress=progress(f"{problem.name}: starts"), verbose=verbose)
-        if not r.success:
-            raise SolveFailed(f"{problem.name}: no optimum to make a cam for: {r.message}")
-        design = r.design
-    else:
-        design = baseline_design(problem)
+    design = design_for(problem, which, progress(f"{problem.name}: starts"), verbose)
     spec = cam_spec(problem, design, nodes, point_bearing, wave, where)
     o = run_cam(problem, design, spec, verbose)
     with OutputDir(target) as out:
@@ -213,13 +233,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=cmd_optimize)
 
     p = common(sub.add_parser("cam", help="cam roller profile: transcription NLP, with the article's march as baseline"))
-    p.add_argument("--design", choices=["baseline", "optimum"], default="baseline")
+    p.add_argument("--design", choices=["baseline", "optimum", "robust"], default="baseline")
     p.add_argument("--method", choices=["transcription", "march"], default="transcription",
                    help="whose profile is exported (both are always judged)")
     p.add_argument("--point-bearing", action="store_true", help="bearing as a point (the article's simplification)")
     p.add_argument("--waveform", metavar="FILE.csv", help="prescribed left flapping angle: alpha_deg,flap_deg")
     p.add_argument("--nodes", type=int, help="crank nodes of the transcription (default: problem's cam.nodes)")
     p.set_defaults(run=cmd_cam)
+
+    p = common(sub.add_parser("yield", help="Monte Carlo yield of a design under the problem's tolerances"))
+    p.add_argument("--design", choices=["baseline", "optimum", "robust"], default="optimum")
+    p.add_argument("--samples", type=int, help="Monte Carlo samples (default: tolerances.samples)")
+    p.set_defaults(run=cmd_yield)
 
     p = sub.add_parser("run-all", help="optimize and make cams for every problem file in a folder")
     p.add_argument("folder", help="folder of problem YAML files")

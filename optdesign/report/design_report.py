@@ -5,7 +5,8 @@ import numpy as np
 from ..design.optimize import Outcome
 from ..problem.schema import VARIABLES
 from .kinematics import plot_flapping, write_kinematics
-from .regions import plot_figure5, plot_region, slice_margins, ties_d_to_span
+from .regions import backed_off, plot_figure5, plot_region, slice_margins, ties_d_to_span
+from .robust_report import robust_page, robust_record, tradeoff_columns
 from .style import crank_axis, new_figure, pdf_pages, save
 
 
@@ -29,6 +30,8 @@ def design_record(o: Outcome) -> dict:
     rec["solver"] = {"iterations": r.iterations, "time_s": r.time_s, "starts": r.starts,
                      "seed": o.problem.solver.seed, "nlp": "IPOPT via CasADi Opti"}
     rec["baseline"] = o.baseline.figures()
+    if o.robust is not None:
+        rec["robust"] = robust_record(o.robust)
     return rec
 
 
@@ -143,16 +146,23 @@ def write_design_outputs(out, o: Outcome) -> dict:
     regions = {
         (x, y): slice_margins(o.problem, o.problem.objective, at, x, y) for x, y in o.problem.plots
     }
+    rob = o.robust.search.point if o.robust is not None else None
+    extra = backed_off(o.problem, rob) if rob is not None else None
     with pdf_pages(out.path("report.pdf")) as pages:
         _summary_pages(pages, o)
         for (x, y), region in regions.items():
-            plot_region(pages, region, at, ref, x, y, name, ties_d_to_span(o.problem, at, x, y))
+            plot_region(pages, region, at, ref, x, y, name, ties_d_to_span(o.problem, at, x, y), extra)
         plot_figure5(pages, o.problem, ref, at)
         _kinematics_page(pages, o)
         _sensitivity_page(pages, o)
-    for (x, y), region in regions.items():
+        if o.robust is not None:
+            robust_page(pages, o.problem, o.robust, 1e3 * opt.kinematics.stuck_slack_peak,
+                        1e3 * base.kinematics.stuck_slack_peak)
+    if o.robust is not None:
+        out.write_csv("tradeoff.csv", tradeoff_columns(o.robust))
+    for x, y in regions:
         with pdf_pages(out.path(f"region_{x}_{y}.pdf")) as pages:
-            plot_region(pages, region, at, ref, x, y, name, ties_d_to_span(o.problem, at, x, y))
+            plot_region(pages, regions[(x, y)], at, ref, x, y, name, ties_d_to_span(o.problem, at, x, y), extra)
     with pdf_pages(out.path("figure5_replica.pdf")) as pages:
         plot_figure5(pages, o.problem, ref, at)
     # What `simulate` writes, for the optimum and (in baseline/) the baseline.

@@ -3,8 +3,8 @@
 import numpy as np
 from matplotlib.patches import Patch
 
-from ..design.constraints import Quantities, constraints_for, eq14_stroke_deg, uses_fast_stroke
-from ..model.batch import strokes
+from ..design.constraints import Quantities, constraints_for, eq14_stroke_deg, margins_on, uses_fast_stroke
+from ..model.batch import stroke_and_peak
 from ..problem.schema import VARIABLES, Problem
 from .style import new_figure, save
 
@@ -23,7 +23,8 @@ def slice_margins(problem: Problem, objective: str, centre: dict, xname: str, yn
     """Grid over the bounds of (x, y), the other variables at ``centre``
     (d tied to the span limit where ties_d_to_span says so).
 
-    Returns X, Y, stroke_deg, {constraint: margin}; NaN where no loop closes."""
+    Returns X, Y, stroke_deg, {constraint: margin}, peak stuck/slack [um];
+    NaN where no loop closes."""
     b = problem.bounds
     xs = np.linspace(getattr(b, xname).lower, getattr(b, xname).upper, n)
     ys = np.linspace(getattr(b, yname).lower, getattr(b, yname).upper, n)
@@ -33,44 +34,77 @@ def slice_margins(problem: Problem, objective: str, centre: dict, xname: str, yn
     if ties_d_to_span(problem, centre, xname, yname):
         v["d"] = problem.envelope.D_span / 2 - v["r1"]
     closes = (v["r0"] + v["r3"] + v["r1"] < v["d"]) & (v["r0"] > 0) & (v["r1"] > 0)
-    stroke = np.full(X.shape, np.nan)
+    stroke, peak = np.full(X.shape, np.nan), np.full(X.shape, np.nan)
     P = np.array([v["r0"][closes], v["r1"][closes], v["r3"][closes], v["d"][closes]])
     if P.size:
         L = 2 * P[3] + 20.0  # L only shifts the angle; long enough to reach
-        if uses_fast_stroke(problem):
-            stroke[closes] = eq14_stroke_deg(P[0], P[1])
-        else:
-            stroke[closes] = np.degrees(strokes(np.vstack([P, L]), 120))
+        exact, peak_mm = stroke_and_peak(np.vstack([P, L]), 120)
+        peak[closes] = 1e3 * peak_mm
+        stroke[closes] = eq14_stroke_deg(P[0], P[1]) if uses_fast_stroke(problem) else np.degrees(exact)
     q = Quantities(v["r0"], v["r1"], v["r3"], v["d"], problem.design.L, stroke)
-    margins = {}
-    with np.errstate(invalid="ignore"):
-        for c in constraints_for(problem, objective):
-            m = np.asarray(c.margin(q), dtype=float) * np.ones_like(X)
-            m[~closes] = np.nan
-            margins[c.name] = m
-    return X, Y, stroke, margins
+    return X, Y, stroke, margins_on(constraints_for(problem, objective), q, closes), peak
 
 
-def plot_region(pages, region, optimum: dict, baseline: dict, xname, yname, title, tied=False):
-    """``region`` is what slice_margins returned for (xname, yname)."""
-    X, Y, stroke, margins = region
+def backed_off(problem: Problem, point) -> dict:
+    """What the region plots draw of a robust design (design.robust.Point):
+    its dimensions, and each backed-off boundary margin = k sigma_g, with
+    sigma_g from first-order propagation at the robust design."""
+    from ..design.propagation import first_order
+
+    sigma = first_order(problem, point.design)["sigma"]
+    return {"design": point.design.as_dict(), "k": point.k, "offset": {n: point.k * s for n, s in sigma.items()}}
+
+
+def _band_outline(ax, X, Y, stroke, margins, ok_sizing):
+    """Fill and outline the designs that meet every constraint, drawn between
+    the stroke limits' iso-lines where sizing holds: contour interpolation
+    keeps a band thinner than a grid cell visible, and the thick outline has
+    a width of its own."""
+    rows = [n for n in ("stroke_min", "stroke_max") if n in margins]
+    if not rows:
+        return
+    # margin = stroke - lo (stroke_min) and hi - stroke (stroke_max)
+    lo = float(np.nanmedian(stroke - margins["stroke_min"]))
+    hi = float(np.nanmedian(stroke + margins["stroke_max"])) if "stroke_max" in margins else float(np.nanmax(stroke))
+    s = np.where(ok_sizing, stroke, np.nan)
+    if not (np.nanmin(s) < hi and np.nanmax(s) > lo):
+        return
+    ax.contourf(X, Y, s, levels=[lo, hi], colors=["#7fc97f"])
+    ax.contour(X, Y, s, levels=[lo, hi] if "stroke_max" in margins else [lo], colors=["#1b7837"], linewidths=2.6)
+
+
+def plot_region(pages, region, optimum: dict, baseline: dict, xname, yname, title, tied=False, robust=None):
+    """``region`` is what slice_margins returned for (xname, yname);
+    ``robust``: what backed_off returned, or None."""
+    X, Y, stroke, margins, peak = region
     fig, ax = new_figure(figsize=(8.27, 6.5))
     with np.errstate(invalid="ignore"):
         ok_all = np.all([m >= 0 for m in margins.values()], axis=0)
         ok_sizing = np.all([m >= 0 for n, m in margins.items() if not n.startswith("stroke")], axis=0)
     ax.contourf(X, Y, ok_sizing.astype(float), levels=[0.5, 1.5], colors=["#dbe9f6"])
     ax.contourf(X, Y, ok_all.astype(float), levels=[0.5, 1.5], colors=["#7fc97f"])
+    _band_outline(ax, X, Y, stroke, margins, ok_sizing)
     ax.contourf(X, Y, np.isnan(stroke).astype(float), levels=[0.5, 1.5], colors="none", hatches=["//"])
     for i, (name, m) in enumerate(margins.items()):
         if np.nanmin(m) < 0 < np.nanmax(m):
             cs = ax.contour(X, Y, m, levels=[0.0], colors=[f"C{i % 10}"], linewidths=1.4)
             ax.clabel(cs, fmt={0.0: name}, fontsize=7, inline=True)
+            if robust is not None and name in robust["offset"]:
+                ax.contour(X, Y, m, levels=[robust["offset"][name]], colors=[f"C{i % 10}"], linewidths=1.0,
+                           linestyles="dashed")
+    if np.any(np.isfinite(peak)):
+        obj = ax.contour(X, Y, peak, levels=_peak_levels(peak), colors="0.15", linewidths=0.5, alpha=0.7)
+        ax.clabel(obj, fmt="%.0f µm", fontsize=6)
     if np.any(np.isfinite(stroke)):
         levels = np.arange(20, 360, 20)
         iso = ax.contour(X, Y, stroke, levels=levels, colors="0.35", linewidths=0.6, linestyles="dotted")
         ax.clabel(iso, fmt="%.0f°", fontsize=7)
     ax.plot(optimum[xname], optimum[yname], "*", ms=16, mfc="gold", mec="k", label="optimum")
     ax.plot(baseline[xname], baseline[yname], "s", ms=9, mfc="w", mec="k", label="baseline (projected)")
+    if robust is not None:
+        r = robust["design"]
+        ax.plot(r[xname], r[yname], "D", ms=9, mfc="tab:orange", mec="k",
+                label=f"robust design (projected), k = {robust['k']:.2f}")
     fixed = ", ".join(
         "d = D_span/2 − r1" if tied and k == "d" else f"{k} = {optimum[k]:.3f} mm"
         for k in VARIABLES if k not in (xname, yname)
@@ -85,8 +119,19 @@ def plot_region(pages, region, optimum: dict, baseline: dict, xname, yname, titl
         Patch(facecolor="w", hatch="//", label="no loop closes"),
     ]
     ax.legend(handles=handles, loc="upper right", fontsize=8, framealpha=0.9)
-    ax.text(0.01, 0.01, "dotted: stroke iso-lines [deg]", transform=ax.transAxes, fontsize=7, color="0.35")
+    key = "dotted: stroke iso-lines [deg]; thin grey: peak stuck/slack [µm]; thick green: outline of all met"
+    if robust is not None:
+        key += "; dashed: robust back-off margin = k σ_g"
+    ax.text(0.01, 0.01, key, transform=ax.transAxes, fontsize=7, color="0.35")
     save(pages, fig)
+
+
+def _peak_levels(peak) -> np.ndarray:
+    """About ten round levels of peak stuck/slack over the plot [um]."""
+    lo, hi = np.nanpercentile(peak, [2, 98])
+    step = 10 ** np.floor(np.log10(max(hi - lo, 1e-9) / 8))
+    step *= 5 if (hi - lo) / step > 40 else 2 if (hi - lo) / step > 16 else 1
+    return np.arange(np.ceil(lo / step) * step, hi, step)
 
 
 def plot_figure5(pages, problem: Problem, baseline: dict, optimum: dict | None = None, n: int = 301):
