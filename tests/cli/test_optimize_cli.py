@@ -1,3 +1,4 @@
+import csv
 import json
 import re
 import subprocess
@@ -60,6 +61,20 @@ def test_optimize_writes_report_regions_and_kinematics(optimized):
     opt = json.loads((out / "summary.json").read_text())
     assert opt["which_design"] == "optimum"
     assert opt["stuck_slack_peak_um"] == pytest.approx(json.loads((out / "design.json").read_text())["stuck_slack_peak_um"])
+
+
+def test_optimize_writes_the_robust_design_and_its_tradeoff(optimized):
+    _, _, out = optimized
+    rob = json.loads((out / "design.json").read_text())["robust"]
+    assert rob["success"] is True and rob["yield"]["yield"] >= rob["target_yield"] == 0.95
+    assert rob["yield"]["samples"] == 20000 and rob["backoff_k"] > 0
+    assert rob["nominal_optimum_yield"]["yield"] < 0.5 < rob["baseline_yield"]["yield"] < rob["yield"]["yield"]
+    rows = list(csv.DictReader((out / "tradeoff.csv").open()))
+    yields = [float(r["yield"]) for r in rows]
+    assert len(rows) >= 6 and min(yields) <= 0.55 and max(yields) >= 0.999
+    assert all(float(r["yield"]) >= float(r["target_yield"]) for r in rows)  # each point judged by Monte Carlo
+    peaks = [float(r["stuck_slack_peak_um"]) for r in rows]
+    assert peaks == sorted(peaks)  # more yield costs peak stuck/slack
 
 
 def test_two_runs_are_identical_but_for_the_clock(optimized, tmp_path):

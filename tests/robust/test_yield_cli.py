@@ -1,0 +1,53 @@
+import csv
+import json
+
+import pytest
+import yaml
+
+from optdesign.cli import main
+from tests.conftest import PROBLEMS
+
+
+def problem_file(tmp_path, **tolerances):
+    data = yaml.safe_load((PROBLEMS / "ye2023.yaml").read_text())
+    data["name"] = "ye-yield"
+    data["tolerances"].update(tolerances)
+    f = tmp_path / "ye-yield.yaml"
+    f.write_text(yaml.safe_dump(data))
+    return f
+
+
+def test_yield_writes_record_samples_and_plots_and_repeats_exactly(tmp_path):
+    f = problem_file(tmp_path)
+    for run in ("a", "b"):
+        assert main(["yield", str(f), "--design", "baseline", "--samples", "3000", "-o", str(tmp_path / run)]) == 0
+    rec = json.loads((tmp_path / "a" / "yield.json").read_text())
+    assert rec["samples"] == 3000 and rec["which_design"] == "baseline"
+    lo, hi = rec["interval_95"]
+    assert lo < rec["yield"] < hi
+    assert rec["constraint_yields"]["stroke_min"] == pytest.approx(rec["yield"], abs=1e-12)  # Table 2: only it fails
+    assert set(rec["percentiles"]) == {"stroke_deg", "stuck_slack_peak_um", "wingtip_clearance_margin_deg"}
+    assert rec["most_influential"] == ["r1", "r0"]  # stroke ~ 112.5 r0 / r1: r1 weighs (r0/r1)^2 = 2x more
+    rows = list(csv.DictReader((tmp_path / "a" / "samples.csv").open()))
+    assert len(rows) == 3000 and sum(float(r["passed"]) for r in rows) == round(rec["yield"] * 3000)
+    assert (tmp_path / "a" / "yield.pdf").read_bytes()[:5] == b"%PDF-"
+    for name in ("yield.json", "samples.csv", "yield.pdf"):
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"r0": -0.01}, "tolerances.r0"),
+    ({"distribution": "triangular"}, "tolerances.distribution"),
+    ({"yield": 1.2}, "tolerances.yield"),
+    ({"samples": 10}, "tolerances.samples"),
+])
+def test_bad_tolerances_are_one_line_exit_2(tmp_path, capsys, change, message):
+    f = problem_file(tmp_path, **change)
+    assert main(["yield", str(f), "--design", "baseline", "-o", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and message in err and not (tmp_path / "out").exists()
+
+
+def test_too_few_samples_on_the_command_line_is_exit_2(tmp_path, capsys):
+    assert main(["yield", str(problem_file(tmp_path)), "--samples", "5", "-o", str(tmp_path / "o")]) == 2
+    assert "--samples" in capsys.readouterr().err
