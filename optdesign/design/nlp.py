@@ -36,7 +36,8 @@ class DesignNLP:
     slacks: dict  # constraint name -> elastic slack (elastic mode only)
     L: float
     starters: list = field(default_factory=list)  # (variable, start -> initial value)
-    backoff: object = None  # Opti parameter k of the robust NLP (None: nominal)
+    backoff: object = None  # Opti parameter: k of each backed-off constraint (None: nominal)
+    backed_off: tuple = ()  # their names, in the order of backoff
 
     def start_from(self, start: dict) -> None:
         for var, guess in self.starters:
@@ -53,7 +54,8 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
     make a problem infeasible and by how much. ``robust``: every constraint a
     built part must meet is held with a back-off, margin - k sigma_g >= 0,
     sigma_g the first-order propagation of the tolerances (propagation.py);
-    k is the parameter ``backoff`` (set it with opti.set_value)."""
+    k_i is entry i of the parameter ``backoff`` (set it with opti.set_value),
+    one per name in ``backed_off``."""
     opti = Opti()
     b = problem.bounds
     starters = []
@@ -84,11 +86,11 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
         stroke_deg = DEG * (hi[0] - lo[0])
 
     q = Quantities(x["r0"], x["r1"], x["r3"], x["d"], L, stroke_deg)
-    backoff, sigma = None, {}
+    backoff, sigma, names = None, {}, ()
     if robust:
-        backoff = opti.parameter()
-        opti.set_value(backoff, 0.0)
         fn, names = margin_function(problem, objective)
+        backoff = opti.parameter(len(names))
+        opti.set_value(backoff, np.zeros(len(names)))
         turning = (a_max, a_min) if not uses_fast_stroke(problem) else (0.0, 0.0)
         sig = sigma_of(fn(p, *turning)[1], sigmas(problem.tolerances))
         sigma = {n: sig[i] for i, n in enumerate(names)}
@@ -96,7 +98,7 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
     for c in constraints_for(problem, objective):
         g = c.margin(q)  # >= 0 when met
         if c.name in sigma:
-            g = g - backoff * sigma[c.name]
+            g = g - backoff[names.index(c.name)] * sigma[c.name]
         if elastic:
             slacks[c.name] = variable(lambda s, c=c: c.scale, c.scale, lower=0.0)
             weight = REQUIREMENT_WEIGHT if c.kind == "requirement" else 1.0
@@ -106,7 +108,7 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
         if c.kind == "sizing":
             sizing.append(g / c.scale)
 
-    nlp = DesignNLP(opti, x, q, None, slacks, L, starters, backoff)
+    nlp = DesignNLP(opti, x, q, None, slacks, L, starters, backoff, names)
     if elastic:
         nlp.objective = penalty
         opti.minimize(penalty)

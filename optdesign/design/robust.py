@@ -1,6 +1,11 @@
 """The robust design search: constraints held with a back-off k sigma_g in
 the one NLP, k raised until the Monte Carlo yield meets the target.
 
+Risk allocation: a back-off that costs the objective next to nothing (the
+envelope limits, when r3 and d barely move the peak) is held at K_FREE, so
+the yield's failure budget goes to the constraints that cost; which ones
+are free is found once, by raising each active back-off by 1 and re-solving.
+
 Only the Monte Carlo yield counts as success, never the NLP's word. Each
 round starts from the previous round's design (the first from the nominal
 optimum), and the baseline; intermediate rounds are judged on a quarter of
@@ -21,6 +26,8 @@ MAX_ROUNDS = 12  # back-off rounds per target
 MIN_STEP = 0.1  # smallest rise of k while no design meets the target
 K_TOL = 0.02  # bracket on k at which the smallest passing k is taken
 K_MAX = 8.0
+K_FREE = 4.0  # back-off of a constraint whose back-off costs (next to) nothing
+FREE_COST = 0.005  # relative objective change per unit of k below which a back-off is free
 TRADEOFF_YIELDS = (0.5, 0.7, 0.8, 0.9, 0.95, 0.99, 0.999)
 
 
@@ -69,6 +76,33 @@ class RobustSearch:
         self.quick = max(1000, problem.tolerances.samples // 4)
         self.points: dict[float, Point | None] = {}  # None: no design holds that back-off
         self.iterations = 0
+        self.names = self.nlp.backed_off
+        self.free = self._free_backoffs(max(0.0, probit(problem.tolerances.target_yield, self.quick)))
+
+    def _free_backoffs(self, k: float) -> tuple:
+        """Active back-offs at uniform k whose rise by 1 moves the objective by
+        less than FREE_COST of it."""
+        from .propagation import first_order
+
+        base = self._solve([k] * len(self.names), [self.nominal])
+        if base is None:
+            return ()
+        design, value = base
+        sigma = first_order(self.problem, design, objective=self.objective)["sigma"]
+        rows = {r["name"]: r["margin"] for r in evaluate(self.problem, design, self.objective)}
+        free = []
+        for i, n in enumerate(self.names):
+            if rows[n] - k * sigma[n] > 1e-6 * max(1.0, abs(rows[n])):
+                continue  # not active: its back-off costs nothing now, but may later
+            vec = [k + (j == i) for j in range(len(self.names))]
+            found = self._solve(vec, [design])
+            if found is not None and abs(found[1] - value) <= FREE_COST * max(abs(value), 1e-9):
+                free.append(n)
+        return tuple(free)
+
+    def vector(self, k: float) -> list:
+        """Each backed-off constraint's k: K_FREE for the free ones."""
+        return [max(K_FREE, k) if n in self.free else k for n in self.names]
 
     def at(self, k: float) -> Point | None:
         """Robust optimum at back-off k (from the nearest k solved, and the
@@ -78,7 +112,8 @@ class RobustSearch:
             return self.points[k]
         done = [q for q in self.points.values() if q is not None]
         near = min(done, key=lambda q: abs(q.k - k)).design if done else self.nominal
-        found = self._solve(k, [near]) or self._solve(k, [baseline_design(self.problem)])
+        vec = self.vector(k)
+        found = self._solve(vec, [near]) or self._solve(vec, [baseline_design(self.problem)])
         point = None
         if found is not None:
             design, value = found
@@ -87,9 +122,9 @@ class RobustSearch:
         self.points[k] = point
         return point
 
-    def _solve(self, k: float, starts: list[Design]):
-        """Best exact-feasible optimum at back-off k over ``starts``, or None."""
-        self.nlp.opti.set_value(self.nlp.backoff, k)
+    def _solve(self, ks: list, starts: list[Design]):
+        """Best exact-feasible optimum at back-offs ``ks`` over ``starts``, or None."""
+        self.nlp.opti.set_value(self.nlp.backoff, ks)
         best = None
         for s in starts:
             sol, design = solve_from(self.problem, self.nlp, {n: getattr(s, n) for n in VARIABLES}, self.verbose)
@@ -202,6 +237,7 @@ class Robustness:
     tradeoff: list  # (target, Point or None)
     baseline: YieldResult
     nominal: YieldResult
+    free: dict  # constraint -> the fixed k of a free back-off
 
 
 def robustness(problem: Problem, nominal: Design, verbose=False, progress=iter) -> Robustness:
@@ -209,7 +245,7 @@ def robustness(problem: Problem, nominal: Design, verbose=False, progress=iter) 
     found = robust_search(problem, nominal, searcher=rs)
     curve = tradeoff(rs, progress=progress)
     return Robustness(found, curve, monte_carlo(problem, baseline_design(problem)),
-                      monte_carlo(problem, nominal))
+                      monte_carlo(problem, nominal), {n: K_FREE for n in rs.free})
 
 
 DESIGNS = ("baseline", "optimum", "robust")

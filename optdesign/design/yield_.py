@@ -19,7 +19,7 @@ from .constraints import Quantities, margins_on
 from .propagation import judged
 
 MC_POINTS = 180  # crank grid that locates the extremes; values are exact (see batch._vertex)
-CHUNK = 1 << 18  # samples x crank angles per chunk: 2 MB a working array
+CHUNK = 1 << 16  # builds x crank angles per chunk: 0.5 MB working arrays stay in cache
 Z95 = 1.959963984540054
 PERCENTILES = (1, 50, 99)
 

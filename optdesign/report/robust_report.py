@@ -112,7 +112,8 @@ def robust_record(rob: Robustness) -> dict:
                    "sigma_g by first-order propagation through exact CasADi derivatives"}
     if s.point is not None:
         p = s.point
-        rec.update({"design": p.design.as_dict(), "backoff_k": p.k, "objective": p.objective,
+        rec.update({"design": p.design.as_dict(), "backoff_k": p.k, "backoff_free": dict(rob.free),
+                    "objective": p.objective,
                     "stuck_slack_peak_um": p.peak_um, "yield": yield_figures(p.mc)})
     rec["rounds"] = [{"k": q.k, "yield": q.mc.value, "samples": q.mc.samples} for q in s.history]
     rec["baseline_yield"] = yield_figures(rob.baseline)

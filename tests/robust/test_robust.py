@@ -38,13 +38,17 @@ def test_robust_design_beats_table2_and_the_nominal_optimum_fails(ye_robust):
 
 def test_backoff_holds_every_margin_k_sigma_at_the_robust_optimum(ye_robust):
     # The NLP's back-off, checked by the numeric path: exact margins over sigma_g at the design.
-    problem, _, _, r = ye_robust
+    problem, _, rs, r = ye_robust
     fo = first_order(problem, r.point.design)["sigma"]
     rows = {row["name"]: row["margin"] for row in evaluate(problem, r.point.design)}
+    ks = dict(zip(rs.names, rs.vector(r.point.k)))
     for name, sigma in fo.items():
-        assert rows[name] >= r.point.k * sigma - 1e-7, name
-    active = [n for n, s in fo.items() if abs(rows[n] - r.point.k * s) < 1e-6]
-    assert {"bearing_width", "span"} <= set(active)  # the envelope still binds, backed off
+        assert rows[name] >= ks[name] * sigma - 1e-7, name
+    active = {n for n, s in fo.items() if abs(rows[n] - ks[n] * s) < 1e-6}
+    # r3 and d barely move the peak: the envelope's back-offs are free, held at K_FREE;
+    # the failure budget goes to the stroke band, centred, both sides binding.
+    assert set(rs.free) == {"bearing_width", "span"} and rs.free == tuple(n for n in rs.names if n in rs.free)
+    assert {"bearing_width", "span", "stroke_min", "stroke_max"} <= active
 
 
 def test_more_yield_costs_more_peak(ye_robust):
