@@ -25,6 +25,7 @@ from .yield_ import YieldResult, monte_carlo
 MAX_ROUNDS = 12  # back-off rounds per target
 MIN_STEP = 0.1  # smallest rise of k while no design meets the target
 K_TOL = 0.02  # bracket on k at which the smallest passing k is taken
+OBJ_TOL = 0.01  # ... or at which the bracket's two objectives differ by this fraction
 K_MAX = 8.0
 K_FREE = 4.0  # back-off of a constraint whose back-off costs (next to) nothing
 FREE_COST = 0.005  # relative objective change per unit of k below which a back-off is free
@@ -142,9 +143,12 @@ class RobustSearch:
     def smallest_k(self, target: float) -> tuple[Point | None, float]:
         """The robust optimum of smallest k whose quick yield meets ``target``:
         k rises by the probit gap until one does, then the bracket closes by
-        regula falsi on probit(yield) (Illinois: a kept end's weight halves),
-        until it is K_TOL wide or the passing yield is within one standard
-        error of the target. Returns (point or None, k reached)."""
+        regula falsi on probit(yield) (Illinois: a kept end's weight halves;
+        steps kept inside the middle half, as the yield can be flat in k
+        where raising one side of a band lowers the other), until it is
+        K_TOL wide, its two objectives are OBJ_TOL apart (the passing one is
+        then that close to the best along k), or the passing yield is within
+        one standard error of the target. Returns (point or None, k reached)."""
         z = lambda q: probit(q.mc.value, q.mc.samples) - probit(target, self.quick)  # noqa: E731
         k, last, scale = max(0.0, probit(target, self.quick)), None, {"lo": 1.0, "hi": 1.0}
         for _ in range(MAX_ROUNDS):
@@ -157,7 +161,8 @@ class RobustSearch:
                     return None, k
                 continue
             se = (target * (1 - target) / hi.mc.samples) ** 0.5
-            if lo is None or hi.k - lo.k <= K_TOL or hi.mc.value - target <= se:
+            close = lo is not None and abs(hi.objective - lo.objective) <= OBJ_TOL * abs(hi.objective)
+            if lo is None or hi.k - lo.k <= K_TOL or hi.mc.value - target <= se or close:
                 return hi, hi.k
             if last is not None:  # Illinois: an end kept twice running counts half
                 for side, now, before in (("lo", lo.k, last[0]), ("hi", hi.k, last[1])):
@@ -166,7 +171,7 @@ class RobustSearch:
             zl, zh = z(lo) * scale["lo"], z(hi) * scale["hi"]
             w = hi.k - lo.k
             k = lo.k - zl * w / (zh - zl) if zh != zl else lo.k + 0.5 * w
-            k = min(max(k, lo.k + 0.05 * w), hi.k - 0.05 * w)
+            k = min(max(k, lo.k + 0.25 * w), hi.k - 0.25 * w)
         lo, hi = self._bracket(target)
         return hi, (hi.k if hi else k)
 

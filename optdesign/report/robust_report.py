@@ -130,7 +130,7 @@ def tradeoff_columns(rob: Robustness) -> dict:
 
 
 def robust_page(pages, problem: Problem, rob: Robustness, nominal_peak: float, baseline_peak: float) -> None:
-    fig, (ax, tab) = new_figure(1, 2, figsize=(11.69, 6.5), width_ratios=[1.3, 1])
+    fig, (ax, tab) = new_figure(1, 2, figsize=(11.69, 6.5), width_ratios=[1, 1.15])
     pts = [p for _, p in rob.tradeoff if p is not None]
     if pts:
         yv = np.array([100 * p.mc.value for p in pts])
@@ -156,13 +156,14 @@ def robust_page(pages, problem: Problem, rob: Robustness, nominal_peak: float, b
         rows.append([label, f"{d.r0:.3f}", f"{d.r1:.3f}", f"{d.r3:.3f}", f"{d.d:.3f}", f"{peak:.1f}",
                      f"{100 * mc.value:.2f} [{100 * lo:.1f}, {100 * hi:.1f}]", mc.limiting()[0]])
     t = tab.table(cellText=rows, colLabels=["design", "r0", "r1", "r3", "d", "peak [µm]", "yield [%]", "limited by"],
-                  loc="upper center", cellLoc="left")
+                  loc="upper center", cellLoc="left", colWidths=[0.17, 0.08, 0.08, 0.08, 0.09, 0.1, 0.24, 0.16])
     t.auto_set_font_size(False)
     t.set_fontsize(7)
     t.scale(1, 1.6)
     tol = problem.tolerances
     note = (f"Tolerances ({tol.distribution}): " + ", ".join(f"{n} ±{getattr(tol, n):g}" for n in PARAMS) +
             f" mm. {rob.search.message}. The robust design holds every constraint a built part must meet "
-            "with margin ≥ k σ_g (first-order σ from exact derivatives); only the Monte Carlo yield counts.")
+            "with margin ≥ k σ_g (first-order σ from exact derivatives); only the Monte Carlo yield counts." +
+            (f" Back-offs that cost next to nothing are held at k = 4: {', '.join(rob.free)}." if rob.free else ""))
     tab.text(0, 0.05, note, transform=tab.transAxes, fontsize=8, wrap=True, va="bottom")
     save(pages, fig)
