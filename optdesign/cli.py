@@ -6,16 +6,11 @@ from pathlib import Path
 
 import numpy as np
 
+from . import limits
 from .errors import SolveFailed, UserError
 from .model import GeometryError
 
 EXIT_OK, EXIT_USER = 0, 2
-
-
-def progress(desc: str):
-    from tqdm import tqdm
-
-    return lambda items: tqdm(items, desc=desc, unit="run", leave=False, disable=None)
 
 
 def _load(args):
@@ -24,33 +19,25 @@ def _load(args):
     return load_problem(args.problem, parse_overrides(getattr(args, "set", None)))
 
 
-def _out_dir(args, problem) -> Path:
-    return Path(args.output) if args.output else Path(args.results) / problem.name
+def _out_dir(args, problem, default_sub: str = "") -> Path:
+    if args.output == "":
+        raise UserError("-o: empty path; name an output folder")
+    if args.output is not None:
+        return Path(args.output)
+    return Path(args.results) / problem.name / default_sub
 
 
 def cmd_simulate(args) -> int:
-    from .model import simulate
-    from .problem import design_of
-    from .report.kinematics import write_kinematics
-    from .report.output import OutputDir
+    from . import pipeline
+    from .report.output import OutputDir, keep_all_but
+    from .report.stages import write_simulate
 
     problem = _load(args)
-    check_points(args.points)
-    k = simulate(design_of(problem), args.points)
-    s = k.summary()
-    with OutputDir(_out_dir(args, problem)) as out:
-        write_kinematics(out, k, problem.name)
-        out.write_json("summary.json", {"problem": problem.name, **s})
-    print(
-        f"{problem.name}: stroke {s['stroke_left_deg']:.3f} deg, "
-        f"peak stuck/slack {s['stuck_slack_peak_um']:.1f} um -> {out.target}"
-    )
+    limits.SIMULATE_POINTS.check(args.points, "--points")
+    with OutputDir(_out_dir(args, problem), keep=keep_all_but(*pipeline.SIMULATE_FILES)) as out:
+        line = write_simulate(out, problem, pipeline.simulate(problem, points=args.points))
+    print(line)
     return EXIT_OK
-
-
-def check_points(points: int) -> None:
-    if points < 8:
-        raise UserError(f"--points must be >= 8, got {points}")
 
 
 def parse_values(text: str) -> np.ndarray:
@@ -61,136 +48,86 @@ def parse_values(text: str) -> np.ndarray:
             raise ValueError
     except (ValueError, IndexError):
         raise UserError(f"--values {text!r}: expected START:STOP:COUNT, e.g. 1.0:2.0:21") from None
-    if count < 2 or not (np.isfinite(start) and np.isfinite(stop)) or start == stop:
-        raise UserError(f"--values {text!r}: need COUNT >= 2 and finite START != STOP")
+    if not (np.isfinite(start) and np.isfinite(stop)) or start == stop:
+        raise UserError(f"--values {text!r}: need finite START != STOP")
+    limits.SWEEP_COUNT.check(count, f"--values {text!r}: COUNT")
     return np.linspace(start, stop, count)
 
 
 def cmd_sweep(args) -> int:
-    from .model.sweep import sweep
-    from .problem import design_of
+    from . import pipeline
     from .report.output import OutputDir
-    from .report.sweep import write_sweep
+    from .report.stages import write_sweep_result
 
     problem = _load(args)
     values = parse_values(args.values)
-    check_points(args.points)
-    s = sweep(design_of(problem), args.param, values, args.points, progress(f"sweep {args.param}"))
-    target = Path(args.output or Path(args.results) / problem.name / f"sweep-{args.param}")
-    with OutputDir(target) as out:
-        fit = write_sweep(out, s, problem.name)
-    msg = f"{problem.name}: {len(values)} runs over {args.param}"
-    if fit:
-        msg += f"; stroke = {fit['K']:.3f} k_r + {fit['B']:.4f} deg (rmse {fit['rmse_deg']:.4f})"
-    print(f"{msg} -> {out.target}")
-    return EXIT_OK
-
-
-def run_optimize(problem, target: Path, verbose: bool) -> int:
-    from .design.optimize import optimize
-    from .report.design_report import failure_record, write_design_outputs
-    from .report.output import OutputDir
-
-    o = optimize(problem, progress(f"{problem.name}: starts"), verbose)
-    r = o.result
-    if not r.success:
-        with OutputDir(target) as out:
-            out.write_json("failure.json", failure_record(o))
-        raise SolveFailed(f"{problem.name}: {r.message} (details: {target / 'failure.json'})")
-    with OutputDir(target) as out:
-        write_design_outputs(out, o)
-        out.remove("failure.json")
-    f = o.optimum.figures()
-    rb = o.robust.search
-    robust = (f"robust {rb.point.peak_um:.1f} um at yield {100 * rb.point.mc.value:.2f} %"
-              if rb.success else "NO robust design")
-    print(
-        f"{problem.name}: {r.objective['name']} = {r.objective['value']:.6g} {r.objective['unit']}; "
-        f"stroke {f['stroke_deg']:.3f} deg, peak stuck/slack {f['stuck_slack_peak_um']:.1f} um "
-        f"(baseline {o.baseline.figures()['stuck_slack_peak_um']:.1f}; {robust}) -> {target}"
-    )
-    if not rb.success:  # the nominal results stand; the robust block says why not
-        raise SolveFailed(f"{problem.name}: {rb.message}")
+    limits.SWEEP_POINTS.check(args.points, "--points")
+    with OutputDir(_out_dir(args, problem, f"sweep-{args.param}")) as out:
+        s = pipeline.sweep(problem, args.param, values, args.points, pipeline.tqdm_progress(f"sweep {args.param}"))
+        line = write_sweep_result(out, problem, s)
+    print(line)
     return EXIT_OK
 
 
 def cmd_optimize(args) -> int:
+    from . import pipeline
+    from .report.output import OutputDir, keep_matching
+    from .report.stages import write_optimize
+
     problem = _load(args)
-    return run_optimize(problem, _out_dir(args, problem), args.verbose)
+    with OutputDir(_out_dir(args, problem), keep=keep_matching(*pipeline.OPTIMIZE_KEEPS)) as out:
+        o = pipeline.optimize(problem, pipeline.tqdm_progress(f"{problem.name}: starts"), args.verbose)
+        line = write_optimize(out, o)
+    print(line)
+    return EXIT_OK
 
 
 def cmd_run_all(args) -> int:
     """Every problem file in a folder, one after another; a bad one does not stop the rest."""
-    from .problem import load_problem
+    from . import pipeline
 
-    files = sorted(Path(args.folder).glob("*.yaml"))
-    if not files:
-        raise UserError(f"{args.folder}: no *.yaml problem files")
     worst = EXIT_OK
-    for path in files:
-        try:
-            problem = load_problem(path)
-            root = Path(args.results) / problem.name
-            code = run_optimize(problem, root, args.verbose)
-            for which in problem.cam.designs:
-                code = max(code, run_cam_stage(problem, which, "transcription", root / f"cam-{which}",
-                                               args.verbose, where=str(path)))
-        except (UserError, SolveFailed, GeometryError) as exc:
+    for _path, exc in pipeline.run_all(args.folder, args.results, args.verbose, pipeline.tqdm_progress):
+        if exc is not None:
             print(f"optdesign: error: {exc}", file=sys.stderr)
-            code = getattr(exc, "exit_code", EXIT_USER)
-        worst = max(worst, code)
+            worst = max(worst, getattr(exc, "exit_code", EXIT_USER))
     return worst
 
 
-def cmd_yield(args) -> int:
-    from .design.robust import design_for
-    from .design.yield_ import yield_study
-    from .report.output import OutputDir
-    from .report.robust_report import write_yield
-
-    problem = _load(args)
-    if args.samples is not None and args.samples < 100:
-        raise UserError(f"--samples must be >= 100, got {args.samples}")
-    design = design_for(problem, args.design, progress(f"{problem.name}: starts"), args.verbose)
-    study = yield_study(problem, design, args.design, args.samples, progress(f"{problem.name}: Monte Carlo"))
-    target = Path(args.output) if args.output else Path(args.results) / problem.name / f"yield-{args.design}"
-    with OutputDir(target) as out:
-        rec = write_yield(out, problem, study)
-    lo, hi = rec["interval_95"]
-    print(f"{problem.name} ({args.design}): yield {100 * rec['yield']:.2f} % [{100 * lo:.2f}, {100 * hi:.2f}] "
-          f"of {rec['samples']} builds, limited by {rec['limiting']['name']}; most influential: "
-          f"{', '.join(rec['most_influential'])} -> {target}")
-    return EXIT_OK
-
-
-def run_cam_stage(problem, which: str, method: str, target: Path, verbose=False, nodes=None,
-                  point_bearing=False, waveform=None, where: str = "") -> int:
-    from .cam.run import cam_spec, run_cam
-    from .cam.waveform import load_waveform
-    from .design.robust import design_for
-    from .report.cam_report import write_cam
-    from .report.output import OutputDir
-
-    wave = load_waveform(waveform) if waveform else None
-    design = design_for(problem, which, progress(f"{problem.name}: starts"), verbose)
-    spec = cam_spec(problem, design, nodes, point_bearing, wave, where)
-    o = run_cam(problem, design, spec, verbose)
-    with OutputDir(target) as out:
-        rec = write_cam(out, o, method, which, f"{problem.name} ({which})")
-    p = rec["stuck_slack_peak_um"]
-    print(
-        f"{problem.name} cam ({which}, {method}): peak stuck/slack circle {p['circle']:.1f}, "
-        f"march {p['march']:.1f}, transcription {p['transcription']:.1f} um; "
-        f"stroke {rec['stroke_deg']['circle']:.2f} -> {rec['stroke_deg']['cam']:.2f} deg -> {target}"
-    )
-    return EXIT_OK
-
-
 def cmd_cam(args) -> int:
+    from . import pipeline
+    from .cam.waveform import load_waveform
+    from .report.output import OutputDir
+    from .report.stages import write_cam_result
+
     problem = _load(args)
-    target = Path(args.output) if args.output else Path(args.results) / problem.name / f"cam-{args.design}"
-    return run_cam_stage(problem, args.design, args.method, target, args.verbose, args.nodes,
-                         args.point_bearing, args.waveform, str(args.problem))
+    if args.nodes is not None:
+        limits.CAM_NODES.check(args.nodes, "--nodes")
+    wave = load_waveform(args.waveform) if args.waveform else None
+    with OutputDir(_out_dir(args, problem, f"cam-{args.design}")) as out:
+        r = pipeline.synthesise_cam(problem, args.design, method=args.method, nodes=args.nodes,
+                                    point_bearing=args.point_bearing, waveform=wave, verbose=args.verbose,
+                                    where=str(args.problem),
+                                    progress=pipeline.tqdm_progress(f"{problem.name}: starts"))
+        line = write_cam_result(out, r)
+    print(line)
+    return EXIT_OK
+
+
+def cmd_yield(args) -> int:
+    from . import pipeline
+    from .report.output import OutputDir
+    from .report.stages import write_yield_result
+
+    problem = _load(args)
+    if args.samples is not None:
+        limits.YIELD_SAMPLES.check(args.samples, "--samples")
+    with OutputDir(_out_dir(args, problem, f"yield-{args.design}")) as out:
+        study = pipeline.yield_of(problem, args.design, args.samples, progress=pipeline.tqdm_progress(problem.name),
+                                  verbose=args.verbose)
+        line = write_yield_result(out, problem, study)
+    print(line)
+    return EXIT_OK
 
 
 def cmd_schema(args) -> int:
@@ -269,7 +206,7 @@ def main(argv=None) -> int:
         print(f"optdesign: error: {where}{exc}", file=sys.stderr)
         return EXIT_USER
     except KeyboardInterrupt:
-        print("optdesign: interrupted; earlier results left as they were", file=sys.stderr)
+        print("optdesign: interrupted; nothing new written", file=sys.stderr)
         return 130
 
 

@@ -19,7 +19,8 @@ from ..model import Design, simulate
 from ..problem.schema import VARIABLES, Problem
 from .constraints import evaluate
 from .nlp import build
-from .search import MAXIMISED, baseline_design, nlp_string_length, objective_value, solve_from
+from .objectives import objective as get_objective
+from .search import baseline_design, nlp_string_length, objective_value, solve_from
 from .yield_ import YieldResult, monte_carlo
 
 MAX_ROUNDS = 12  # back-off rounds per target
@@ -72,7 +73,9 @@ class RobustSearch:
 
     def __init__(self, problem: Problem, nominal: Design, verbose=False):
         self.problem, self.nominal, self.verbose = problem, nominal, verbose
-        self.objective = problem.objective if problem.objective != "max_tolerance" else "max_margin"
+        row = get_objective(problem.objective, "optimize")
+        self.objective = row.searched_as or row.name  # the robust NLP optimises what the search does
+        self.row = get_objective(self.objective, "search")
         self.nlp = build(problem, self.objective, nlp_string_length(problem), robust=True)
         self.quick = max(1000, problem.tolerances.samples // 4)
         self.points: dict[float, Point | None] = {}  # None: no design holds that back-off
@@ -135,8 +138,7 @@ class RobustSearch:
             if any(r["violated"] for r in evaluate(self.problem, design, self.objective)):
                 continue
             value = objective_value(self.problem, self.objective, design)
-            better = best is None or (value > best[1] if self.objective in MAXIMISED else value < best[1])
-            if better:
+            if self.row.better(value, best[1] if best else None):
                 best = (design, value)
         return best
 
@@ -251,25 +253,3 @@ def robustness(problem: Problem, nominal: Design, verbose=False, progress=iter) 
     curve = tradeoff(rs, progress=progress)
     return Robustness(found, curve, monte_carlo(problem, baseline_design(problem)),
                       monte_carlo(problem, nominal), {n: K_FREE for n in rs.free})
-
-
-DESIGNS = ("baseline", "optimum", "robust")
-
-
-def design_for(problem: Problem, which: str, progress=iter, verbose=False) -> Design:
-    """The baseline, the nominal optimum, or the robust design; a search that
-    fails raises SolveFailed (exit 3) with its reason."""
-    from ..errors import SolveFailed
-    from .search import search
-
-    if which == "baseline":
-        return baseline_design(problem)
-    r = search(problem, progress=progress, verbose=verbose)
-    if not r.success:
-        raise SolveFailed(f"{problem.name}: no optimum: {r.message}")
-    if which == "optimum":
-        return r.design
-    found = robust_search(problem, r.design, verbose=verbose)
-    if not found.success:
-        raise SolveFailed(f"{problem.name}: no robust design: {found.message}")
-    return found.point.design

@@ -10,8 +10,11 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from ..design import objectives
+from ..limits import CAM_HARMONICS, CAM_NODES, MARCH_STEPS, SOLVER_NODES, SOLVER_STARTS, YIELD_SAMPLES
+
 VARIABLES = ("r0", "r1", "r3", "d")  # the design search's unknowns
-OBJECTIVES = ("min_mismatch", "max_margin", "min_width", "max_stroke", "max_tolerance")
+OBJECTIVES = objectives.NAMES  # the table in design/objectives.py
 
 
 class Strict(BaseModel):
@@ -110,10 +113,10 @@ class Bounds(Strict):
 class Solver(Strict):
     """Settings of the design search (and of the cam's IPOPT solve)."""
 
-    starts: int = Field(8, ge=1, le=200, description="multi-start count (the first is the baseline)")
+    starts: int = Field(8, ge=SOLVER_STARTS.lower, le=SOLVER_STARTS.upper, description="multi-start count (the first is the baseline)")
     seed: int = Field(0, ge=0, description="seed of the other starts")
     max_iter: int = Field(300, ge=1, description="IPOPT iteration limit per start")
-    nodes: int = Field(90, ge=8, le=2000, description="crank nodes over half a turn for stuck/slack")
+    nodes: int = Field(90, ge=SOLVER_NODES.lower, le=SOLVER_NODES.upper, description="crank nodes over half a turn for stuck/slack")
 
 
 class Cam(Strict):
@@ -122,8 +125,8 @@ class Cam(Strict):
     designs: list[Literal["optimum", "baseline", "robust"]] = Field(
         default_factory=lambda: ["optimum"], description="designs that make optimize gives a cam"
     )
-    nodes: int = Field(360, ge=16, le=20000, description="crank nodes of the transcription (even)")
-    harmonics: int = Field(6, ge=1, le=120, description="Fourier order K of the support function")
+    nodes: int = Field(360, ge=CAM_NODES.lower, le=CAM_NODES.upper, description="crank nodes of the transcription (even)")
+    harmonics: int = Field(6, ge=CAM_HARMONICS.lower, le=CAM_HARMONICS.upper, description="Fourier order K of the support function")
     stroke_tolerance_deg: float = Field(0.5, gt=0, description="cam stroke within this of the circle's [deg]")
     min_radius: float | None = Field(None, gt=0, description="the profile contains this disc [mm]; default 0.5 r1")
     max_radius: float | None = Field(
@@ -137,7 +140,7 @@ class Cam(Strict):
             "1.0 costs 0.9% of peak and shrinks that part's bulge from 0.59 to 0.06 mm"
         ),
     )
-    march_steps: int = Field(360, ge=8, le=20000, description="steps of the article's march (baseline)")
+    march_steps: int = Field(360, ge=MARCH_STEPS.lower, le=MARCH_STEPS.upper, description="steps of the article's march (baseline)")
 
     @field_validator("nodes")
     @classmethod
@@ -160,7 +163,8 @@ class Tolerances(Strict):
     distribution: Literal["uniform", "normal"] = Field(
         "uniform", description="uniform on +-t, or normal with sigma = t/3"
     )
-    samples: int = Field(20000, ge=100, le=10_000_000, description="Monte Carlo samples of the final verdict")
+    samples: int = Field(20000, ge=YIELD_SAMPLES.lower, le=YIELD_SAMPLES.upper,
+                         description="Monte Carlo samples of the final verdict")
     seed: int = Field(0, ge=0, description="seed of the Monte Carlo samples")
     target_yield: float = Field(
         0.95, gt=0, lt=1, alias="yield", description="yield the robust design must reach [-]"
@@ -185,14 +189,7 @@ class Problem(Strict):
     manufacturing: Manufacturing = Manufacturing()
     bounds: Bounds = Bounds()
     objective: Literal[OBJECTIVES] = Field(
-        "min_mismatch",
-        description=(
-            "min_mismatch: smallest peak stuck/slack [um] at the required stroke; "
-            "max_margin: largest smallest normalised sizing margin [-]; "
-            "min_width: smallest 2 (r0 + r3) [mm]; max_stroke [deg]; "
-            "max_tolerance: largest manufacturing tolerance t [mm]"
-        ),
-    )
+        "min_mismatch", description=objectives.describe())
     solver: Solver = Solver()
     cam: Cam = Cam()
     tolerances: Tolerances = Tolerances()
