@@ -48,11 +48,14 @@ def throughput(problem, design):
     t_180, _ = timed(judge_builds, problem, P, points=180)
     sub = 200
     t_sim, _ = timed(lambda: [simulate(Design(*P[:, i]), 720) for i in range(sub)])
-    per_sim, per_mc = t_sim / sub, t_mc / n
+    t_def, _ = timed(lambda: [simulate(Design(*P[:, i])) for i in range(sub)])
+    per_sim, per_def, per_mc = t_sim / sub, t_def / sub, t_mc / n
     ok = t_mc < 5.0 and per_sim / per_mc >= 50
-    print(f"Monte Carlo {n} builds x 720 crank angles: {t_mc:.2f} s CPU ({wall:.2f} s wall) (target < 5 s); at 180 (what the stages use) "
-          f"{t_180:.2f} s; simulate(720) per build {1e3 * per_sim:.2f} ms on {sub} builds -> "
-          f"{per_sim / per_mc:.0f}x faster (target >= 50x): {'met' if ok else 'NOT MET'}")
+    print(f"Monte Carlo {n} builds x 720 crank angles: {t_mc:.2f} s CPU ({wall:.2f} s wall) (target < 5 s); "
+          f"at 180 (what the stages use) {t_180:.2f} s CPU")
+    print(f"simulate per build on {sub} builds: {1e3 * per_sim:.2f} ms at 720 crank angles -> Monte Carlo "
+          f"{per_sim / per_mc:.0f}x faster (target >= 50x); {1e3 * per_def:.2f} ms at its default 3600 -> "
+          f"{per_def / per_mc:.0f}x: {'met' if ok else 'NOT MET'}")
     return ok
 
 

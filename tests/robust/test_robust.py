@@ -67,3 +67,10 @@ def test_unreachable_yield_fails_naming_the_limiting_constraint():
     r = robust_search(pr, search(pr).design)
     assert not r.success and r.point is None
     assert "limits it" in r.message and "stroke_m" in r.message and "points short" in r.message
+
+
+def test_design_for_robust_is_the_robust_search_design(ye_robust):
+    from optdesign.pipeline import design_for
+
+    problem, _, _, r = ye_robust
+    assert design_for(problem, "robust") == r.point.design  # same seed, same searches
