@@ -142,7 +142,7 @@ class RobustSearch:
                 best = (design, value)
         return best
 
-    def smallest_k(self, target: float) -> tuple[Point | None, float]:
+    def smallest_k(self, target: float, obj_tol: float = OBJ_TOL) -> tuple[Point | None, float]:
         """The robust optimum of smallest k whose quick yield meets ``target``:
         k rises by the probit gap until one does, then the bracket closes by
         regula falsi on probit(yield) (Illinois: a kept end's weight halves;
@@ -163,7 +163,7 @@ class RobustSearch:
                     return None, k
                 continue
             se = (target * (1 - target) / hi.mc.samples) ** 0.5
-            close = lo is not None and abs(hi.objective - lo.objective) <= OBJ_TOL * abs(hi.objective)
+            close = lo is not None and abs(hi.objective - lo.objective) <= obj_tol * abs(hi.objective)
             if lo is None or hi.k - lo.k <= K_TOL or hi.mc.value - target <= se or close:
                 return hi, hi.k
             if last is not None:  # Illinois: an end kept twice running counts half
@@ -231,8 +231,10 @@ def _why_not(rs: RobustSearch, target: float, k: float) -> str:
 
 def tradeoff(rs: RobustSearch, yields=TRADEOFF_YIELDS, progress=iter) -> list[tuple[float, Point | None]]:
     """(target, robust optimum of smallest k that meets it on the quick
-    sample, or None) for each target yield: objective against yield."""
-    return [(y, rs.smallest_k(y)[0]) for y in progress(yields)]
+    sample, or None) for each target yield: objective against yield. No
+    objective tolerance here: where the objective is flat in k, each point
+    still lands near its own target yield."""
+    return [(y, rs.smallest_k(y, obj_tol=0.0)[0]) for y in progress(yields)]
 
 
 @dataclass

@@ -71,8 +71,8 @@ def test_optimize_writes_the_robust_design_and_its_tradeoff(optimized):
     assert rob["nominal_optimum_yield"]["yield"] < 0.5 < rob["baseline_yield"]["yield"] < rob["yield"]["yield"]
     rows = list(csv.DictReader((out / "tradeoff.csv").open()))
     yields = [float(r["yield"]) for r in rows]
-    # targets 50 ... 99.9 %; a target may be met above itself where the peak is flat in k (within 1 %)
-    assert len(rows) >= 6 and 0.5 <= min(yields) <= 0.7 and max(yields) >= 0.999
+    # targets 50 ... 99.9 %, each met within the bracket's tolerance (quick sample: 5000 builds)
+    assert len(rows) >= 6 and 0.5 <= min(yields) <= 0.55 and max(yields) >= 0.999
     assert all(float(r["yield"]) >= float(r["target_yield"]) for r in rows)  # each point judged by Monte Carlo
     peaks = [float(r["stuck_slack_peak_um"]) for r in rows]
     assert peaks == sorted(peaks)  # more yield costs peak stuck/slack
