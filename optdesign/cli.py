@@ -101,17 +101,62 @@ def cmd_cam(args) -> int:
     from .report.stages import write_cam_result
 
     problem = _load(args)
+    check_waveform_tolerance(args.waveform_tolerance)
     if args.nodes is not None:
         limits.CAM_NODES.check(args.nodes, "--nodes")
     wave = load_waveform(args.waveform) if args.waveform else None
     with OutputDir(_out_dir(args, problem, f"cam-{args.design}")) as out:
         r = pipeline.synthesise_cam(problem, args.design, method=args.method, nodes=args.nodes,
                                     point_bearing=args.point_bearing, waveform=wave, verbose=args.verbose,
-                                    where=str(args.problem),
+                                    where=str(args.problem), waveform_tolerance=args.waveform_tolerance,
                                     progress=pipeline.tqdm_progress(f"{problem.name}: starts"))
         line = write_cam_result(out, r)
     print(line)
+    r.outcome.check_waveform(problem.name)  # written (summary and cam.pdf say by how much), then exit 3
     return EXIT_OK
+
+def cmd_animate(args) -> int:
+    """mechanism.gif of one design, circle or cam rollers (issue 9)."""
+    from . import pipeline
+    from .report.animate import animation_frames, write_animation
+    from .report.output import OutputDir
+
+    problem = _load(args)
+    target = _out_dir(args, problem, f"animation-{args.design}-{args.roller}")
+    design = pipeline.cam_design(problem, args.design, progress=pipeline.tqdm_progress(f"{problem.name}: starts"),
+                                 verbose=args.verbose)
+    frames = animation_frames(problem, design, args.roller, args.verbose)
+    with OutputDir(target) as out:
+        n = write_animation(out.path("mechanism.gif"), frames, f"{problem.name} ({args.design})")
+    print(f"{problem.name}: {n} frames, {args.roller} rollers ({args.design}) -> {target / 'mechanism.gif'}")
+    return EXIT_OK
+
+
+def add_waveform_tolerance(p) -> None:
+    p.add_argument("--waveform-tolerance", type=float, metavar="DEG",
+                   help="largest peak tracking error of --waveform [deg] (default: cam.waveform_tolerance_deg, 1)")
+
+
+def check_waveform_tolerance(value):
+    from .problem.schema import WAVEFORM_TOLERANCE_MAX_DEG as top
+
+    if value is not None and not 0 < value <= top:
+        raise UserError(f"--waveform-tolerance must be in (0, {top:g}] deg, got {value:g}")
+    return value
+
+
+def add_animate(sub, common) -> None:
+    p = common(sub.add_parser("animate", help="mechanism.gif: the drive through one crank turn"))
+    p.add_argument("--design", choices=["baseline", "optimum"], default="baseline")
+    p.add_argument("--roller", choices=["circle", "cam"], default="circle",
+                   help="circular rollers, or the transcription's cam for the design")
+    p.set_defaults(run=cmd_animate)
+
+
+def add_version(parser) -> None:
+    from . import __version__
+
+    parser.add_argument("--version", action="version", version=f"optdesign {__version__}")
 
 
 def cmd_yield(args) -> int:
@@ -176,6 +221,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--point-bearing", action="store_true", help="bearing as a point (the article's simplification)")
     p.add_argument("--waveform", metavar="FILE.csv", help="prescribed left flapping angle: alpha_deg,flap_deg")
     p.add_argument("--nodes", type=int, help="crank nodes of the transcription (default: problem's cam.nodes)")
+    add_waveform_tolerance(p)
     p.set_defaults(run=cmd_cam)
 
     p = common(sub.add_parser("yield", help="Monte Carlo yield of a design under the problem's tolerances"))
@@ -191,6 +237,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("schema", help="print the problem file's JSON Schema")
     p.set_defaults(run=cmd_schema)
+    add_animate(sub, common)
+    add_version(parser)
     return parser
 
 
@@ -206,7 +254,7 @@ def main(argv=None) -> int:
         print(f"optdesign: error: {where}{exc}", file=sys.stderr)
         return EXIT_USER
     except KeyboardInterrupt:
-        print("optdesign: interrupted; nothing new written", file=sys.stderr)
+        print("optdesign: interrupted; no partial results written", file=sys.stderr)
         return 130
 
 

@@ -116,15 +116,40 @@ def yield_of(problem: Problem, which: str = "optimum", samples: int | None = Non
 
 def synthesise_cam(problem: Problem, which: str = "baseline", upstream: Outcome | None = None, *,
                    method: str = "transcription", nodes: int | None = None, point_bearing: bool = False,
-                   waveform=None, verbose: bool = False, where: str = "", progress=iter) -> CamResult:
+                   waveform=None, waveform_tolerance: float | None = None, verbose: bool = False, where: str = "",
+                   progress=iter) -> CamResult:
     """The cam stage: transcription and march for the ``which`` design, each
     judged by the forward simulator. ``waveform``: (alpha, flap) [rad], as
-    cam.waveform.load_waveform reads it."""
+    cam.waveform.load_waveform reads it; ``waveform_tolerance`` [deg] overrides
+    cam.waveform_tolerance_deg (the verdict: ``result.outcome.check_waveform``)."""
     from .cam.run import cam_spec, run_cam
 
     design = cam_design(problem, which, upstream, progress, verbose)
     spec = cam_spec(problem, design, nodes, point_bearing, waveform, where)
-    return CamResult(problem, which, method, run_cam(problem, design, spec, verbose))
+    return CamResult(problem, which, method, run_cam(problem, design, spec, verbose, waveform_tolerance))
+
+
+def with_settings(problem: Problem, **sections) -> Problem:
+    """A copy of ``problem`` with some settings changed and validated again,
+    e.g. with_settings(p, solver={"starts": 2}, cam={"nodes": 72})."""
+    from .problem import parse_problem
+
+    data = problem.model_dump(exclude_unset=True)
+    for section, changes in sections.items():
+        data[section] = {**data.get(section, {}), **changes} if isinstance(changes, dict) else changes
+    return parse_problem(data, f"{problem.name} (with_settings)")
+
+
+def plot_kinematics(k: Kinematics, title: str = ""):
+    """The kinematics page of simulate's PDF as a matplotlib Figure."""
+    from .report.kinematics import plot_kinematics_page
+
+    class Keep(list):  # stands in for the PDF that the page is saved to
+        savefig = list.append
+
+    figures = Keep()
+    plot_kinematics_page(figures, k, title or "kinematics")
+    return figures[0]
 
 
 # --- run-all -----------------------------------------------------------------
@@ -171,8 +196,8 @@ RUN_ALL = [
     Step("optimize", optimize_step),
     Step("cam", cam_step),
 ]
-RUN_ALL_KEEPS = ("sweep-*",)  # what run-all leaves of a problem's old folder: other commands' units
-OPTIMIZE_KEEPS = ("cam-*", "sweep-*")  # what optimize leaves (cam writes cam-*/ into its folder)
+RUN_ALL_KEEPS = ("sweep-*", "animation-*")  # what run-all leaves of a problem's old folder: other commands' units
+OPTIMIZE_KEEPS = ("cam-*", "sweep-*", "animation-*")  # what optimize leaves (cam writes cam-*/ into its folder)
 SIMULATE_FILES = ("kinematics.csv", "kinematics.pdf", "summary.json")  # simulate's share of RESULTS/<name>/
 
 

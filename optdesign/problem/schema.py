@@ -20,6 +20,14 @@ OBJECTIVES = objectives.NAMES  # the table in design/objectives.py
 class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
 
+    @field_validator("*", mode="before")
+    @classmethod
+    def _no_booleans(cls, v):
+        """YAML reads yes/true as True, which pydantic would take for 1."""
+        if isinstance(v, bool):
+            raise ValueError("booleans are not numbers")
+        return v
+
 
 class DesignBlock(Strict):
     """One drive-train geometry [mm]."""
@@ -119,6 +127,9 @@ class Solver(Strict):
     nodes: int = Field(90, ge=SOLVER_NODES.lower, le=SOLVER_NODES.upper, description="crank nodes over half a turn for stuck/slack")
 
 
+WAVEFORM_TOLERANCE_MAX_DEG = 180.0  # cam.waveform_tolerance_deg and --waveform-tolerance alike
+
+
 class Cam(Strict):
     """Settings of the cam synthesis (`optdesign cam`)."""
 
@@ -141,6 +152,11 @@ class Cam(Strict):
         ),
     )
     march_steps: int = Field(360, ge=MARCH_STEPS.lower, le=MARCH_STEPS.upper, description="steps of the article's march (baseline)")
+    waveform_tolerance_deg: float = Field(
+        1.0, gt=0, le=WAVEFORM_TOLERANCE_MAX_DEG,
+        description=("largest peak error of the re-simulated left flapping angle against a --waveform target "
+                     "(best constant offset) [deg]; beyond it the cam exits 3"),
+    )
 
     @field_validator("nodes")
     @classmethod

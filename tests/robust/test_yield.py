@@ -27,15 +27,17 @@ def test_one_grid_stroke_and_peak_equal_simulate():
     designs = []
     while len(designs) < 30:
         r0, r1, r3, d = rng.uniform([0.8, 0.6, 0.0, 4.0], [3.0, 2.5, 2.5, 15.0])
+        if r0 / r1 > 3.0:  # a stroke of a full turn or more is beyond the closure model
+            continue
         try:
             designs.append(Design(r0, r1, r3, d, 2 * d + 20))
         except ValueError:
             continue
     stroke, peak = stroke_and_peak(np.array([d.as_vector() for d in designs]).T, MC_POINTS)
     ref = [simulate(d, 3600) for d in designs]
-    # measured: 6.0e-8 deg (a 321 deg stroke) and 5.7e-7 um worst at 180 points
+    # measured: 6.0e-8 deg and 1.3e-7 um worst at 180 points
     assert_allclose(np.degrees(stroke), [np.degrees(k.stroke_left) for k in ref], rtol=0, atol=2e-7)
-    assert_allclose(1e3 * peak, [1e3 * k.stuck_slack_peak for k in ref], rtol=0, atol=2e-6)
+    assert_allclose(1e3 * peak, [1e3 * k.stuck_slack_peak for k in ref], rtol=0, atol=4e-7)
 
 
 def test_first_order_sigma_equals_monte_carlo_where_both_are_known():
