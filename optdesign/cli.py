@@ -147,7 +147,7 @@ def check_waveform_tolerance(value):
 
 def add_animate(sub, common) -> None:
     p = common(sub.add_parser("animate", help="mechanism.gif: the drive through one crank turn"))
-    p.add_argument("--design", choices=["baseline", "optimum"], default="baseline")
+    p.add_argument("--design", choices=["baseline", "optimum", "robust"], default="baseline")
     p.add_argument("--roller", choices=["circle", "cam"], default="circle",
                    help="circular rollers, or the transcription's cam for the design")
     p.set_defaults(run=cmd_animate)
@@ -178,6 +178,22 @@ def cmd_loads(args) -> int:
                        progress=pipeline.tqdm_progress(f"{problem.name}: loads"))
     with OutputDir(_out_dir(args, problem, sub)) as out:
         line = write_loads_result(out, r)
+    print(line)
+    return EXIT_OK
+
+
+def cmd_yield(args) -> int:
+    from . import pipeline
+    from .report.output import OutputDir
+    from .report.stages import write_yield_result
+
+    problem = _load(args)
+    if args.samples is not None:
+        limits.YIELD_SAMPLES.check(args.samples, "--samples")
+    with OutputDir(_out_dir(args, problem, f"yield-{args.design}")) as out:
+        study = pipeline.yield_of(problem, args.design, args.samples, progress=pipeline.tqdm_progress(problem.name),
+                                  verbose=args.verbose)
+        line = write_yield_result(out, problem, study)
     print(line)
     return EXIT_OK
 
@@ -222,7 +238,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=cmd_optimize)
 
     p = common(sub.add_parser("cam", help="cam roller profile: transcription NLP, with the article's march as baseline"))
-    p.add_argument("--design", choices=["baseline", "optimum"], default="baseline")
+    p.add_argument("--design", choices=["baseline", "optimum", "robust"], default="baseline")
     p.add_argument("--method", choices=["transcription", "march"], default="transcription",
                    help="whose profile is exported (both are always judged)")
     p.add_argument("--point-bearing", action="store_true", help="bearing as a point (the article's simplification)")
@@ -232,7 +248,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=cmd_cam)
 
     p = common(sub.add_parser("loads", help="string tension, crank torque and motor current over a periodic turn"))
-    p.add_argument("--design", choices=["baseline", "optimum"], default="baseline")
+    p.add_argument("--design", choices=["baseline", "optimum", "robust"], default="baseline")
     p.add_argument("--roller", choices=["circle", "cam"], default="circle",
                    help="cam: the transcription cam that `optdesign cam` designs for the design")
     drive = p.add_mutually_exclusive_group()
@@ -240,6 +256,11 @@ def build_parser() -> argparse.ArgumentParser:
     drive.add_argument("--voltage", type=float, metavar="V", help="set motor voltage (crank speed is an output)")
     drive.add_argument("--sweep-frequency", metavar="A:B:N", help="a frequency sweep: sweep.csv and sweep.pdf")
     p.set_defaults(run=cmd_loads)
+
+    p = common(sub.add_parser("yield", help="Monte Carlo yield of a design under the problem's tolerances"))
+    p.add_argument("--design", choices=["baseline", "optimum", "robust"], default="optimum")
+    p.add_argument("--samples", type=int, help="Monte Carlo samples (default: tolerances.samples)")
+    p.set_defaults(run=cmd_yield)
 
     p = sub.add_parser("run-all", help="optimize and make cams for every problem file in a folder")
     p.add_argument("folder", help="folder of problem YAML files")

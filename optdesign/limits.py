@@ -30,3 +30,4 @@ CAM_HARMONICS = Limit(1, 120)  # cam.harmonics
 MARCH_STEPS = Limit(8, 20_000)  # cam.march_steps
 SOLVER_NODES = Limit(8, 2000)  # solver.nodes
 SOLVER_STARTS = Limit(1, 200)  # solver.starts
+YIELD_SAMPLES = Limit(100, 10_000_000)  # tolerances.samples and yield --samples

@@ -77,16 +77,41 @@ class CamResult:
 
 def cam_design(problem: Problem, which: str, upstream: Outcome | None = None, progress=iter,
                verbose: bool = False) -> Design:
-    """The design a cam is made for: the baseline, or the optimum of ``upstream``
-    (the optimize stage's outcome; searched here when not given)."""
+    """The design a cam is made for: the baseline, the optimum or the robust
+    design of ``upstream`` (the optimize stage's outcome; searched here when
+    not given)."""
+    return design_for(problem, which, upstream, progress, verbose)
+
+
+def design_for(problem: Problem, which: str, upstream: Outcome | None = None, progress=iter,
+               verbose: bool = False) -> Design:
+    """The baseline, the nominal optimum, or the robust design (from
+    ``upstream`` when given); a search that fails raises SolveFailed."""
+    from .design.robust import robust_search
+
     if which == "baseline":
         return design_of(problem)
-    if which != "optimum":
-        raise UserError(f"--design {which!r}: use baseline or optimum")
+    if which not in ("optimum", "robust"):
+        raise UserError(f"--design {which!r}: use baseline, optimum or robust")
     result = upstream.result if upstream is not None else design_search(problem, progress, verbose)
     if not result.success:
-        raise SolveFailed(f"{problem.name}: no optimum to make a cam for: {result.message}")
-    return result.design
+        raise SolveFailed(f"{problem.name}: no optimum: {result.message}")
+    if which == "optimum":
+        return result.design
+    found = upstream.robust.search if upstream is not None else robust_search(problem, result.design, verbose=verbose)
+    if not found.success:
+        raise SolveFailed(f"{problem.name}: no robust design: {found.message}")
+    return found.point.design
+
+
+def yield_of(problem: Problem, which: str = "optimum", samples: int | None = None, upstream: Outcome | None = None,
+             progress=iter, verbose: bool = False):
+    """The yield stage: Monte Carlo of the ``which`` design under the
+    problem's tolerances, with first-order variance shares (design.yield_.YieldStudy)."""
+    from .design.yield_ import yield_study
+
+    design = design_for(problem, which, upstream, progress, verbose)
+    return yield_study(problem, design, which, samples, progress)
 
 
 def synthesise_cam(problem: Problem, which: str = "baseline", upstream: Outcome | None = None, *,

@@ -16,6 +16,7 @@ from ..problem.schema import VARIABLES, Problem
 from ..solvers import Opti
 from .constraints import DEG, Quantities, constraints_for, eq14_stroke_deg, uses_fast_stroke
 from .objectives import objective as get_objective
+from .propagation import margin_function, sigma_of, sigmas
 
 REQUIREMENT_WEIGHT = 100.0  # elastic mode relaxes the stroke requirement last
 
@@ -29,6 +30,8 @@ class DesignNLP:
     slacks: dict  # constraint name -> elastic slack (elastic mode only)
     L: float
     starters: list = field(default_factory=list)  # (variable, start -> initial value)
+    backoff: object = None  # Opti parameter: k of each backed-off constraint (None: nominal)
+    backed_off: tuple = ()  # their names, in the order of backoff
 
     def start_from(self, start: dict) -> None:
         for var, guess in self.starters:
@@ -60,10 +63,14 @@ class Terms:
         self.opti.constrain(name, expr, lower=lower, upper=upper, scale=scale)
 
 
-def build(problem: Problem, objective: str, L: float, elastic: bool = False) -> DesignNLP:
+def build(problem: Problem, objective: str, L: float, elastic: bool = False, robust: bool = False) -> DesignNLP:
     """The NLP. ``elastic``: every constraint may be broken by a slack >= 0 and
     the weighted sum of slacks is minimised, which names the constraints that
-    make a problem infeasible and by how much."""
+    make a problem infeasible and by how much. ``robust``: every constraint a
+    built part must meet is held with a back-off, margin - k sigma_g >= 0,
+    sigma_g the first-order propagation of the tolerances (propagation.py);
+    k_i is entry i of the parameter ``backoff`` (set it with opti.set_value),
+    one per name in ``backed_off``."""
     opti = Opti()
     b = problem.bounds
     starters = []
@@ -94,9 +101,19 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False) -> 
         stroke_deg = DEG * (hi[0] - lo[0])
 
     q = Quantities(x["r0"], x["r1"], x["r3"], x["d"], L, stroke_deg)
+    backoff, sigma, names = None, {}, ()
+    if robust:
+        fn, names = margin_function(problem, objective)
+        backoff = opti.parameter(len(names))
+        opti.set_value(backoff, np.zeros(len(names)))
+        turning = (a_max, a_min) if not uses_fast_stroke(problem) else (0.0, 0.0)
+        sig = sigma_of(fn(p, *turning)[1], sigmas(problem.tolerances))
+        sigma = {n: sig[i] for i, n in enumerate(names)}
     sizing, slacks, penalty = [], {}, 0
     for c in constraints_for(problem, objective):
         g = c.margin(q)  # >= 0 when met
+        if c.name in sigma:
+            g = g - backoff[names.index(c.name)] * sigma[c.name]
         if elastic:
             slacks[c.name] = variable(lambda s, c=c: c.scale, c.scale, lower=0.0)
             weight = REQUIREMENT_WEIGHT if c.kind == "requirement" else 1.0
@@ -106,7 +123,7 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False) -> 
         if c.kind == "sizing":
             sizing.append(g / c.scale)
 
-    nlp = DesignNLP(opti, x, q, None, slacks, L, starters)
+    nlp = DesignNLP(opti, x, q, None, slacks, L, starters, backoff, names)
     if elastic:
         nlp.objective = penalty
         opti.minimize(penalty)

@@ -10,6 +10,7 @@ from ..solvers import SolveResult
 from .constraints import evaluate
 from .objectives import Judged
 from .objectives import objective as get_objective
+from .robust import Robustness, robustness
 from .search import baseline_design, search
 from .sensitivity import sensitivities
 from .tolerance import Tolerance
@@ -55,6 +56,7 @@ class Outcome:
     result: SolveResult
     optimum: Assessment | None
     baseline: Assessment
+    robust: Robustness | None = None  # None when there is no nominal optimum
 
 
 def design_search(problem: Problem, progress=iter, verbose=False) -> SolveResult:
@@ -74,4 +76,5 @@ def optimize(problem: Problem, progress=iter, verbose=False, result: SolveResult
     result = result or design_search(problem, progress, verbose)
     baseline = assess(problem, baseline_design(problem), objective)
     optimum = assess(problem, result.design, objective) if result.success else None
-    return Outcome(problem, result, optimum, baseline)
+    robust = robustness(problem, result.design, verbose) if result.success else None
+    return Outcome(problem, result, optimum, baseline, robust)

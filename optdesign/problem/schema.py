@@ -11,7 +11,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from ..design import objectives
-from ..limits import CAM_HARMONICS, CAM_NODES, MARCH_STEPS, SOLVER_NODES, SOLVER_STARTS
+from ..limits import CAM_HARMONICS, CAM_NODES, MARCH_STEPS, SOLVER_NODES, SOLVER_STARTS, YIELD_SAMPLES
 
 VARIABLES = ("r0", "r1", "r3", "d")  # the design search's unknowns
 OBJECTIVES = objectives.NAMES  # the table in design/objectives.py
@@ -133,7 +133,7 @@ WAVEFORM_TOLERANCE_MAX_DEG = 180.0  # cam.waveform_tolerance_deg and --waveform-
 class Cam(Strict):
     """Settings of the cam synthesis (`optdesign cam`)."""
 
-    designs: list[Literal["optimum", "baseline"]] = Field(
+    designs: list[Literal["optimum", "baseline", "robust"]] = Field(
         default_factory=lambda: ["optimum"], description="designs that make optimize gives a cam"
     )
     nodes: int = Field(360, ge=CAM_NODES.lower, le=CAM_NODES.upper, description="crank nodes of the transcription (even)")
@@ -228,6 +228,26 @@ class Loads(Strict):
     motor: MotorBlock = MotorBlock()
     operating: Operating = Operating()
 
+class Tolerances(Strict):
+    """Manufacturing tolerances of the built parts: Monte Carlo yield and the robust search."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True, populate_by_name=True)
+
+    r0: float = Field(0.005, ge=0, le=1, description="error of r0, +-t [mm]")
+    r1: float = Field(0.005, ge=0, le=1, description="error of r1, +-t [mm]")
+    r3: float = Field(0.005, ge=0, le=1, description="error of r3, +-t [mm]")
+    d: float = Field(0.005, ge=0, le=1, description="error of d, +-t [mm]")
+    L: float = Field(0.005, ge=0, le=5, description="error of L (string stretch, assembly), +-t [mm]")
+    distribution: Literal["uniform", "normal"] = Field(
+        "uniform", description="uniform on +-t, or normal with sigma = t/3"
+    )
+    samples: int = Field(20000, ge=YIELD_SAMPLES.lower, le=YIELD_SAMPLES.upper,
+                         description="Monte Carlo samples of the final verdict")
+    seed: int = Field(0, ge=0, description="seed of the Monte Carlo samples")
+    target_yield: float = Field(
+        0.95, gt=0, lt=1, alias="yield", description="yield the robust design must reach [-]"
+    )
+
 
 class Problem(Strict):
     """A prototype: what it must do, and the baseline design."""
@@ -251,6 +271,7 @@ class Problem(Strict):
     solver: Solver = Solver()
     cam: Cam = Cam()
     loads: Loads = Loads()
+    tolerances: Tolerances = Tolerances()
     plots: list[tuple[Literal[VARIABLES], Literal[VARIABLES]]] = Field(
         default_factory=lambda: [("r1", "r3"), ("r0", "r1")],
         description="variable pairs of the feasible-region plots",

@@ -33,13 +33,29 @@ def write_optimize(out, o) -> str:
     if not r.success:
         out.fail_with("failure.json", failure_record(o))
         raise SolveFailed(f"{name}: {r.message} (details: {out.target / 'failure.json'})")
+    rb = o.robust.search if o.robust is not None else None
+    if rb is not None and not rb.success:  # no design reaches the yield: the stage failed
+        out.fail_with("failure.json", {"problem": name, "success": False, "stage": "robust",
+                                       "message": rb.message, "target_yield": rb.target})
+        raise SolveFailed(f"{name}: {rb.message} (details: {out.target / 'failure.json'})")
     write_design_outputs(out, o)
     out.remove("failure.json")
     f = o.optimum.figures()
+    robust = f"; robust {rb.point.peak_um:.1f} um at yield {100 * rb.point.mc.value:.2f} %" if rb else ""
     return (f"{name}: {r.objective['name']} = {r.objective['value']:.6g} {r.objective['unit']}; "
             f"stroke {f['stroke_deg']:.3f} deg, peak stuck/slack {f['stuck_slack_peak_um']:.1f} um "
-            f"(baseline {o.baseline.figures()['stuck_slack_peak_um']:.1f}) -> {out.target} "
+            f"(baseline {o.baseline.figures()['stuck_slack_peak_um']:.1f}{robust}) -> {out.target} "
             f"(IPOPT {r.time_s:.1f} s)")
+
+
+def write_yield_result(out, problem, study) -> str:
+    from .robust_report import write_yield
+
+    rec = write_yield(out, problem, study)
+    lo, hi = rec["interval_95"]
+    return (f"{problem.name} ({study.which}): yield {100 * rec['yield']:.2f} % [{100 * lo:.2f}, {100 * hi:.2f}] "
+            f"of {rec['samples']} builds, limited by {rec['limiting']['name']}; most influential: "
+            f"{', '.join(rec['most_influential'])} -> {out.target}")
 
 
 def write_cam_result(out, r) -> str:
