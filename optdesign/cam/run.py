@@ -99,18 +99,33 @@ def run_cam(problem: Problem, design: Design, spec: CamSpec, verbose=False,
         tol = problem.cam.waveform_tolerance_deg if waveform_tolerance_deg is None else waveform_tolerance_deg
         k = _judge(problem, "transcription", sol.profile, judged, False)  # at the L the NLP tracked at
         track = tracking(crank_grid(spec.nodes), spec.waveform, k.alpha, k.flap_left, tol)
+    circle_k = _judge(problem, "circle", circle, judged, False)
+    cam_k = _judge(problem, "transcription", sol.profile, judged, True)
+    if spec.waveform is None:
+        check_stroke(problem.name, cam_k.stroke_left, circle_k.stroke_left if spec.stroke is None else spec.stroke,
+                     spec.stroke_tolerance)
     return CamOutcome(
         design=judged,
-        circle=_judge(problem, "circle", circle, judged, False),
+        circle=circle_k,
         march=_judge(problem, "march", march, judged, True),
         march_profile=march,
         march_misses=misses,
-        transcription=_judge(problem, "transcription", sol.profile, judged, True),
+        transcription=cam_k,
         solution=sol,
         spec=spec,
         tracking=track,
         march_failure=failure,
     )
+
+
+def check_stroke(name: str, judged: float, target: float, tolerance: float) -> None:
+    """SolveFailed (exit 3) when the forward simulator's stroke misses the
+    target by more than cam.stroke_tolerance_deg: the NLP's nodes are not the judge."""
+    miss = abs(judged - target) - tolerance
+    if miss > 1e-9:
+        raise SolveFailed(f"{name}: the cam's judged stroke {np.degrees(judged):.3f} deg misses "
+                          f"{np.degrees(target):.3f} +- {np.degrees(tolerance):g} deg (cam.stroke_tolerance_deg) "
+                          f"by {np.degrees(miss):.3g} deg")
 
 
 def march_cam(design: Design, steps: int, spec: CamSpec) -> tuple[FourierSupport, int]:

@@ -125,7 +125,10 @@ def synthesise(design: Design, spec: CamSpec, verbose=False, max_iter=500) -> Ca
     if spec.waveform is None:
         k_max = int(np.argmax(X0[0]))
         k_min = int(np.argmin(X0[0]))
-        tol = STROKE_MARGIN * spec.stroke_tolerance  # the nodes miss the true turning points by O(h^2)
+        tol = STROKE_MARGIN * spec.stroke_tolerance
+        # The nodes miss the true turning points by O(h^2): held to the circle's
+        # node stroke, the judged stroke is the target (defect correction).
+        stroke = stroke - (circle.stroke_left - (X0[0][k_max] - X0[0][k_min]))
         opti.constrain("stroke_at_turning_nodes", theta[k_max] - theta[k_min],
                        lower=stroke - tol, upper=stroke + tol, scale=0.1)
         lo = opti.variable(init=X0[0].min(), scale=abs(X0[0].min()) + 1.0)

@@ -65,7 +65,8 @@ def write_cam_result(out, r) -> str:
     p = rec["stuck_slack_peak_um"]
     return (f"{r.problem.name} cam ({r.which}, {r.method}): peak stuck/slack circle {p['circle']:.1f}, "
             f"march {p['march']:.1f}, transcription {p['transcription']:.1f} um; "
-            f"stroke {rec['stroke_deg']['circle']:.2f} -> {rec['stroke_deg']['cam']:.2f} deg -> {out.target} "
+            f"stroke {rec['stroke_deg']['circle']:.2f} -> {rec['stroke_deg']['cam']:.2f} deg"
+            f"{march_warning(rec) if r.method == 'march' else ''} -> {out.target} "
             f"(IPOPT {r.outcome.solution.time_s:.1f} s)")
 
 
@@ -74,3 +75,11 @@ def write_loads_result(out, r) -> str:
     from .loads_report import write_loads, write_loads_sweep
 
     return write_loads_sweep(out, r) if isinstance(r, list) else write_loads(out, r)
+
+
+def march_warning(rec) -> str:
+    """The exported march's stroke verdict, for the one line (the summary's march block)."""
+    m = rec["march"]
+    if m.get("holds_the_stroke", True):
+        return ""
+    return f" (the march does NOT hold the stroke: {m['stroke_change_deg']:+.2f} deg, beyond cam.stroke_tolerance_deg)"

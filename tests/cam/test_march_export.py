@@ -57,8 +57,9 @@ def test_a_convex_fit_of_a_smooth_convex_curve_is_the_plain_fit():
 
 
 
-def test_cam_method_march_exports_and_says_so(small):
-    """`cam --method march` exited 3 on every shipped problem."""
+def test_cam_method_march_exports_and_says_so(small, capsys):
+    """`cam --method march` exited 3 on every shipped problem. It exports now,
+    and its one line says that it misses the stroke."""
     import json
 
     from optdesign.cli import main
@@ -74,3 +75,4 @@ def test_cam_method_march_exports_and_says_so(small):
     assert m["holds_the_stroke"] is False and m["stroke_change_deg"] < -5
     for name in ("profile.csv", "profile.dxf", "profile.svg", "cam.pdf"):
         assert (out / name).stat().st_size > 0
+    assert f"the march does NOT hold the stroke: {m['stroke_change_deg']:+.2f} deg" in capsys.readouterr().out
