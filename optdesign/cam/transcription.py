@@ -27,7 +27,7 @@ from .simulate import circle_start
 # like N K^2 to build; the MX graph with a mapped node function builds in a
 # blink and its exact Hessian costs O(N K) per iteration.
 EXPAND = False
-STROKE_MARGIN = 0.95
+STROKE_MARGIN = 0.9  # of cam.stroke_tolerance_deg: room for what the defect correction leaves
 
 
 @dataclass(frozen=True)
