@@ -62,7 +62,7 @@ def cmd_sweep(args) -> int:
     problem = _load(args)
     values = parse_values(args.values)
     limits.SWEEP_POINTS.check(args.points, "--points")
-    with OutputDir(_out_dir(args, problem, f"sweep-{args.param}")) as out:
+    with OutputDir(_out_dir(args, problem, f"sweep-{args.param}"), owns=pipeline.OWNS["sweep"]) as out:
         s = pipeline.sweep(problem, args.param, values, args.points, pipeline.tqdm_progress(f"sweep {args.param}"))
         line = write_sweep_result(out, problem, s)
     print(line)
@@ -75,7 +75,8 @@ def cmd_optimize(args) -> int:
     from .report.stages import write_optimize
 
     problem = _load(args)
-    with OutputDir(_out_dir(args, problem), keep=keep_matching(*pipeline.OPTIMIZE_KEEPS)) as out:
+    with OutputDir(_out_dir(args, problem), keep=keep_matching(*pipeline.OPTIMIZE_KEEPS),
+                   owns=pipeline.OWNS["optimize"]) as out:
         o = pipeline.optimize(problem, pipeline.tqdm_progress(f"{problem.name}: starts"), args.verbose)
         line = write_optimize(out, o)
     print(line)
@@ -105,7 +106,7 @@ def cmd_cam(args) -> int:
     if args.nodes is not None:
         limits.CAM_NODES.check(args.nodes, "--nodes")
     wave = load_waveform(args.waveform) if args.waveform else None
-    with OutputDir(_out_dir(args, problem, f"cam-{args.design}")) as out:
+    with OutputDir(_out_dir(args, problem, f"cam-{args.design}"), owns=pipeline.OWNS["cam"]) as out:
         r = pipeline.synthesise_cam(problem, args.design, method=args.method, nodes=args.nodes,
                                     point_bearing=args.point_bearing, waveform=wave, verbose=args.verbose,
                                     where=str(args.problem), waveform_tolerance=args.waveform_tolerance,
@@ -126,7 +127,7 @@ def cmd_animate(args) -> int:
     design = pipeline.cam_design(problem, args.design, progress=pipeline.tqdm_progress(f"{problem.name}: starts"),
                                  verbose=args.verbose)
     frames = animation_frames(problem, design, args.roller, args.verbose)
-    with OutputDir(target) as out:
+    with OutputDir(target, owns=pipeline.OWNS["animate"]) as out:
         n = write_animation(out.path("mechanism.gif"), frames, f"{problem.name} ({args.design})")
     print(f"{problem.name}: {n} frames, {args.roller} rollers ({args.design}) -> {target / 'mechanism.gif'}")
     return EXIT_OK
@@ -176,7 +177,7 @@ def cmd_loads(args) -> int:
     r = pipeline.loads(problem, args.design, args.roller, frequency=args.frequency, voltage=args.voltage,
                        sweep=sweep, verbose=args.verbose, where=str(args.problem),
                        progress=pipeline.tqdm_progress(f"{problem.name}: loads"))
-    with OutputDir(_out_dir(args, problem, sub)) as out:
+    with OutputDir(_out_dir(args, problem, sub), owns=pipeline.OWNS["loads"]) as out:
         line = write_loads_result(out, r)
     print(line)
     return EXIT_OK
@@ -190,7 +191,7 @@ def cmd_yield(args) -> int:
     problem = _load(args)
     if args.samples is not None:
         limits.YIELD_SAMPLES.check(args.samples, "--samples")
-    with OutputDir(_out_dir(args, problem, f"yield-{args.design}")) as out:
+    with OutputDir(_out_dir(args, problem, f"yield-{args.design}"), owns=pipeline.OWNS["yield"]) as out:
         study = pipeline.yield_of(problem, args.design, args.samples, progress=pipeline.tqdm_progress(problem.name),
                                   verbose=args.verbose)
         line = write_yield_result(out, problem, study)

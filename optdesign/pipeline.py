@@ -226,13 +226,25 @@ RUN_ALL = [
 RUN_ALL_KEEPS = ("sweep-*", "animation-*")  # what run-all leaves of a problem's old folder: other commands' units
 OPTIMIZE_KEEPS = ("cam-*", "loads-*", "sweep-*", "animation-*")  # what optimize leaves (cam writes cam-*/ into its folder)
 SIMULATE_FILES = ("kinematics.csv", "kinematics.pdf", "summary.json")  # simulate's share of RESULTS/<name>/
+# What each command writes at the top of its folder (OutputDir's ``owns``: anything else there is refused).
+OWNS = {
+    "optimize": ("design.json", "report.pdf", "tradeoff.csv", "region_*.pdf", "figure5_replica.pdf",
+                 "kinematics.csv", "kinematics.pdf", "summary.json", "baseline", "failure.json"),
+    "sweep": ("sweep.csv", "fit.json", "sweep.pdf"),
+    "cam": ("profile.csv", "profile.dxf", "profile.svg", "summary.json", "cam.pdf"),
+    "loads": ("loads.csv", "summary.json", "loads.pdf", "sweep.csv", "sweep.pdf"),
+    "yield": ("yield.json", "samples.csv", "yield.pdf"),
+    "animate": ("mechanism.gif",),
+}
+OWNS["run-all"] = (*OWNS["optimize"], "cam-*", "loads-*")
 
 
 def run_problem(path, results_root, verbose=False, progress=no_progress, steps=None) -> list[str]:
     """RUN_ALL on one problem file into RESULTS/<name>/; its message lines."""
     problem = load_problem(path)
     lines = []
-    with OutputDir(Path(results_root) / problem.name, keep=keep_matching(*RUN_ALL_KEEPS)) as out:
+    with OutputDir(Path(results_root) / problem.name, keep=keep_matching(*RUN_ALL_KEEPS),
+                   owns=OWNS["run-all"]) as out:
         run = Run(problem, out, str(path), verbose, progress)
         for step in steps or RUN_ALL:
             try:

@@ -11,6 +11,13 @@ stay. Every run first recovers its parent: a missing target whose ``.old-``
 copy exists gets it back; ``.old-`` copies beside a target and the
 ``.staging-`` folders of dead processes (SIGKILL) are deleted. The target's
 path is checked (and its staging folder made) before any work.
+
+Which old folders may be replaced: when the command names what it writes
+(``owns``, patterns of top-level names), a target that holds any entry that
+is neither the command's own nor kept by its ``keep`` is refused (UserError,
+exit 2, before any work): a user's notes, another problem's or another
+command's results are never deleted. (The safe rule of the two: carrying every
+foreign entry over would let stale files of the same command stay.)
 """
 
 import csv
@@ -52,11 +59,12 @@ class OutputDir:
     exit (or after ``fail_with``) the new set replaces the target as one unit.
     ``keep(name)``: which top-level entries of the old set carry over."""
 
-    def __init__(self, target, keep=None):
+    def __init__(self, target, keep=None, owns=None):
         if str(target) == "":
             raise UserError("output folder: empty path")
         self.target = Path(target)
         self.keep = keep or (lambda name: False)
+        self.owns = owns  # patterns of the top-level names the command writes (None: unchecked)
         self.stage: Path | None = None
         self.files: list[str] = []
         self.dropped: set[str] = set()
@@ -106,7 +114,7 @@ class OutputDir:
     # --- opening: checks before any work ----------------------------------
 
     def __enter__(self) -> "OutputDir":
-        check_target(self.target)
+        check_target(self.target, self.owns, self.keep)
         parent = self.target.parent
         self._made = _make_parents(parent, self.target)
         try:
@@ -179,10 +187,11 @@ class SubDir(OutputDir):
 # --- checks ----------------------------------------------------------------
 
 
-def check_target(target: Path) -> None:
+def check_target(target: Path, owns=None, keep=None) -> None:
     """UserError unless ``target`` can become an output folder: a folder or
     nothing, under folders, not the working folder, writable, and (when it
-    holds files) a folder of optdesign's own."""
+    holds files) a folder of optdesign's own; with ``owns``, every entry in it
+    is one the command writes (``owns`` patterns) or keeps (``keep``)."""
     target = Path(target)
     for up in [target, *target.parents]:
         if up.exists() and not up.is_dir():
@@ -197,6 +206,14 @@ def check_target(target: Path) -> None:
         if shown and not ours:
             raise UserError(f"{target}: exists and holds no optdesign results ({', '.join(RECORDS)}); "
                             "refusing to replace it")
+        if owns is not None:
+            keep = keep or (lambda name: False)
+            foreign = sorted(p.name for p in target.iterdir()
+                             if not keep_matching(*owns)(p.name) and not keep(p.name))
+            if foreign:
+                more = f" and {len(foreign) - 3} more" if len(foreign) > 3 else ""
+                raise UserError(f"{target}: holds {', '.join(foreign[:3])}{more}, which this command neither "
+                                "writes nor keeps; refusing to replace it (name the command's own folder)")
         for d in [target, *(p for p in target.rglob("*") if p.is_dir())]:
             if not os.access(d, os.W_OK | os.X_OK):
                 raise UserError(f"{d}: not writable, so the old results could not be replaced")

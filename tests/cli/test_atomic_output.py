@@ -159,3 +159,41 @@ def test_a_read_only_output_folder_is_refused_before_any_work(tmp_path, capsys):
         assert main(["optimize", str(f), "-o", str(ro / "out")]) == 2
     finally:
         ro.chmod(0o755)
+
+
+def fill(folder, names):
+    for rel in names:
+        (folder / rel).parent.mkdir(parents=True, exist_ok=True)
+        (folder / rel).write_text(f"{rel}\n")
+    return tree(folder)
+
+
+@pytest.mark.parametrize("case", ["cam-into-problem-folder", "optimize-into-results-root", "sweep-with-notes"])
+def test_a_folder_holding_what_the_command_does_not_write_is_refused_before_any_work(tmp_path, capsys, case):
+    """-o one level too high (the problem's folder, the results root) must not wipe other results."""
+    f = tmp_path / "p.yaml"
+    shutil.copy(PROBLEMS / "ye2023.yaml", f)
+    target = tmp_path / "t"
+    cmd, names = {
+        "cam-into-problem-folder": (["cam"], ["design.json", "report.pdf", "summary.json",
+                                              "baseline/summary.json", "cam-baseline/summary.json"]),
+        "optimize-into-results-root": (["optimize"], ["ye2023/summary.json", "other/design.json", "NOTES.txt"]),
+        "sweep-with-notes": (["sweep", "--param", "r0", "--values", "1.6:1.7:2"], ["sweep.csv", "NOTES.txt"]),
+    }[case]
+    before = fill(target, names)
+    assert main([*cmd, str(f), "-o", str(target)]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "neither writes nor keeps" in err, err
+    assert tree(target) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["p.yaml", "t"]  # no staging left
+
+
+def test_a_command_may_replace_its_own_folder_and_keeps_what_it_keeps(tmp_path):
+    f = tmp_path / "p.yaml"
+    shutil.copy(PROBLEMS / "ye2023.yaml", f)
+    target = tmp_path / "s"
+    args = ["sweep", str(f), "--param", "r0", "--values", "1.6:1.7:2", "--points", "64", "-o", str(target)]
+    assert main(args) == 0
+    first = sorted(tree(target))
+    assert main(args) == 0
+    assert sorted(tree(target)) == first
