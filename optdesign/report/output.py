@@ -285,15 +285,20 @@ def _locked(folder: Path):
 
 @contextmanager
 def _no_interrupts():
-    """SIGINT waits until the commit is done."""
-    main = threading.current_thread() is threading.main_thread()
-    if main:
-        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    """SIGINT waits until the commit is done: the handler only records it for
+    the commit's duration (a signal mask would hold only in this thread, and
+    the signal may land in another one), and KeyboardInterrupt follows."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    got = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: got.append(signum))
     try:
         yield
     finally:
-        if main:
-            signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+        signal.signal(signal.SIGINT, previous)
+    if got:
+        raise KeyboardInterrupt
 
 
 def _link_tree(src: Path, dest: Path) -> None:

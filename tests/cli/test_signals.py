@@ -61,3 +61,31 @@ def test_sigint_stops_run_all_before_the_next_problem(tmp_path):
     assert rc == 130, err
     assert len(err.strip().splitlines()) == 1, err
     assert not results.exists() or list(results.iterdir()) == []
+
+
+def test_sigint_during_the_commit_waits_for_it_and_leaves_a_complete_set(tmp_path):
+    """The interrupt lands between the two renames: the commit still completes."""
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)}))
+    out = tmp_path / "out"
+    args = ["simulate", str(f), "--points", "720", "-o", str(out)]
+    assert subprocess.run([sys.executable, "-m", "optdesign.cli", *args, "--set", "r0=1.6"], cwd=ROOT).returncode == 0
+    p = subprocess.Popen([sys.executable, "-u", "-m", "optdesign.cli", *args], cwd=ROOT, text=True,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         env={**os.environ, "OPTDESIGN_TEST_SLOW_COMMIT": "1"})
+    try:
+        for line in p.stderr:
+            if line.strip() == "optdesign-test: old-moved-aside":
+                p.send_signal(signal.SIGINT)
+                break
+        err = p.stderr.read()
+        assert p.wait(timeout=60) == 130, err
+    finally:
+        if p.poll() is None:
+            os.kill(p.pid, signal.SIGKILL)
+    assert "interrupted" in err, err
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["out", "p.yaml"]  # no .old-* or .staging-* left
+    assert sorted(x.name for x in out.iterdir()) == ["kinematics.csv", "kinematics.pdf", "summary.json"]
+    fresh = tmp_path / "fresh"
+    assert subprocess.run([sys.executable, "-m", "optdesign.cli", *args[:-1], str(fresh)], cwd=ROOT).returncode == 0
+    assert (out / "kinematics.csv").read_bytes() == (fresh / "kinematics.csv").read_bytes()  # the new set
