@@ -133,11 +133,22 @@ class OutputDir:
             if exc_type is None or self.failed:
                 with _no_interrupts():
                     self._commit()
+        except OSError as err:
+            exc = err
         finally:
             if self.stage.exists():
                 shutil.rmtree(self.stage, ignore_errors=True)
                 self._unmake()
+        if isinstance(exc, OSError) and self._ours(exc.filename):
+            raise self._write_error(exc) from None  # a full disk, say: one line, exit 2
         return False
+
+    def _ours(self, filename) -> bool:
+        return filename is None or str(filename).startswith((str(self.stage), str(self.target)))
+
+    def _write_error(self, exc: OSError) -> UserError:
+        where = str(exc.filename or self.target).replace(str(self.stage), str(self.target), 1)
+        return UserError(f"{where}: cannot write the results: {_reason(exc)}; the old results are unchanged")
 
     def _commit(self) -> None:
         parent, old = self.target.parent, None

@@ -197,3 +197,48 @@ def test_a_command_may_replace_its_own_folder_and_keeps_what_it_keeps(tmp_path):
     first = sorted(tree(target))
     assert main(args) == 0
     assert sorted(tree(target)) == first
+
+
+def test_a_full_disk_is_one_line_exit_2_and_the_old_results_stay(tmp_path, capsys):
+    """Simulate on a 64 KiB tmpfs: write_csv hits ENOSPC (the old, smaller set fits)."""
+    if os.geteuid() != 0:
+        pytest.skip("needs root to mount a tmpfs")
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)}))
+    tiny = tmp_path / "tiny"
+    tiny.mkdir()
+    subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(tiny)], check=True)
+    try:
+        out = tiny / "s"
+        out.mkdir()
+        (out / "summary.json").write_text("{}\n")  # an earlier (tiny) set
+        capsys.readouterr()
+        assert main(["simulate", str(f), "--points", "20000", "-o", str(out)]) == 2
+        err = capsys.readouterr().err
+        assert len(err.strip().splitlines()) == 1 and str(out) in err and "No space left" in err, err
+        assert sorted(p.name for p in tiny.iterdir()) == ["s"]  # staging cleaned
+        assert tree(out) == {"summary.json": b"{}\n"}
+    finally:
+        subprocess.run(["umount", str(tiny)], check=True)
+
+
+def test_an_oserror_from_a_write_is_one_line_exit_2(tmp_path, capsys, monkeypatch):
+    """The same without root: a write that fails as a full disk does."""
+    import errno
+
+    def full(self, name, columns, fmt="%.10g"):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(self.path(name)))
+
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)}))
+    out = tmp_path / "s"
+    assert main(["simulate", str(f), "--points", "720", "-o", str(out)]) == 0
+    old = tree(out)
+    monkeypatch.setattr(OutputDir, "write_csv", full)
+    capsys.readouterr()
+    assert main(["simulate", str(f), "--points", "720", "--set", "r0=1.6", "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.strip() == (f"optdesign: error: {out / 'kinematics.csv'}: cannot write the results: "
+                           f"{os.strerror(errno.ENOSPC)}; the old results are unchanged"), err
+    assert tree(out) == old
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["p.yaml", "s"]
