@@ -208,10 +208,17 @@ def cmd_schema(args) -> int:
     return EXIT_OK
 
 
+class Parser(argparse.ArgumentParser):
+    """Usage errors in one line, like every other bad input (exit 2)."""
+
+    def error(self, message):
+        self.exit(EXIT_USER, f"optdesign: error: {message}\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from .model.sweep import SWEEP_PARAMS
 
-    parser = argparse.ArgumentParser(prog="optdesign", description=__doc__)
+    parser = Parser(prog="optdesign", description=__doc__)
     parser.add_argument("-v", "--verbose", action="store_true", help="show solver logs")
     sub = parser.add_subparsers(dest="command", required=True)
 

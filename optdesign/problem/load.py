@@ -146,5 +146,7 @@ def parse_overrides(items: list[str] | None) -> dict:
             raise UserError(f"--set {item!r}: expected NAME=VALUE with NAME in {', '.join(PARAMS)}")
         if not NUMBER.fullmatch(value.strip()):
             raise UserError(f"--set {item!r}: {value!r} is not a number")
+        if key in out:  # as duplicate YAML keys are refused
+            raise UserError(f"--set {key}: given twice ({out[key]:g} and {value.strip()}); give each field once")
         out[key] = float(value)
     return out

@@ -57,6 +57,7 @@ def test_two_runs_give_identical_bytes(tmp_path):
         (["--set", "r1=-1"], "r1: Input should be greater than 0"),
         (["--set", "x=1"], "--set 'x=1': expected NAME=VALUE"),
         (["--set", "r0=abc"], "is not a number"),
+        (["--set", "r0=1.8", "--set", "r0=1.9"], "--set r0: given twice"),
         (["--points", "3"], "--points: must be between 8 and 100000, got 3"),
     ],
 )
@@ -69,6 +70,15 @@ def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, ar
     assert __import__("re").search(message, err), err
     assert not out.exists()
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("args", [["simulate", str(YE), "--points", "abc"], ["simulate"], ["nosuch"]])
+def test_usage_errors_are_one_line_exit_2(capsys, args):
+    with pytest.raises(SystemExit) as stop:
+        main(args)
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and err.startswith("optdesign: error: "), err
 
 
 def test_failed_run_leaves_earlier_results_intact(tmp_path, monkeypatch):
