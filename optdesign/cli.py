@@ -208,6 +208,13 @@ def cmd_schema(args) -> int:
     return EXIT_OK
 
 
+def results_root(text: str) -> str:
+    """--results: a folder name (an empty one would write into the working folder)."""
+    if text == "":
+        raise argparse.ArgumentTypeError("empty path; name a results folder")
+    return text
+
+
 class Parser(argparse.ArgumentParser):
     """Usage errors in one line, like every other bad input (exit 2)."""
 
@@ -225,7 +232,8 @@ def build_parser() -> argparse.ArgumentParser:
     def common(p):
         p.add_argument("problem", help="problem YAML file")
         p.add_argument("-o", "--output", help="output folder (default: RESULTS/<name>/)")
-        p.add_argument("--results", default="results", help="results root (default: results)")
+        p.add_argument("--results", default="results", type=results_root,
+                       help="results root (default: results)")
         p.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS)
         p.add_argument(
             "--set", action="append", metavar="NAME=VALUE", help="override a design field"
@@ -272,7 +280,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("run-all", help="optimize and make cams for every problem file in a folder")
     p.add_argument("folder", help="folder of problem YAML files")
-    p.add_argument("--results", default="results", help="results root (default: results)")
+    p.add_argument("--results", default="results", type=results_root,
+                       help="results root (default: results)")
     p.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS)
     p.set_defaults(run=cmd_run_all)
 

@@ -72,13 +72,16 @@ def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, ar
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("args", [["simulate", str(YE), "--points", "abc"], ["simulate"], ["nosuch"]])
-def test_usage_errors_are_one_line_exit_2(capsys, args):
+@pytest.mark.parametrize("args", [["simulate", str(YE), "--points", "abc"], ["simulate"], ["nosuch"],
+                                  ["simulate", str(YE), "--results", ""], ["run-all", ".", "--results", ""]])
+def test_usage_errors_are_one_line_exit_2(tmp_path, monkeypatch, capsys, args):
+    monkeypatch.chdir(tmp_path)  # were `--results ""` accepted, it would write here
     with pytest.raises(SystemExit) as stop:
         main(args)
     assert stop.value.code == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and err.startswith("optdesign: error: "), err
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_failed_run_leaves_earlier_results_intact(tmp_path, monkeypatch):
