@@ -167,7 +167,7 @@ class OutputDir:
             os.rename(self.stage, self.target)
             _pause("new-in-place")
         if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
+            _remove(old)
             _pause("old-removed")
 
     def _unmake(self) -> None:
@@ -204,6 +204,8 @@ def check_target(target: Path, owns=None, keep=None) -> None:
     holds files) a folder of optdesign's own; with ``owns``, every entry in it
     is one the command writes (``owns`` patterns) or keeps (``keep``)."""
     target = Path(target)
+    if target.is_symlink():  # the commit renames the link, not the folder it names
+        raise UserError(f"{target}: is a symbolic link (to {os.readlink(target)}); name the folder itself")
     for up in [target, *target.parents]:
         if up.exists() and not up.is_dir():
             what = "exists and is not a folder" if up == target else f"{up} is a file, not a folder"
@@ -264,11 +266,19 @@ def recover(parent) -> None:
                 continue
             pid, name = int(parts[0]), parts[2]
             if kind == STAGING and not _alive(pid):
-                shutil.rmtree(p, ignore_errors=True)
+                _remove(p)
             elif kind == OLD and not (parent / name).exists():
                 os.rename(p, parent / name)  # killed between its two renames
             elif kind == OLD and not _alive(pid):
-                shutil.rmtree(p, ignore_errors=True)  # killed while deleting the old set
+                _remove(p)  # killed while deleting the old set
+
+
+def _remove(p: Path) -> None:
+    """Delete a leftover: a folder's tree, or a link or file itself (never what a link names)."""
+    if p.is_symlink() or not p.is_dir():
+        p.unlink(missing_ok=True)
+    else:
+        shutil.rmtree(p, ignore_errors=True)
 
 
 def _alive(pid: int) -> bool:

@@ -242,3 +242,22 @@ def test_an_oserror_from_a_write_is_one_line_exit_2(tmp_path, capsys, monkeypatc
                            f"{os.strerror(errno.ENOSPC)}; the old results are unchanged"), err
     assert tree(out) == old
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.yaml", "s"]
+
+
+def test_a_symlinked_output_folder_is_refused_and_old_links_are_cleaned(tmp_path, capsys):
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)}))
+    real = tmp_path / "realdir"
+    assert main(["simulate", str(f), "--points", "720", "-o", str(real)]) == 0
+    before = tree(real)
+    (tmp_path / "lnk").symlink_to("realdir")
+    capsys.readouterr()
+    assert main(["simulate", str(f), "--points", "720", "--set", "r0=1.6", "-o", str(tmp_path / "lnk")]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "symbolic link" in err, err
+    assert (tmp_path / "lnk").is_symlink() and tree(real) == before
+    # What the old code left for good: an .old- copy that is a link (beside its target), dead owner.
+    (tmp_path / ".old-999999999-deadbeef-lnk").symlink_to("realdir")
+    recover(tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["lnk", "p.yaml", "realdir"]
+    assert tree(real) == before  # the link went, not the folder it names
