@@ -11,6 +11,13 @@ stay. Every run first recovers its parent: a missing target whose ``.old-``
 copy exists gets it back; ``.old-`` copies beside a target and the
 ``.staging-`` folders of dead processes (SIGKILL) are deleted. The target's
 path is checked (and its staging folder made) before any work.
+
+Which old folders may be replaced: when the command names what it writes
+(``owns``, patterns of top-level names), a target that holds any entry that
+is neither the command's own nor kept by its ``keep`` is refused (UserError,
+exit 2, before any work): a user's notes, another problem's or another
+command's results are never deleted. (The safe rule of the two: carrying every
+foreign entry over would let stale files of the same command stay.)
 """
 
 import csv
@@ -52,11 +59,12 @@ class OutputDir:
     exit (or after ``fail_with``) the new set replaces the target as one unit.
     ``keep(name)``: which top-level entries of the old set carry over."""
 
-    def __init__(self, target, keep=None):
+    def __init__(self, target, keep=None, owns=None):
         if str(target) == "":
             raise UserError("output folder: empty path")
         self.target = Path(target)
         self.keep = keep or (lambda name: False)
+        self.owns = owns  # patterns of the top-level names the command writes (None: unchecked)
         self.stage: Path | None = None
         self.files: list[str] = []
         self.dropped: set[str] = set()
@@ -106,7 +114,7 @@ class OutputDir:
     # --- opening: checks before any work ----------------------------------
 
     def __enter__(self) -> "OutputDir":
-        check_target(self.target)
+        check_target(self.target, self.owns, self.keep)
         parent = self.target.parent
         self._made = _make_parents(parent, self.target)
         try:
@@ -125,11 +133,22 @@ class OutputDir:
             if exc_type is None or self.failed:
                 with _no_interrupts():
                     self._commit()
+        except OSError as err:
+            exc = err
         finally:
             if self.stage.exists():
                 shutil.rmtree(self.stage, ignore_errors=True)
                 self._unmake()
+        if isinstance(exc, OSError) and self._ours(exc.filename):
+            raise self._write_error(exc) from None  # a full disk, say: one line, exit 2
         return False
+
+    def _ours(self, filename) -> bool:
+        return filename is None or str(filename).startswith((str(self.stage), str(self.target)))
+
+    def _write_error(self, exc: OSError) -> UserError:
+        where = str(exc.filename or self.target).replace(str(self.stage), str(self.target), 1)
+        return UserError(f"{where}: cannot write the results: {_reason(exc)}; the old results are unchanged")
 
     def _commit(self) -> None:
         parent, old = self.target.parent, None
@@ -148,7 +167,7 @@ class OutputDir:
             os.rename(self.stage, self.target)
             _pause("new-in-place")
         if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
+            _remove(old)
             _pause("old-removed")
 
     def _unmake(self) -> None:
@@ -179,11 +198,14 @@ class SubDir(OutputDir):
 # --- checks ----------------------------------------------------------------
 
 
-def check_target(target: Path) -> None:
+def check_target(target: Path, owns=None, keep=None) -> None:
     """UserError unless ``target`` can become an output folder: a folder or
     nothing, under folders, not the working folder, writable, and (when it
-    holds files) a folder of optdesign's own."""
+    holds files) a folder of optdesign's own; with ``owns``, every entry in it
+    is one the command writes (``owns`` patterns) or keeps (``keep``)."""
     target = Path(target)
+    if target.is_symlink():  # the commit renames the link, not the folder it names
+        raise UserError(f"{target}: is a symbolic link (to {os.readlink(target)}); name the folder itself")
     for up in [target, *target.parents]:
         if up.exists() and not up.is_dir():
             what = "exists and is not a folder" if up == target else f"{up} is a file, not a folder"
@@ -197,6 +219,14 @@ def check_target(target: Path) -> None:
         if shown and not ours:
             raise UserError(f"{target}: exists and holds no optdesign results ({', '.join(RECORDS)}); "
                             "refusing to replace it")
+        if owns is not None:
+            keep = keep or (lambda name: False)
+            foreign = sorted(p.name for p in target.iterdir()
+                             if not keep_matching(*owns)(p.name) and not keep(p.name))
+            if foreign:
+                more = f" and {len(foreign) - 3} more" if len(foreign) > 3 else ""
+                raise UserError(f"{target}: holds {', '.join(foreign[:3])}{more}, which this command neither "
+                                "writes nor keeps; refusing to replace it (name the command's own folder)")
         for d in [target, *(p for p in target.rglob("*") if p.is_dir())]:
             if not os.access(d, os.W_OK | os.X_OK):
                 raise UserError(f"{d}: not writable, so the old results could not be replaced")
@@ -236,11 +266,19 @@ def recover(parent) -> None:
                 continue
             pid, name = int(parts[0]), parts[2]
             if kind == STAGING and not _alive(pid):
-                shutil.rmtree(p, ignore_errors=True)
+                _remove(p)
             elif kind == OLD and not (parent / name).exists():
                 os.rename(p, parent / name)  # killed between its two renames
             elif kind == OLD and not _alive(pid):
-                shutil.rmtree(p, ignore_errors=True)  # killed while deleting the old set
+                _remove(p)  # killed while deleting the old set
+
+
+def _remove(p: Path) -> None:
+    """Delete a leftover: a folder's tree, or a link or file itself (never what a link names)."""
+    if p.is_symlink() or not p.is_dir():
+        p.unlink(missing_ok=True)
+    else:
+        shutil.rmtree(p, ignore_errors=True)
 
 
 def _alive(pid: int) -> bool:
@@ -268,15 +306,20 @@ def _locked(folder: Path):
 
 @contextmanager
 def _no_interrupts():
-    """SIGINT waits until the commit is done."""
-    main = threading.current_thread() is threading.main_thread()
-    if main:
-        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    """SIGINT waits until the commit is done: the handler only records it for
+    the commit's duration (a signal mask would hold only in this thread, and
+    the signal may land in another one), and KeyboardInterrupt follows."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    got = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: got.append(signum))
     try:
         yield
     finally:
-        if main:
-            signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+        signal.signal(signal.SIGINT, previous)
+    if got:
+        raise KeyboardInterrupt
 
 
 def _link_tree(src: Path, dest: Path) -> None:

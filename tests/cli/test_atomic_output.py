@@ -159,3 +159,105 @@ def test_a_read_only_output_folder_is_refused_before_any_work(tmp_path, capsys):
         assert main(["optimize", str(f), "-o", str(ro / "out")]) == 2
     finally:
         ro.chmod(0o755)
+
+
+def fill(folder, names):
+    for rel in names:
+        (folder / rel).parent.mkdir(parents=True, exist_ok=True)
+        (folder / rel).write_text(f"{rel}\n")
+    return tree(folder)
+
+
+@pytest.mark.parametrize("case", ["cam-into-problem-folder", "optimize-into-results-root", "sweep-with-notes"])
+def test_a_folder_holding_what_the_command_does_not_write_is_refused_before_any_work(tmp_path, capsys, case):
+    """-o one level too high (the problem's folder, the results root) must not wipe other results."""
+    f = tmp_path / "p.yaml"
+    shutil.copy(PROBLEMS / "ye2023.yaml", f)
+    target = tmp_path / "t"
+    cmd, names = {
+        "cam-into-problem-folder": (["cam"], ["design.json", "report.pdf", "summary.json",
+                                              "baseline/summary.json", "cam-baseline/summary.json"]),
+        "optimize-into-results-root": (["optimize"], ["ye2023/summary.json", "other/design.json", "NOTES.txt"]),
+        "sweep-with-notes": (["sweep", "--param", "r0", "--values", "1.6:1.7:2"], ["sweep.csv", "NOTES.txt"]),
+    }[case]
+    before = fill(target, names)
+    assert main([*cmd, str(f), "-o", str(target)]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "neither writes nor keeps" in err, err
+    assert tree(target) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["p.yaml", "t"]  # no staging left
+
+
+def test_a_command_may_replace_its_own_folder_and_keeps_what_it_keeps(tmp_path):
+    f = tmp_path / "p.yaml"
+    shutil.copy(PROBLEMS / "ye2023.yaml", f)
+    target = tmp_path / "s"
+    args = ["sweep", str(f), "--param", "r0", "--values", "1.6:1.7:2", "--points", "64", "-o", str(target)]
+    assert main(args) == 0
+    first = sorted(tree(target))
+    assert main(args) == 0
+    assert sorted(tree(target)) == first
+
+
+def test_a_full_disk_is_one_line_exit_2_and_the_old_results_stay(tmp_path, capsys):
+    """Simulate on a 64 KiB tmpfs: write_csv hits ENOSPC (the old, smaller set fits)."""
+    if os.geteuid() != 0:
+        pytest.skip("needs root to mount a tmpfs")
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)}))
+    tiny = tmp_path / "tiny"
+    tiny.mkdir()
+    subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(tiny)], check=True)
+    try:
+        out = tiny / "s"
+        out.mkdir()
+        (out / "summary.json").write_text("{}\n")  # an earlier (tiny) set
+        capsys.readouterr()
+        assert main(["simulate", str(f), "--points", "20000", "-o", str(out)]) == 2
+        err = capsys.readouterr().err
+        assert len(err.strip().splitlines()) == 1 and str(out) in err and "No space left" in err, err
+        assert sorted(p.name for p in tiny.iterdir()) == ["s"]  # staging cleaned
+        assert tree(out) == {"summary.json": b"{}\n"}
+    finally:
+        subprocess.run(["umount", str(tiny)], check=True)
+
+
+def test_an_oserror_from_a_write_is_one_line_exit_2(tmp_path, capsys, monkeypatch):
+    """The same without root: a write that fails as a full disk does."""
+    import errno
+
+    def full(self, name, columns, fmt="%.10g"):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(self.path(name)))
+
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)}))
+    out = tmp_path / "s"
+    assert main(["simulate", str(f), "--points", "720", "-o", str(out)]) == 0
+    old = tree(out)
+    monkeypatch.setattr(OutputDir, "write_csv", full)
+    capsys.readouterr()
+    assert main(["simulate", str(f), "--points", "720", "--set", "r0=1.6", "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.strip() == (f"optdesign: error: {out / 'kinematics.csv'}: cannot write the results: "
+                           f"{os.strerror(errno.ENOSPC)}; the old results are unchanged"), err
+    assert tree(out) == old
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["p.yaml", "s"]
+
+
+def test_a_symlinked_output_folder_is_refused_and_old_links_are_cleaned(tmp_path, capsys):
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)}))
+    real = tmp_path / "realdir"
+    assert main(["simulate", str(f), "--points", "720", "-o", str(real)]) == 0
+    before = tree(real)
+    (tmp_path / "lnk").symlink_to("realdir")
+    capsys.readouterr()
+    assert main(["simulate", str(f), "--points", "720", "--set", "r0=1.6", "-o", str(tmp_path / "lnk")]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "symbolic link" in err, err
+    assert (tmp_path / "lnk").is_symlink() and tree(real) == before
+    # What the old code left for good: an .old- copy that is a link (beside its target), dead owner.
+    (tmp_path / ".old-999999999-deadbeef-lnk").symlink_to("realdir")
+    recover(tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["lnk", "p.yaml", "realdir"]
+    assert tree(real) == before  # the link went, not the folder it names
