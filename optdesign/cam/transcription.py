@@ -27,7 +27,7 @@ from .simulate import circle_start
 # like N K^2 to build; the MX graph with a mapped node function builds in a
 # blink and its exact Hessian costs O(N K) per iteration.
 EXPAND = False
-STROKE_MARGIN = 0.9  # of cam.stroke_tolerance_deg: room for what the defect correction leaves
+STROKE_MARGIN = 0.9  # of cam.stroke_tolerance_deg: room for what the parabolas leave
 
 
 @dataclass(frozen=True)
@@ -126,10 +126,12 @@ def synthesise(design: Design, spec: CamSpec, verbose=False, max_iter=500) -> Ca
         k_max = int(np.argmax(X0[0]))
         k_min = int(np.argmin(X0[0]))
         tol = STROKE_MARGIN * spec.stroke_tolerance
-        # The nodes miss the true turning points by O(h^2): held to the circle's
-        # node stroke, the judged stroke is the target (defect correction).
-        stroke = stroke - (circle.stroke_left - (X0[0][k_max] - X0[0][k_min]))
-        opti.constrain("stroke_at_turning_nodes", theta[k_max] - theta[k_min],
+        # The nodes miss the true turning points by O(h^2): the stroke is taken
+        # at the vertices of the parabolas through the turning nodes and their
+        # neighbours, as the forward simulator refines its own extremes; what
+        # the parabolas still miss on the circle is added back (defect correction).
+        stroke = stroke - (circle.stroke_left - (vertex(X0[0], k_max) - vertex(X0[0], k_min)))
+        opti.constrain("stroke_at_turning_nodes", vertex(theta, k_max) - vertex(theta, k_min),
                        lower=stroke - tol, upper=stroke + tol, scale=0.1)
         lo = opti.variable(init=X0[0].min(), scale=abs(X0[0].min()) + 1.0)
         hi = opti.variable(init=X0[0].max(), scale=abs(X0[0].max()) + 1.0)
@@ -163,6 +165,13 @@ def synthesise(design: Design, spec: CamSpec, verbose=False, max_iter=500) -> Ca
         peak_nlp_um=float(sol.value(z)), retreat_nodes=retreat_nodes(Xv), design=base,
         violations=tuple(sol.violations),
     )
+
+
+def vertex(theta, k):
+    """Extreme of the parabola through nodes k - 1, k, k + 1 of a periodic row."""
+    n = theta.numel() if hasattr(theta, "numel") else len(theta)
+    ym, y0, yp = theta[(k - 1) % n], theta[k], theta[(k + 1) % n]
+    return y0 - (ym - yp) ** 2 / (8 * (ym - 2 * y0 + yp))
 
 
 def untouched(X0, phi, margin=np.pi / 6) -> np.ndarray:

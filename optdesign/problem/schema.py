@@ -188,11 +188,15 @@ class WingLoad(Strict):
 
 
 class Air(Strict):
+    """The air the wing load moves in (blade-element drag)."""
+
     density: float = Field(1.2, ge=0, description="air density [kg/m^3]")
     drag_coefficient: float = Field(1.1, ge=0, description="C_D of the rod in cross-flow [-]")
 
 
 class Losses(Strict):
+    """Losses that grow with string tension, and a constant drag."""
+
     friction_lever: float = Field(0.1, ge=0, description="Coulomb friction lever lambda: torque lambda T at bearing and axles [mm]")
     smoothing_speed: float = Field(1.0, gt=0, description="friction smoothed by tanh(omega / this) [rad/s]")
     drag_torque: float = Field(0.0, ge=0, description="constant drag torque on the crank [N mm]")
@@ -211,6 +215,8 @@ class MotorBlock(Strict):
 
 
 class Operating(Strict):
+    """The operating point: a set crank frequency or a set motor voltage."""
+
     drive: Literal["frequency", "voltage"] = Field("frequency", description="set crank frequency, or set motor voltage")
     frequency_hz: float = Field(10.0, gt=0, description="crank frequency (and the hysteresis' reference) [Hz]")
     voltage: float = Field(2.0, gt=0, description="motor voltage under a voltage drive [V]")

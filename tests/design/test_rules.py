@@ -80,12 +80,12 @@ def test_region_slices_tie_d_to_the_span_only_where_it_binds(ye2023):
     assert not ties_d_to_span(ye2023, at_limit, "r0", "d")  # d on an axis
     assert not ties_d_to_span(ye2023, at_limit, "r0", "r3")  # r1 fixed: nothing to follow
     assert not ties_d_to_span(ye2023, inside, "r0", "r1")
-    X, Y, stroke, margins = slice_margins(ye2023, "min_mismatch", at_limit, "r0", "r1", n=9)
+    X, Y, stroke, margins, _ = slice_margins(ye2023, "min_mismatch", at_limit, "r0", "r1", n=9)
     closes = np.isfinite(stroke)
     assert closes.sum() > 20
     # d = D_span/2 - r1 everywhere: the span constraint holds with equality.
     np.testing.assert_allclose(margins["span"][closes], 0.0, rtol=0, atol=1e-12)
-    X, Y, stroke, margins = slice_margins(ye2023, "min_mismatch", inside, "r0", "r1", n=9)
+    X, Y, stroke, margins, _ = slice_margins(ye2023, "min_mismatch", inside, "r0", "r1", n=9)
     closes = np.isfinite(stroke)
     np.testing.assert_allclose(margins["span"][closes], span - 2 * (inside["d"] + Y[closes]), rtol=0, atol=1e-12)
 
