@@ -116,6 +116,7 @@ def cmd_cam(args) -> int:
     r.outcome.check_waveform(problem.name)  # written (summary and cam.pdf say by how much), then exit 3
     return EXIT_OK
 
+
 def cmd_animate(args) -> int:
     """mechanism.gif of one design, circle or cam rollers (issue 9)."""
     from . import pipeline
@@ -124,10 +125,10 @@ def cmd_animate(args) -> int:
 
     problem = _load(args)
     target = _out_dir(args, problem, f"animation-{args.design}-{args.roller}")
-    design = pipeline.cam_design(problem, args.design, progress=pipeline.tqdm_progress(f"{problem.name}: starts"),
-                                 verbose=args.verbose)
-    frames = animation_frames(problem, design, args.roller, args.verbose)
-    with OutputDir(target, owns=pipeline.OWNS["animate"]) as out:
+    with OutputDir(target, owns=pipeline.OWNS["animate"]) as out:  # the path is checked before any work
+        design = pipeline.design_for(problem, args.design, progress=pipeline.tqdm_progress(f"{problem.name}: starts"),
+                                     verbose=args.verbose)
+        frames = animation_frames(problem, design, args.roller, args.verbose)
         n = write_animation(out.path("mechanism.gif"), frames, f"{problem.name} ({args.design})")
     print(f"{problem.name}: {n} frames, {args.roller} rollers ({args.design}) -> {target / 'mechanism.gif'}")
     return EXIT_OK
@@ -174,10 +175,10 @@ def cmd_loads(args) -> int:
     if sweep is not None and (sweep.min() <= 0 or args.voltage is not None):
         raise UserError("--sweep-frequency: frequencies must be > 0 Hz, and it sets the frequency (no --voltage)")
     sub = f"loads-{args.design}-{args.roller}" + ("-sweep" if sweep is not None else "")
-    r = pipeline.loads(problem, args.design, args.roller, frequency=args.frequency, voltage=args.voltage,
-                       sweep=sweep, verbose=args.verbose, where=str(args.problem),
-                       progress=pipeline.tqdm_progress(f"{problem.name}: loads"))
-    with OutputDir(_out_dir(args, problem, sub), owns=pipeline.OWNS["loads"]) as out:
+    with OutputDir(_out_dir(args, problem, sub), owns=pipeline.OWNS["loads"]) as out:  # checked before any work
+        r = pipeline.loads(problem, args.design, args.roller, frequency=args.frequency, voltage=args.voltage,
+                           sweep=sweep, verbose=args.verbose, where=str(args.problem),
+                           progress=pipeline.tqdm_progress(f"{problem.name}: loads"))
         line = write_loads_result(out, r)
     print(line)
     return EXIT_OK

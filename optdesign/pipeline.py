@@ -75,14 +75,6 @@ class CamResult:
         return f"{self.problem.name} ({self.which})"
 
 
-def cam_design(problem: Problem, which: str, upstream: Outcome | None = None, progress=iter,
-               verbose: bool = False) -> Design:
-    """The design a cam is made for: the baseline, the optimum or the robust
-    design of ``upstream`` (the optimize stage's outcome; searched here when
-    not given)."""
-    return design_for(problem, which, upstream, progress, verbose)
-
-
 def design_for(problem: Problem, which: str, upstream: Outcome | None = None, progress=iter,
                verbose: bool = False) -> Design:
     """The baseline, the nominal optimum, or the robust design (from
@@ -124,7 +116,7 @@ def synthesise_cam(problem: Problem, which: str = "baseline", upstream: Outcome 
     cam.waveform_tolerance_deg (the verdict: ``result.outcome.check_waveform``)."""
     from .cam.run import cam_spec, run_cam
 
-    design = cam_design(problem, which, upstream, progress, verbose)
+    design = design_for(problem, which, upstream, progress, verbose)
     spec = cam_spec(problem, design, nodes, point_bearing, waveform, where)
     return CamResult(problem, which, method, run_cam(problem, design, spec, verbose, waveform_tolerance))
 
@@ -158,7 +150,7 @@ def loads(problem: Problem, which: str = "baseline", roller: str = "circle", ups
     from .loads.run import loads as run_loads
     from .loads.run import sweep_frequency
 
-    design = cam_design(problem, which, upstream, progress, verbose)
+    design = design_for(problem, which, upstream, progress, verbose)
     if sweep is not None:
         return sweep_frequency(problem, design, sweep, which, roller, progress, verbose, where)
     return run_loads(problem, design, which, roller, frequency, voltage, verbose, where, cam_outcome)

@@ -65,3 +65,20 @@ def test_bad_loads_section_names_the_field(tmp_path, capsys):
     p.write_text(YE.read_text().replace("gear_ratio: 40.0", "gear_ratio: -4"))
     assert main(["loads", str(p), "-o", str(tmp_path / "x")]) == 2
     assert "loads.motor.gear_ratio" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", ["loads", "animate"])
+def test_a_bad_output_path_is_refused_before_any_work(tmp_path, capsys, monkeypatch, command):
+    """loads and animate computed first and checked -o afterwards."""
+    import optdesign.pipeline as pipeline
+
+    def no_work(*a, **k):
+        raise AssertionError("work began before the output path was checked")
+
+    monkeypatch.setattr(pipeline, "loads", no_work)
+    monkeypatch.setattr(pipeline, "design_for", no_work)
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    assert main([command, str(YE), "-o", str(afile)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "afile" in err[0]
