@@ -25,12 +25,12 @@ def contact_curve(profile, design, alpha):
     return c * px - s * py, s * px + c * py, theta
 
 
-def recover(truth, design, nodes, harmonics):
+def recover(truth, design, nodes, harmonics, tolerance=1e-10):
     """Prescribe the kinematics of ``truth``; return the errors of the solved
     profile: contact curve [mm] and re-simulated waveform [rad]."""
     ck = simulate_cam(truth, design, nodes)
     spec = CamSpec(nodes=nodes, harmonics=harmonics, min_radius=0.3, max_radius=2.5,
-                   min_radius_of_curvature=0.05, smoothing=0.0, waveform=ck.flap_left, tolerance=1e-10)
+                   min_radius_of_curvature=0.05, smoothing=0.0, waveform=ck.flap_left, tolerance=tolerance)
     sol = synthesise(design, spec)
     assert sol.success
     alpha = np.linspace(0, 2 * np.pi, 720, endpoint=False)
@@ -52,15 +52,17 @@ def test_error_falls_geometrically_with_nodes():
     the ellipse's Fourier coefficients do (by ((a - b)/(a + b))^2 per two
     harmonics), until IPOPT's tolerance: the re-simulated waveform more than
     tenfold per doubling of N, the contact curve more than threefold. Today
-    at N = 48 / 96: contact 1.1e-3 / 2.4e-4 mm (4.6x), waveform 3.2e-7 /
-    1.4e-9 rad (220x); the N = 96 bounds are 3x those. (The contact curve converges less cleanly, and beyond K ~ 12
+    at N = 48 / 96: contact 1.1e-3 / 1.5e-4 mm (7.6x), waveform 3.2e-7 /
+    1.6e-9 rad (200x); the N = 96 bounds are about 3x those. (The contact curve converges less cleanly, and beyond K ~ 12
     not at all: the waveform pins the profile down only where the string
     touches it, so the inverse problem is ill-conditioned.)"""
     design = Design(1.7, 1.2, 1.9, 10.15, 34.7)
     truth = ellipse()
-    (c48, w48), (c96, w96) = (recover(truth, design, n, n // 12) for n in (48, 96))
+    # IPOPT's tolerance 1e-9: at 1e-10 the ill-conditioned N = 96 case ends in
+    # Restoration_Failed with casadi 3.8.2 (it converged with earlier builds).
+    (c48, w48), (c96, w96) = (recover(truth, design, n, n // 12, tolerance=1e-9) for n in (48, 96))
     assert c96 < c48 / 3 and w96 < w48 / 10
-    assert c96 < 7.2e-4 and w96 < 4.3e-9
+    assert c96 < 4.5e-4 and w96 < 4.3e-9
 
 
 def test_cam_beats_the_circle_at_equal_stroke(table2):
