@@ -38,6 +38,22 @@ def eq14_stroke_deg(r0, r1):
     return 112.5 * r0 / r1 + 0.3
 
 
+def stroke_deg(problem: Problem, r0, r1, exact: Callable[[], object]):
+    """The stroke the constraints are written in [deg]; the one place where
+    the stroke model is chosen: Eq. 14 under ``stroke.model: fast``, else
+    ``exact()``, the exact closure model's stroke as the caller has it (a
+    simulation, turning-point unknowns, a rootfinder). ``exact`` is only
+    called when it is used. Numbers or CasADi symbols alike."""
+    return eq14_stroke_deg(r0, r1) if uses_fast_stroke(problem) else exact()
+
+
+def quantities(problem: Problem, dims, exact: Callable[[], object]) -> Quantities:
+    """Quantities of ``dims`` (a mapping with r0, r1, r3, d, L: numbers,
+    arrays or CasADi symbols), the stroke by ``stroke_deg``."""
+    return Quantities(dims["r0"], dims["r1"], dims["r3"], dims["d"], dims["L"],
+                      stroke_deg(problem, dims["r0"], dims["r1"], exact))
+
+
 @dataclass(frozen=True)
 class Constraint:
     name: str
@@ -141,12 +157,8 @@ def design_quantities(problem: Problem, design: Design, kinematics=None) -> Quan
     """Numbers for the constraints, with the stroke model the problem asks for:
     the exact closure model, or Eq. 14 under `fast` (reports then show the
     exact stroke beside it)."""
-    if uses_fast_stroke(problem):
-        stroke = eq14_stroke_deg(design.r0, design.r1)
-    else:
-        k = kinematics or simulate(design, 720)
-        stroke = float(np.degrees(k.stroke_left))
-    return Quantities(design.r0, design.r1, design.r3, design.d, design.L, stroke)
+    return quantities(problem, design.as_dict(),
+                      lambda: float(np.degrees((kinematics or simulate(design, 720)).stroke_left)))
 
 
 def evaluate(problem: Problem, design: Design, objective: str | None = None, kinematics=None) -> list[dict]:

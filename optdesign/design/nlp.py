@@ -14,9 +14,10 @@ import numpy as np
 from ..model.symbolic import theta_function, turning_guesses
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import Opti
-from .constraints import DEG, Quantities, constraints_for, eq14_stroke_deg, uses_fast_stroke
+from .constraints import DEG, Quantities, constraints_for, quantities
+from .margins import margin_function
 from .objectives import objective as get_objective
-from .propagation import margin_function, sigma_of, sigmas
+from .propagation import sigma_of, sigmas
 
 REQUIREMENT_WEIGHT = 100.0  # elastic mode relaxes the stroke requirement last
 
@@ -87,9 +88,9 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
     }
     p = ca.vertcat(x["r0"], x["r1"], x["r3"], x["d"], L)
 
-    if uses_fast_stroke(problem):
-        stroke_deg = eq14_stroke_deg(x["r0"], x["r1"])
-    else:
+    turning = [0.0, 0.0]  # the turning-point unknowns, when the exact stroke is used
+
+    def exact_stroke():
         th = theta_function("left")
         a_max = variable(lambda s: turning_guesses("left", s["r1"], s["d"])[0], 1.0, np.pi / 2, 1.5 * np.pi)
         a_min = variable(lambda s: turning_guesses("left", s["r1"], s["d"])[1], 1.0, -np.pi / 2, np.pi / 2)
@@ -98,15 +99,16 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
         opti.constrain("turning_point_min", lo[1], lower=0.0, upper=0.0)
         opti.constrain("turning_point_max_is_max", hi[2], upper=0.0)
         opti.constrain("turning_point_min_is_min", lo[2], lower=0.0)
-        stroke_deg = DEG * (hi[0] - lo[0])
+        turning[:] = a_max, a_min
+        return DEG * (hi[0] - lo[0])
 
-    q = Quantities(x["r0"], x["r1"], x["r3"], x["d"], L, stroke_deg)
+    q = quantities(problem, {**x, "L": L}, exact_stroke)
+    stroke_deg = q.stroke_deg
     backoff, sigma, names = None, {}, ()
     if robust:
         fn, names = margin_function(problem, objective)
         backoff = opti.parameter(len(names))
         opti.set_value(backoff, np.zeros(len(names)))
-        turning = (a_max, a_min) if not uses_fast_stroke(problem) else (0.0, 0.0)
         sig = sigma_of(fn(p, *turning)[1], sigmas(problem.tolerances))
         sigma = {n: sig[i] for i, n in enumerate(names)}
     sizing, slacks, penalty = [], {}, 0

@@ -15,9 +15,9 @@ import casadi as ca
 import numpy as np
 
 from ..model import PARAMS, Design, simulate
-from ..model.symbolic import peak_gradient_function, theta_function, unpack
+from ..model.symbolic import peak_gradient_function
 from ..problem.schema import Problem, Tolerances
-from .constraints import DEG, Quantities, constraints_for, eq14_stroke_deg, uses_fast_stroke
+from .margins import judged, margin_function, turning_stroke
 
 EPS = 1e-12  # inside the square root: sigma stays differentiable where every dg/dp is 0
 
@@ -27,29 +27,6 @@ def sigmas(tol: Tolerances) -> np.ndarray:
     t / sqrt(3) for uniform on +-t, t / 3 for normal."""
     t = np.array([getattr(tol, n) for n in PARAMS], dtype=float)
     return t / np.sqrt(3.0) if tol.distribution == "uniform" else t / 3.0
-
-
-def judged(problem: Problem, objective: str | None = None) -> list:
-    """The constraints a built part must meet (not the drawing's limits)."""
-    return [c for c in constraints_for(problem, objective) if not c.nominal]
-
-
-@lru_cache(maxsize=32)
-def _margins(problem_json: str, objective: str):
-    problem = Problem.model_validate_json(problem_json)
-    p = ca.SX.sym("p", len(PARAMS))
-    a_max, a_min = ca.SX.sym("a_max"), ca.SX.sym("a_min")
-    q = unpack(p)
-    stroke = eq14_stroke_deg(q["r0"], q["r1"]) if uses_fast_stroke(problem) else turning_stroke(p, a_max, a_min)
-    cons = judged(problem, objective)
-    g = ca.vertcat(*[c.margin(Quantities(**q, stroke_deg=stroke)) for c in cons])
-    fn = ca.Function("margins", [p, a_max, a_min], [g, ca.jacobian(g, p)], ["p", "a_max", "a_min"], ["g", "J"])
-    return fn, tuple(c.name for c in cons)
-
-
-def margin_function(problem: Problem, objective: str | None = None):
-    """(CasADi Function (p, a_max, a_min) -> (g, dg/dp), constraint names)."""
-    return _margins(problem.model_dump_json(), objective or problem.objective)
 
 
 def sigma_of(J, s):
@@ -79,12 +56,6 @@ def first_order(problem: Problem, design: Design, kinematics=None, objective=Non
         "stroke": _shares(stroke_grad, s, "deg"),
         "stuck_slack_peak": _shares(peak_grad, s, "um"),
     }
-
-
-def turning_stroke(p, a_max, a_min):
-    """Stroke [deg] from theta at the two turning-point crank angles."""
-    th = theta_function("left")
-    return DEG * (th(a_max, p)[0] - th(a_min, p)[0])
 
 
 @lru_cache(maxsize=1)

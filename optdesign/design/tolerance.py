@@ -13,7 +13,8 @@ from ..errors import NumericalError
 from ..model import Design
 from ..model.symbolic import stroke_function
 from ..problem.schema import VARIABLES, Problem
-from .constraints import DEG, Quantities, constraints_for, eq14_stroke_deg, uses_fast_stroke
+from .constraints import DEG
+from .margins import margins
 
 
 def chebyshev_box(A, b, center=None, lower=None, upper=None, trust=None):
@@ -51,18 +52,14 @@ def chebyshev_box(A, b, center=None, lower=None, upper=None, trust=None):
 
 @lru_cache(maxsize=32)
 def _margin_function(problem_json: str, objective: str):
-    """CasADi x -> margins (>= 0 when met) of every constraint, exact stroke."""
+    """CasADi x -> margins (>= 0 when met) of every constraint, and dg/dx; the
+    exact stroke by the rootfinder of its turning points."""
     problem = Problem.model_validate_json(problem_json)
     x = ca.MX.sym("x", len(VARIABLES))
-    r0, r1, r3, d = (x[i] for i in range(4))
-    if uses_fast_stroke(problem):
-        stroke_deg = eq14_stroke_deg(r0, r1)
-    else:
-        stroke_deg = DEG * stroke_function("left")(ca.vertcat(x, problem.design.L))[0]
-    q = Quantities(r0, r1, r3, d, problem.design.L, stroke_deg)
-    cons = constraints_for(problem, objective)
-    g = ca.vertcat(*[c.margin(q) for c in cons])
-    return ca.Function("margins", [x], [g, ca.jacobian(g, x)]), [c.name for c in cons]
+    dims = {**{n: x[i] for i, n in enumerate(VARIABLES)}, "L": problem.design.L}
+    names, g = margins(problem, objective, dims,
+                       lambda: DEG * stroke_function("left")(ca.vertcat(x, problem.design.L))[0])
+    return ca.Function("margins", [x], [g, ca.jacobian(g, x)]), list(names)
 
 
 @dataclass(frozen=True)

@@ -3,7 +3,7 @@
 import numpy as np
 from matplotlib.patches import Patch
 
-from ..design.constraints import Quantities, constraints_for, eq14_stroke_deg, margins_on, uses_fast_stroke
+from ..design.constraints import Quantities, constraints_for, margins_on, stroke_deg
 from ..model.batch import stroke_and_peak
 from ..problem.schema import VARIABLES, Problem
 from .style import new_figure, save
@@ -40,7 +40,7 @@ def slice_margins(problem: Problem, objective: str, centre: dict, xname: str, yn
         L = 2 * P[3] + 20.0  # L only shifts the angle; long enough to reach
         exact, peak_mm = stroke_and_peak(np.vstack([P, L]), 120)
         peak[closes] = 1e3 * peak_mm
-        stroke[closes] = eq14_stroke_deg(P[0], P[1]) if uses_fast_stroke(problem) else np.degrees(exact)
+        stroke[closes] = stroke_deg(problem, P[0], P[1], lambda: np.degrees(exact))
     q = Quantities(v["r0"], v["r1"], v["r3"], v["d"], problem.design.L, stroke)
     return X, Y, stroke, margins_on(constraints_for(problem, objective), q, closes), peak
 
