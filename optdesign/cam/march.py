@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from ..model import Design, drive_loop, simulate
+from ..model import JUDGE_POINTS, Design, drive_loop, simulate
 
 
 @dataclass(frozen=True)
@@ -49,7 +49,7 @@ def _rot(angle, x, y):
 def march(design: Design, steps: int) -> March:
     point = design.with_(r3=0.0)
     r0, r1, d = point.r0, point.r1, point.d
-    k = simulate(point, 720)
+    k = simulate(point, JUDGE_POINTS)
     a_lo, a_hi = k.left.alpha_min, k.left.alpha_max  # point bearing: half a turn apart
     if a_hi < a_lo:
         a_hi += 2 * np.pi

@@ -17,7 +17,7 @@ import casadi as ca
 import numpy as np
 
 from ..geometry.support import FourierSupport
-from ..model import Design, simulate
+from ..model import JUDGE_POINTS, Design, simulate
 from ..model.kinematics import crank_grid
 from ..solvers import Opti
 from .closure import node_function
@@ -88,7 +88,7 @@ def synthesise(design: Design, spec: CamSpec, verbose=False, max_iter=500) -> Ca
     base = design.with_(r3=r3)
     alpha = crank_grid(N)
     X0 = circle_nodes(base, alpha)
-    circle = simulate(base, 720)
+    circle = simulate(base, JUDGE_POINTS)
     stroke = circle.stroke_left if spec.stroke is None else spec.stroke
 
     opti = Opti()

@@ -14,7 +14,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from ..model import PARAMS, Design, simulate
+from ..model import JUDGE_POINTS, PARAMS, Design, simulate
 from ..model.symbolic import peak_gradient_function
 from ..problem.schema import Problem, Tolerances
 from .margins import judged, margin_function, turning_stroke
@@ -41,7 +41,7 @@ def sigma_of(J, s):
 def first_order(problem: Problem, design: Design, kinematics=None, objective=None) -> dict:
     """sigma of every judged margin, and the variance shares of the stroke and
     the peak stuck/slack by dimension, at ``design``."""
-    k = kinematics or simulate(design, 720)
+    k = kinematics or simulate(design, JUDGE_POINTS)
     fn, names = margin_function(problem, objective)
     p = design.as_vector()
     _, J = fn(p, k.left.alpha_max, k.left.alpha_min)

@@ -26,7 +26,7 @@ from ..cam.closure import coefficients
 from ..cam.simulate import newton_function, simulate_cam, solve_taut
 from ..geometry import backend as B
 from ..geometry.support import FourierSupport
-from ..model import Design, drive_loop, simulate
+from ..model import JUDGE_POINTS, Design, drive_loop, simulate
 from ..model.kinematics import crank_grid
 
 FIT_POINTS = 1440  # forward-simulator samples behind a cam's Fourier series (even)
@@ -86,7 +86,7 @@ class CircleRoller(Roller):
         """``p``: optional CasADi [r0, r1, r3, d, L] (the design NLP); numbers otherwise."""
         self.design = design
         self.p = p
-        k = simulate(design, 720)
+        k = simulate(design, JUDGE_POINTS)
         self.theta0 = {"left": float(k.theta_left[0] + k.flap_left[0]),
                        "right": float(k.theta_right[0] - k.flap_right[0])}
         self.kinematic_stroke = float(k.stroke_left)

@@ -25,6 +25,11 @@ from .closure import drive_loop
 from .dimensions import Design, check_valid_stroke
 from .symbolic import pair_sum_function, theta_function
 
+# Crank angles of the simulation that judges a design (the search's optima, the
+# constraint tables, the yield's nominal figures); the extremes are Newton-refined,
+# so it sets their starting grid, not their precision.
+JUDGE_POINTS = 720
+
 
 def crank_grid(points: int) -> np.ndarray:
     if points < 8:
