@@ -11,11 +11,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import objectives_catalog
 from ..geometry import backend as B
-from ..model import Design, simulate
+from ..model import JUDGE_POINTS, Design, simulate
 from ..model.symbolic import string_needed
 from ..problem.schema import Problem
-from . import objectives
 
 DEG = 180.0 / np.pi
 ACTIVE_TOL = 1e-5  # normalised margin below which a constraint counts as active
@@ -119,7 +119,7 @@ def constraints_for(problem: Problem, objective: str | None = None) -> list[Cons
     lo = target - (tol or 0.0)
     c.append(Constraint("stroke_min", "Eq. 11", f"stroke >= {lo:g} deg",
                         lambda q: q.stroke_deg, lambda q: lo, ">=", "deg", 180.0, "requirement"))
-    if tol is not None and not objectives.OBJECTIVES[objective].stroke_is_minimum:
+    if tol is not None and not objectives_catalog.INFO[objective].stroke_is_minimum:
         hi = target + tol
         c.append(Constraint("stroke_max", "Eq. 11", f"stroke <= {hi:g} deg",
                             lambda q: q.stroke_deg, lambda q: hi, "<=", "deg", 180.0, "requirement"))
@@ -145,7 +145,7 @@ def required_stroke(problem: Problem) -> tuple[float, float | None]:
     """(target, tolerance) in degrees; without a stroke section, the baseline's."""
     if problem.stroke is not None:
         return problem.stroke.target_deg, problem.stroke.tolerance_deg
-    base = simulate(Design(**problem.design.model_dump()), 720)
+    base = simulate(Design(**problem.design.model_dump()), JUDGE_POINTS)
     return float(np.degrees(base.stroke_left)), 0.5
 
 
@@ -158,7 +158,7 @@ def design_quantities(problem: Problem, design: Design, kinematics=None) -> Quan
     the exact closure model, or Eq. 14 under `fast` (reports then show the
     exact stroke beside it)."""
     return quantities(problem, design.as_dict(),
-                      lambda: float(np.degrees((kinematics or simulate(design, 720)).stroke_left)))
+                      lambda: float(np.degrees((kinematics or simulate(design, JUDGE_POINTS)).stroke_left)))
 
 
 def evaluate(problem: Problem, design: Design, objective: str | None = None, kinematics=None) -> list[dict]:

@@ -1,84 +1,78 @@
-"""The design objectives as data, like the constraints: one row each.
+"""What the design objectives do: one behaviour row beside each row of the
+catalog (optdesign/objectives_catalog.py: names, units, sense, descriptions,
+flags), which the schema and the README read without importing this.
 
 Read by the NLP (``term``), the search (``sense``, ``exact``), the optimize
-stage (``searched_as``, ``refine``), the schema's `objective` field and the
-README (``name``, ``description``, ``unit``) and the reports (``unit``).
+stage (``searched_as``, ``refine``) and the reports (``unit``).
 
-Adding an objective is ONE change: a new ``Objective(...)`` in ``_ROWS``
-below. Its ``term`` gets a ``Terms`` (the NLP's variables, stroke, sizing
-margins and helpers, see design/nlp.py) and returns (value in ``unit``,
-the quantity IPOPT minimises, of order one); a loads objective builds its
-term from a loads model on ``terms.p``. Its ``exact`` gets a ``Judged`` (the
-judged design: problem, design, simulated kinematics, constraint rows,
-tolerance, each computed on first use) and returns the value the exact model
-gives, which is what is reported and compared. ``stages`` says which stages
-accept it as the problem's objective (``search``: the multi-start NLP
-optimises it directly; ``optimize`` and ``cam``: reached through the optimize
-stage's design search).
+Adding an objective: its metadata row in the catalog, and its behaviour in
+``_BEHAVIOUR`` below. Its ``term`` gets a ``Terms`` (the NLP's variables,
+stroke, sizing margins and helpers, see design/nlp.py) and returns (value in
+``unit``, the quantity IPOPT minimises, of order one); a loads objective
+builds its term from a loads model on ``terms.p``. Its ``exact`` gets a
+``Judged`` (the judged design: problem, design, simulated kinematics,
+constraint rows, tolerance, each computed on first use) and returns the value
+the exact model gives, which is what is reported and compared. ``stages``
+says which stages accept it as the problem's objective (``search``: the
+multi-start NLP optimises it directly; ``optimize`` and ``cam``: reached
+through the optimize stage's design search).
 """
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from functools import cached_property
 
 import numpy as np
 
-from ..errors import UserError
+from .. import objectives_catalog as catalog
+from ..loads.design_term import peak_tension_term
+from ..loads.params import load_model
+from ..loads.rollers import CircleRoller
+from ..loads.run import solve_loads
+from ..model import JUDGE_POINTS, Design, Kinematics, simulate
+from ..model.symbolic import pair_sum_function
+from ..problem.schema import Problem
+from ..solvers import SolveResult
+from .constraints import evaluate
+from .tolerance import Tolerance, centre_design, tolerance_at
 
 
 @dataclass
 class Judged:
     """A design as the exact model judges it; each figure made on first use."""
 
-    problem: object
-    design: object
+    problem: Problem
+    design: Design
     objective: str
-    given_kinematics: object = None
+    given_kinematics: Kinematics | None = None
     given_rows: list | None = None
 
     @cached_property
-    def kinematics(self):
-        from ..model import simulate
-
-        return self.given_kinematics or simulate(self.design, 720)
+    def kinematics(self) -> Kinematics:
+        return self.given_kinematics or simulate(self.design, JUDGE_POINTS)
 
     @cached_property
     def rows(self) -> list:
-        from .constraints import evaluate
-
         return self.given_rows or evaluate(self.problem, self.design, self.objective, self.kinematics)
 
     @cached_property
-    def tolerance(self):
-        from .tolerance import tolerance_at
-
+    def tolerance(self) -> Tolerance:
         return tolerance_at(self.problem, self.design, self.objective)
 
 
-@dataclass(frozen=True)
-class Objective:
-    name: str
-    unit: str
-    sense: str  # "min" or "max"
-    description: str  # what the schema and the README say
+@dataclass(frozen=True, kw_only=True)
+class Objective(catalog.ObjectiveInfo):
+    """A catalog row with its behaviour."""
+
     exact: Callable  # Judged -> float, in unit
     term: Callable | None = None  # Terms -> (value, minimised); None: reached via searched_as + refine
-    searched_as: str | None = None  # the objective the NLP searches first
-    refine: Callable | None = None  # (problem, SolveResult) -> SolveResult, from that search
-    stroke_is_minimum: bool = False  # the stroke target is a floor (no stroke_max)
-    stages: tuple = ("search", "optimize", "cam")
-
-    def better(self, a: float, b: float | None) -> bool:
-        """Is value ``a`` better than ``b`` (None: nothing yet)?"""
-        return b is None or (a > b if self.sense == "max" else a < b)
+    refine: Callable | None = None  # (problem, SolveResult) -> SolveResult, from the searched_as search
 
 
 # --- NLP terms ---------------------------------------------------------------
 
 
 def _min_mismatch_term(t):
-    from ..model.symbolic import pair_sum_function
-
     nodes = t.problem.solver.nodes
     alpha = np.linspace(0.0, np.pi, nodes, endpoint=False).reshape(1, -1)
     S_of = pair_sum_function().map(nodes)
@@ -108,12 +102,6 @@ def _max_stroke_term(t):
     return t.stroke_deg, -t.stroke_deg / 180.0
 
 
-def _min_peak_tension_term(t):
-    from ..loads.design_term import peak_tension_term
-
-    return peak_tension_term(t)
-
-
 # --- exact values ------------------------------------------------------------
 
 
@@ -131,19 +119,12 @@ def _stroke_deg(j: Judged) -> float:
 
 def _peak_tension(j: Judged) -> float:
     """The loads stage's judged peak tension (solve_ivp from the periodic state)."""
-    from ..loads.params import load_model
-    from ..loads.rollers import CircleRoller
-    from ..loads.run import solve_loads
-
     r = solve_loads(j.problem, CircleRoller(j.design), load_model(j.problem, "frequency"))
     return r.summary()["tension_peak_N"]
 
 
-def _centre(problem, result):
+def _centre(problem: Problem, result: SolveResult) -> SolveResult:
     """From the max_margin optimum to the centre of the linearised feasible region."""
-    from .constraints import evaluate
-    from .tolerance import centre_design
-
     design, tol, steps, converged = centre_design(problem, result.design)
     result.design = design
     result.constraints = evaluate(problem, design, "max_tolerance")
@@ -154,37 +135,27 @@ def _centre(problem, result):
     return result
 
 
-_ROWS = (
-    Objective("min_mismatch", "um", "min", "smallest peak stuck/slack at the required stroke",
-              _peak_um, _min_mismatch_term),
-    Objective("max_margin", "-", "max", "largest smallest normalised sizing margin",
-              _least_margin, _max_margin_term),
-    Objective("min_width", "mm", "min", "smallest 2 (r0 + r3)",
-              lambda j: 2 * (j.design.r0 + j.design.r3), _min_width_term),
-    Objective("max_stroke", "deg", "max", "largest stroke (the target is a minimum)",
-              _stroke_deg, _max_stroke_term, stroke_is_minimum=True),
-    Objective("min_peak_tension", "N", "min",
-              "smallest peak string tension of the circle at loads.operating's frequency (loads model in the NLP)",
-              _peak_tension, _min_peak_tension_term),
-    Objective("max_tolerance", "mm", "max", "largest manufacturing tolerance t",
-              lambda j: j.tolerance.t_mm, searched_as="max_margin", refine=_centre,
-              stages=("optimize", "cam")),
-)
-OBJECTIVES = {o.name: o for o in _ROWS}
-NAMES = tuple(OBJECTIVES)
-
-
-def describe() -> str:
-    """The schema's (and README's) text of the `objective` field."""
-    return "; ".join(f"{o.name}: {o.description} [{o.unit}]" for o in _ROWS)
+_BEHAVIOUR = {
+    "min_mismatch": {"exact": _peak_um, "term": _min_mismatch_term},
+    "max_margin": {"exact": _least_margin, "term": _max_margin_term},
+    "min_width": {"exact": lambda j: 2 * (j.design.r0 + j.design.r3), "term": _min_width_term},
+    "max_stroke": {"exact": _stroke_deg, "term": _max_stroke_term},
+    "min_peak_tension": {"exact": _peak_tension, "term": peak_tension_term},
+    "max_tolerance": {"exact": lambda j: j.tolerance.t_mm, "refine": _centre},
+}
+OBJECTIVES = {
+    i.name: Objective(**{f.name: getattr(i, f.name) for f in fields(i)}, **_BEHAVIOUR[i.name])
+    for i in catalog.CATALOG
+}
+NAMES = catalog.NAMES
 
 
 def objective(name: str, stage: str | None = None) -> Objective:
     """The row of ``name``; a UserError when ``stage`` does not support it."""
-    try:
-        o = OBJECTIVES[name]
-    except KeyError:
-        raise UserError(f"objective {name!r}: unknown; use one of {', '.join(NAMES)}") from None
-    if stage is not None and stage not in o.stages:
-        raise UserError(f"objective {name}: not supported by the {stage} stage (only {', '.join(o.stages)})")
-    return o
+    catalog.info(name, stage)
+    return OBJECTIVES[name]
+
+
+def objective_value(problem: Problem, objective: str, design: Design, rows=None, kinematics=None) -> float:
+    """The objective from the exact model (what is reported and compared)."""
+    return OBJECTIVES[objective].exact(Judged(problem, design, objective, kinematics, rows))

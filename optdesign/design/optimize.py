@@ -7,11 +7,12 @@ import numpy as np
 from ..model import Design, Kinematics, simulate
 from ..problem.schema import Problem
 from ..solvers import SolveResult
+from .candidates import baseline_design
 from .constraints import evaluate
 from .objectives import Judged
 from .objectives import objective as get_objective
 from .robust import Robustness, robustness
-from .search import baseline_design, search
+from .search import search
 from .sensitivity import sensitivities
 from .tolerance import Tolerance
 

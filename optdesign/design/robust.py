@@ -15,12 +15,14 @@ the samples, the verdict on all of them.
 from dataclasses import dataclass, field
 from statistics import NormalDist
 
-from ..model import Design, simulate
+from ..model import JUDGE_POINTS, Design, simulate
 from ..problem.schema import VARIABLES, Problem
+from .candidates import baseline_design, nlp_string_length
 from .constraints import evaluate
 from .nlp import build
 from .objectives import objective as get_objective
-from .search import baseline_design, nlp_string_length, objective_value, solve_from
+from .propagation import first_order
+from .search import multi_start
 from .yield_ import YieldResult, monte_carlo
 
 MAX_ROUNDS = 12  # back-off rounds per target
@@ -75,7 +77,6 @@ class RobustSearch:
         self.problem, self.nominal, self.verbose = problem, nominal, verbose
         row = get_objective(problem.objective, "optimize")
         self.objective = row.searched_as or row.name  # the robust NLP optimises what the search does
-        self.row = get_objective(self.objective, "search")
         self.nlp = build(problem, self.objective, nlp_string_length(problem), robust=True)
         self.quick = max(1000, problem.tolerances.samples // 4)
         self.points: dict[float, Point | None] = {}  # None: no design holds that back-off
@@ -86,8 +87,6 @@ class RobustSearch:
     def _free_backoffs(self, k: float) -> tuple:
         """Active back-offs at uniform k whose rise by 1 moves the objective by
         less than FREE_COST of it."""
-        from .propagation import first_order
-
         base = self._solve([k] * len(self.names), [self.nominal])
         if base is None:
             return ()
@@ -121,7 +120,7 @@ class RobustSearch:
         point = None
         if found is not None:
             design, value = found
-            peak = 1e3 * simulate(design, 720).stuck_slack_peak
+            peak = 1e3 * simulate(design, JUDGE_POINTS).stuck_slack_peak
             point = Point(k, design, value, monte_carlo(self.problem, design, self.quick), peak)
         self.points[k] = point
         return point
@@ -129,18 +128,10 @@ class RobustSearch:
     def _solve(self, ks: list, starts: list[Design]):
         """Best exact-feasible optimum at back-offs ``ks`` over ``starts``, or None."""
         self.nlp.opti.set_value(self.nlp.backoff, ks)
-        best = None
-        for s in starts:
-            sol, design = solve_from(self.problem, self.nlp, {n: getattr(s, n) for n in VARIABLES}, self.verbose)
-            self.iterations += sol.iterations
-            if not sol.success or design is None:
-                continue
-            if any(r["violated"] for r in evaluate(self.problem, design, self.objective)):
-                continue
-            value = objective_value(self.problem, self.objective, design)
-            if self.row.better(value, best[1] if best else None):
-                best = (design, value)
-        return best
+        points = [{n: getattr(s, n) for n in VARIABLES} for s in starts]
+        found = multi_start(self.problem, self.nlp, self.objective, points, self.verbose)
+        self.iterations += found.iterations
+        return (found.best.design, found.best.value) if found.best else None
 
     def smallest_k(self, target: float, obj_tol: float = OBJ_TOL) -> tuple[Point | None, float]:
         """The robust optimum of smallest k whose quick yield meets ``target``:

@@ -1,113 +1,92 @@
 """Deterministic multi-start IPOPT over (r0, r1, r3, d), judged by the exact model."""
 
-import numpy as np
+from dataclasses import dataclass, field
 
-from ..model import Design, GeometryError, simulate
-from ..model.symbolic import string_needed
+from ..model import JUDGE_POINTS, Design, GeometryError, simulate
 from ..problem.schema import VARIABLES, Problem
-from ..solvers import SolveResult, what_broke
+from ..solvers import OptiSolution, SolveResult, what_broke
+from .candidates import design_from, nlp_string_length, starts
 from .constraints import evaluate
-from .nlp import build
-from .objectives import Judged
+from .nlp import DesignNLP, build
 from .objectives import objective as get_objective
-
-STRING_ALLOWANCE = 1.0  # mm beyond the shortest string that reaches
-
-
-def baseline_design(problem: Problem) -> Design:
-    return Design(**problem.design.model_dump())
+from .objectives import objective_value
 
 
-def string_length(problem: Problem, r0, r1, r3, d) -> float:
-    """The baseline's L, or the shortest that reaches plus an allowance, within bounds."""
-    b = problem.bounds.L
-    need = float(string_needed(r0, r1, r3, d)) + STRING_ALLOWANCE
-    return float(np.clip(max(problem.design.L, need), b.lower, b.upper))
-
-
-def starts(problem: Problem) -> list[dict]:
-    """The baseline (clipped into bounds), then seeded random designs that close."""
-    b = problem.bounds
-    lo = np.array([getattr(b, n).lower for n in VARIABLES])
-    hi = np.array([getattr(b, n).upper for n in VARIABLES])
-    base = np.clip([getattr(problem.design, n) for n in VARIABLES], lo, hi)
-    out = [dict(zip(VARIABLES, map(float, base)))]
-    rng = np.random.default_rng(problem.solver.seed)
-    m = problem.collision_margin
-    for _ in range(1000 * problem.solver.starts):
-        if len(out) >= problem.solver.starts:
-            break
-        x = dict(zip(VARIABLES, map(float, rng.uniform(lo, hi))))
-        if x["r0"] + x["r3"] + x["r1"] < m * x["d"]:
-            out.append(x)
-    return out
-
-
-def design_from(problem: Problem, x: dict) -> Design | None:
-    r0, r1, r3, d = (float(x[n]) for n in VARIABLES)
-    try:
-        return Design(r0, r1, r3, d, string_length(problem, r0, r1, r3, d))
-    except GeometryError:
-        return None
-
-
-def objective_value(problem: Problem, objective: str, design: Design, rows=None, kinematics=None) -> float:
-    """The objective from the exact model (what is reported and compared)."""
-    return get_objective(objective).exact(Judged(problem, design, objective, kinematics, rows))
-
-
-def solve_from(problem: Problem, nlp, start: dict, verbose=False):
+def solve_from(problem: Problem, nlp: DesignNLP, start: dict, verbose=False) -> tuple[OptiSolution, Design | None]:
     nlp.start_from(start)
     sol = nlp.opti.run(verbose=verbose, max_iter=problem.solver.max_iter)
     x = {n: float(sol.value(nlp.x[n])) for n in VARIABLES}
     return sol, design_from(problem, x)
 
 
-def nlp_string_length(problem: Problem) -> float:
-    """L inside the NLP: it only shifts theta, so any fixed value serves."""
-    b = problem.bounds.L
-    return float(np.clip(problem.design.L, b.lower, b.upper))
+@dataclass
+class Best:
+    value: float  # the objective, exact model
+    design: Design
+    rows: list  # constraints.evaluate at design
+    solution: OptiSolution
+
+
+@dataclass
+class MultiStart:
+    """What the starts of one NLP gave: the best exact-feasible optimum (None: none), and the tally."""
+
+    best: Best | None = None
+    tried: int = 0
+    iterations: int = 0
+    time_s: float = 0.0
+    statuses: list = field(default_factory=list)  # IPOPT's exit status of each start
+    last_failed: OptiSolution | None = None  # the last start IPOPT did not solve
+
+
+def multi_start(problem: Problem, nlp: DesignNLP, objective: str, points, verbose=False) -> MultiStart:
+    """Solve ``nlp`` from each start in ``points`` (dicts r0, r1, r3, d); keep
+    the best optimum the exact model judges feasible. An optimum the model
+    cannot simulate (GeometryError: beyond its validity) or that breaks a
+    constraint there is no optimum."""
+    row = get_objective(objective)
+    out = MultiStart()
+    for start in points:
+        sol, design = solve_from(problem, nlp, start, verbose)
+        out.tried += 1
+        out.iterations += sol.iterations
+        out.time_s += sol.time_s
+        out.statuses.append(sol.exit_status)
+        if not sol.success or design is None:
+            out.last_failed = sol
+            continue
+        try:
+            k = simulate(design, JUDGE_POINTS)
+        except GeometryError:
+            continue
+        rows = evaluate(problem, design, objective, k)
+        if any(r["violated"] for r in rows):
+            continue
+        value = objective_value(problem, objective, design, rows, k)
+        if row.better(value, out.best and out.best.value):
+            out.best = Best(value, design, rows, sol)
+    return out
 
 
 def search(problem: Problem, objective: str | None = None, progress=iter, verbose=False) -> SolveResult:
     """Best exact-feasible optimum over the starts, or an honest failure."""
     objective = objective or problem.objective
     row = get_objective(objective, "search")
-    best, tried, iters, elapsed, statuses, last_failed = None, 0, 0, 0.0, [], None
     nlp = build(problem, objective, nlp_string_length(problem))
-    for start in progress(starts(problem)):
-        sol, design = solve_from(problem, nlp, start, verbose)
-        tried += 1
-        iters += sol.iterations
-        elapsed += sol.time_s
-        statuses.append(sol.exit_status)
-        if not sol.success or design is None:
-            last_failed = sol
-            continue
-        try:
-            k = simulate(design, 720)
-        except GeometryError:  # an optimum outside the model's validity is no optimum
-            continue
-        rows = evaluate(problem, design, objective, k)
-        if any(r["violated"] for r in rows):
-            continue
-        value = objective_value(problem, objective, design, rows, k)
-        if row.better(value, best and best[0]):
-            best = (value, design, rows, sol.exit_status)
-    unit = row.unit
-    if best is None:
-        return diagnose(problem, objective, statuses, iters, elapsed, tried, verbose, last_failed)
-    value, design, rows, status = best
+    ms = multi_start(problem, nlp, objective, progress(starts(problem)), verbose)
+    if ms.best is None:
+        return diagnose(problem, objective, ms.statuses, ms.iterations, ms.time_s, ms.tried, verbose, ms.last_failed)
+    best, status = ms.best, ms.best.solution.exit_status
     return SolveResult(
         success=True,
         exit_status=status,
-        iterations=iters,
-        time_s=elapsed,
-        objective={"name": objective, "value": value, "unit": unit},
-        design=design,
-        constraints=rows,
-        starts=tried,
-        message=f"best of {tried} starts; {statuses.count(status)} converged",
+        iterations=ms.iterations,
+        time_s=ms.time_s,
+        objective={"name": objective, "value": best.value, "unit": row.unit},
+        design=best.design,
+        constraints=best.rows,
+        starts=ms.tried,
+        message=f"best of {ms.tried} starts; {ms.statuses.count(status)} converged",
     )
 
 
@@ -136,4 +115,3 @@ def diagnose(problem, objective, statuses, iters, elapsed, tried, verbose=False,
         starts=tried,
         message=f"no feasible design: {what}",
     )
-

@@ -13,7 +13,8 @@ from ..errors import NumericalError
 from ..model import Design
 from ..model.symbolic import stroke_function
 from ..problem.schema import VARIABLES, Problem
-from .constraints import DEG
+from .candidates import design_from
+from .constraints import DEG, evaluate
 from .margins import margins
 
 
@@ -91,9 +92,6 @@ def centre_design(problem: Problem, start: Design, iters: int = 100, trust: floa
     each step (sequential LP with a trust region), until the exact model's
     tolerance stops growing (by less than 1e-6 of itself a step). Returns
     (design, Tolerance, steps, converged)."""
-    from .constraints import evaluate
-    from .search import design_from
-
     b = problem.bounds
     lo = np.array([getattr(b, n).lower for n in VARIABLES])
     hi = np.array([getattr(b, n).upper for n in VARIABLES])

@@ -16,7 +16,7 @@ from ..model.batch import stroke_and_peak
 from ..model.dimensions import closes_mask
 from ..problem.schema import Problem
 from .constraints import Quantities, margins_on
-from .propagation import judged
+from .propagation import first_order, judged
 
 MC_POINTS = 180  # crank grid that locates the extremes; values are exact (see batch._vertex)
 CHUNK = 1 << 16  # builds x crank angles per chunk: 0.5 MB working arrays stay in cache
@@ -173,8 +173,6 @@ class YieldStudy:
 
 
 def yield_study(problem: Problem, design: Design, which: str, samples=None, progress=iter) -> YieldStudy:
-    from .propagation import first_order
-
     mc = monte_carlo(problem, design, samples, progress=progress)
     b = mc.builds
     shares = {"stroke": regression_shares(b, b.stroke_deg, design),

@@ -10,11 +10,11 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from ..design import objectives
+from .. import objectives_catalog
 from ..limits import CAM_HARMONICS, CAM_NODES, MARCH_STEPS, SOLVER_NODES, SOLVER_STARTS, YIELD_SAMPLES
 
 VARIABLES = ("r0", "r1", "r3", "d")  # the design search's unknowns
-OBJECTIVES = objectives.NAMES  # the table in design/objectives.py
+OBJECTIVES = objectives_catalog.NAMES  # the table in objectives_catalog.py
 
 
 class Strict(BaseModel):
@@ -273,7 +273,7 @@ class Problem(Strict):
     manufacturing: Manufacturing = Manufacturing()
     bounds: Bounds = Bounds()
     objective: Literal[OBJECTIVES] = Field(
-        "min_mismatch", description=objectives.describe())
+        "min_mismatch", description=objectives_catalog.describe())
     solver: Solver = Solver()
     cam: Cam = Cam()
     loads: Loads = Loads()

@@ -4,6 +4,7 @@ import numpy as np
 from matplotlib.patches import Patch
 
 from ..design.constraints import Quantities, constraints_for, margins_on, stroke_deg
+from ..design.propagation import first_order
 from ..model.batch import stroke_and_peak
 from ..problem.schema import VARIABLES, Problem
 from .style import new_figure, save
@@ -49,8 +50,6 @@ def backed_off(problem: Problem, point) -> dict:
     """What the region plots draw of a robust design (design.robust.Point):
     its dimensions, and each backed-off boundary margin = k sigma_g, with
     sigma_g from first-order propagation at the robust design."""
-    from ..design.propagation import first_order
-
     sigma = first_order(problem, point.design)["sigma"]
     return {"design": point.design.as_dict(), "k": point.k, "offset": {n: point.k * s for n, s in sigma.items()}}
 

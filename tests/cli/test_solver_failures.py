@@ -33,8 +33,9 @@ def test_a_failed_cam_solve_names_what_broke(ye2023):
 
 
 def test_a_failed_design_solve_names_what_broke(ye2023):
+    from optdesign.design.candidates import nlp_string_length, starts
     from optdesign.design.nlp import build
-    from optdesign.design.search import nlp_string_length, solve_from, starts
+    from optdesign.design.search import solve_from
     from optdesign.pipeline import with_settings
 
     problem = with_settings(ye2023, stroke={"target_deg": 300.0})  # beyond the bounds' reach

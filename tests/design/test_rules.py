@@ -5,8 +5,9 @@ d to the span limit. Expected values are worked by hand from the problem."""
 import numpy as np
 import pytest
 
+from optdesign.design.candidates import STRING_ALLOWANCE, string_length
 from optdesign.design.constraints import constraints_for, evaluate
-from optdesign.design.search import STRING_ALLOWANCE, objective_value, string_length
+from optdesign.design.objectives import objective_value
 from optdesign.report.regions import slice_margins, ties_d_to_span
 
 

@@ -3,10 +3,11 @@
 import numpy as np
 import pytest
 
+from optdesign.design.candidates import baseline_design
 from optdesign.design.constraints import evaluate
 from optdesign.design.propagation import first_order
 from optdesign.design.robust import RobustSearch, robust_search
-from optdesign.design.search import baseline_design, search
+from optdesign.design.search import search
 from optdesign.design.yield_ import monte_carlo
 from optdesign.model import simulate
 from optdesign.problem.load import parse_problem
