@@ -6,6 +6,7 @@ Stuck/slack is an epigraph over crank nodes of S = theta_L(a) + theta_L(a - pi).
 The NLP is built once; each multi-start only sets new initial values.
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -14,7 +15,7 @@ import numpy as np
 from ..model.symbolic import theta_function, turning_guesses
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import Opti
-from .constraints import DEG, Quantities, constraints_for, quantities
+from .constraints import DEG, constraints_for, quantities
 from .margins import margin_function
 from .objectives import objective as get_objective
 from .propagation import sigma_of, sigmas
@@ -26,12 +27,8 @@ REQUIREMENT_WEIGHT = 100.0  # elastic mode relaxes the stroke requirement last
 class DesignNLP:
     opti: Opti
     x: dict  # variable name -> expression
-    quantities: Quantities
-    objective: object  # the objective in its reported unit
-    slacks: dict  # constraint name -> elastic slack (elastic mode only)
-    L: float
     starters: list = field(default_factory=list)  # (variable, start -> initial value)
-    backoff: object = None  # Opti parameter: k of each backed-off constraint (None: nominal)
+    backoff: ca.MX | None = None  # Opti parameter: k of each backed-off constraint (None: nominal)
     backed_off: tuple = ()  # their names, in the order of backoff
 
     def start_from(self, start: dict) -> None:
@@ -49,12 +46,12 @@ class Terms:
 
     problem: Problem
     x: dict  # r0, r1, r3, d -> expression
-    p: object  # [r0, r1, r3, d, L] for the model's CasADi Functions
-    stroke_deg: object
+    p: ca.MX  # [r0, r1, r3, d, L] for the model's CasADi Functions
+    stroke_deg: ca.MX
     sizing: list  # normalised sizing margins (>= 0 when met)
     L: float
     opti: Opti
-    variable: object  # (guess: start -> value, scale, lower=None, upper=None) -> expression
+    variable: Callable  # (guess: start -> value, scale, lower=None, upper=None) -> expression
 
     def p_at(self, start: dict) -> list:
         """p at a start (numbers), for initial guesses."""
@@ -125,13 +122,11 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
         if c.kind == "sizing":
             sizing.append(g / c.scale)
 
-    nlp = DesignNLP(opti, x, q, None, slacks, L, starters, backoff, names)
+    nlp = DesignNLP(opti, x, starters, backoff, names)
     if elastic:
-        nlp.objective = penalty
         opti.minimize(penalty)
         return nlp
     row = get_objective(objective, "search")
-    value, minimise = row.term(Terms(problem, x, p, stroke_deg, sizing, L, opti, variable))
+    _, minimise = row.term(Terms(problem, x, p, stroke_deg, sizing, L, opti, variable))
     opti.minimize(minimise)
-    nlp.objective = value
     return nlp
