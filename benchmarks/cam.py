@@ -19,7 +19,7 @@ import numpy as np
 from optdesign.cam.run import cam_spec, march_cam
 from optdesign.cam.simulate import simulate_cam
 from optdesign.cam.transcription import synthesise
-from optdesign.design.search import baseline_design
+from optdesign.design.candidates import baseline_design
 from optdesign.geometry.support import FourierSupport
 from optdesign.problem import load_problem
 

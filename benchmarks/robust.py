@@ -19,9 +19,10 @@ from pathlib import Path
 
 import numpy as np
 
+from optdesign.design.candidates import baseline_design
 from optdesign.design.constraints import Quantities, constraints_for, margins_on
 from optdesign.design.robust import RobustSearch, robust_search, tradeoff
-from optdesign.design.search import baseline_design, search
+from optdesign.design.search import search
 from optdesign.design.yield_ import draw, judge_builds, monte_carlo
 from optdesign.model import Design, simulate
 from optdesign.model.batch import stroke_and_peak

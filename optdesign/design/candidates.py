@@ -5,13 +5,14 @@ import numpy as np
 
 from ..model import Design, GeometryError
 from ..model.symbolic import string_needed
+from ..problem import design_of
 from ..problem.schema import VARIABLES, Problem
 
 STRING_ALLOWANCE = 1.0  # mm beyond the shortest string that reaches
 
 
 def baseline_design(problem: Problem) -> Design:
-    return Design(**problem.design.model_dump())
+    return design_of(problem)
 
 
 def string_length(problem: Problem, r0, r1, r3, d) -> float:

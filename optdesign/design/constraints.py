@@ -15,6 +15,7 @@ from .. import objectives_catalog
 from ..geometry import backend as B
 from ..model import JUDGE_POINTS, Design, simulate
 from ..model.symbolic import string_needed
+from ..problem import design_of
 from ..problem.schema import Problem
 
 DEG = 180.0 / np.pi
@@ -145,7 +146,7 @@ def required_stroke(problem: Problem) -> tuple[float, float | None]:
     """(target, tolerance) in degrees; without a stroke section, the baseline's."""
     if problem.stroke is not None:
         return problem.stroke.target_deg, problem.stroke.tolerance_deg
-    base = simulate(Design(**problem.design.model_dump()), JUDGE_POINTS)
+    base = simulate(design_of(problem), JUDGE_POINTS)
     return float(np.degrees(base.stroke_left)), 0.5
 
 

@@ -10,7 +10,7 @@ Adding an objective: its metadata row in the catalog, and its behaviour in
 stroke, sizing margins and helpers, see design/nlp.py) and returns (value in
 ``unit``, the quantity IPOPT minimises, of order one); a loads objective
 builds its term from a loads model on ``terms.p``. Its ``exact`` gets a
-``Judged`` (the judged design: problem, design, simulated kinematics,
+``JudgedDesign`` (the judged design: problem, design, simulated kinematics,
 constraint rows, tolerance, each computed on first use) and returns the value
 the exact model gives, which is what is reported and compared. ``stages``
 says which stages accept it as the problem's objective (``search``: the
@@ -38,7 +38,7 @@ from .tolerance import Tolerance, centre_design, tolerance_at
 
 
 @dataclass
-class Judged:
+class JudgedDesign:
     """A design as the exact model judges it; each figure made on first use."""
 
     problem: Problem
@@ -64,7 +64,7 @@ class Judged:
 class Objective(catalog.ObjectiveInfo):
     """A catalog row with its behaviour."""
 
-    exact: Callable  # Judged -> float, in unit
+    exact: Callable  # JudgedDesign -> float, in unit
     term: Callable | None = None  # Terms -> (value, minimised); None: reached via searched_as + refine
     refine: Callable | None = None  # (problem, SolveResult) -> SolveResult, from the searched_as search
 
@@ -105,19 +105,19 @@ def _max_stroke_term(t):
 # --- exact values ------------------------------------------------------------
 
 
-def _peak_um(j: Judged) -> float:
+def _peak_um(j: JudgedDesign) -> float:
     return 1e3 * j.kinematics.stuck_slack_peak
 
 
-def _least_margin(j: Judged) -> float:
+def _least_margin(j: JudgedDesign) -> float:
     return min(r["normalised_margin"] for r in j.rows if r["kind"] == "sizing")
 
 
-def _stroke_deg(j: Judged) -> float:
+def _stroke_deg(j: JudgedDesign) -> float:
     return float(np.degrees(j.kinematics.stroke_left))
 
 
-def _peak_tension(j: Judged) -> float:
+def _peak_tension(j: JudgedDesign) -> float:
     """The loads stage's judged peak tension (solve_ivp from the periodic state)."""
     r = solve_loads(j.problem, CircleRoller(j.design), load_model(j.problem, "frequency"))
     return r.summary()["tension_peak_N"]
@@ -158,4 +158,4 @@ def objective(name: str, stage: str | None = None) -> Objective:
 
 def objective_value(problem: Problem, objective: str, design: Design, rows=None, kinematics=None) -> float:
     """The objective from the exact model (what is reported and compared)."""
-    return OBJECTIVES[objective].exact(Judged(problem, design, objective, kinematics, rows))
+    return OBJECTIVES[objective].exact(JudgedDesign(problem, design, objective, kinematics, rows))

@@ -9,7 +9,7 @@ from ..problem.schema import Problem
 from ..solvers import SolveResult
 from .candidates import baseline_design
 from .constraints import evaluate
-from .objectives import Judged
+from .objectives import JudgedDesign
 from .objectives import objective as get_objective
 from .robust import Robustness, robustness
 from .search import search
@@ -46,7 +46,7 @@ class Assessment:
 
 def assess(problem: Problem, design: Design, objective: str) -> Assessment:
     k = simulate(design)
-    judged = Judged(problem, design, objective, k, evaluate(problem, design, objective, k))
+    judged = JudgedDesign(problem, design, objective, k, evaluate(problem, design, objective, k))
     value = get_objective(objective).exact(judged)
     return Assessment(design, k, judged.rows, judged.tolerance, sensitivities(design, k), value)
 

@@ -8,7 +8,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from ..errors import UserError
-from ..model import Design, GeometryError
+from ..model import PARAMS, Design, GeometryError
 from .schema import Problem
 
 
@@ -136,8 +136,6 @@ def design_of(problem: Problem) -> Design:
 
 def parse_overrides(items: list[str] | None) -> dict:
     """``["r0=1.7", "d=10"]`` -> {"r0": 1.7, "d": 10.0}."""
-    from ..model import PARAMS
-
     out = {}
     for item in items or []:
         key, sep, value = item.partition("=")

@@ -3,6 +3,7 @@ parts of `optimize` (design.json's robust block, tradeoff.csv, a report page).""
 
 import numpy as np
 
+from ..design.propagation import judged
 from ..design.robust import Robustness
 from ..design.yield_ import YieldResult, YieldStudy
 from ..model import PARAMS
@@ -60,8 +61,6 @@ def write_yield(out, problem: Problem, study: YieldStudy) -> dict:
 
 
 def _limits(problem: Problem, mc: YieldResult) -> list[float]:
-    from ..design.propagation import judged
-
     return [float(c.bound(None)) for c in judged(problem) if c.name in ("stroke_min", "stroke_max")]
 
 
