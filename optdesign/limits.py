@@ -31,3 +31,9 @@ MARCH_STEPS = Limit(8, 20_000)  # cam.march_steps
 SOLVER_NODES = Limit(8, 2000)  # solver.nodes
 SOLVER_STARTS = Limit(1, 200)  # solver.starts
 YIELD_SAMPLES = Limit(100, 10_000_000)  # tolerances.samples and yield --samples
+# Loads (floats; proposed by the loads branch in docs/notes-loads.md): inside them the
+# loads stage answers in bounded time (the judge's integration is stiff-safe) or
+# fails with one line.
+LOADS_FREQUENCY = Limit(0.5, 100.0)  # loads.operating.frequency_hz, --frequency, --sweep-frequency [Hz]
+LOADS_VOLTAGE = Limit(0.05, 24.0)  # loads.operating.voltage, --voltage [V]
+STRING_STIFFNESS = Limit(0.1, 1000.0)  # loads.string.stiffness [N/mm]

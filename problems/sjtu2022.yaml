@@ -56,6 +56,6 @@ loads:                     # optdesign loads; every number an assumption unless 
   string: {stiffness: 20.0, pretension_um: 20.0, loss_factor: 0.05, smoothing_um: 0.5}   # assumption
   wing_load: {length: 80.0, radius: 0.75, density: 1550.0}   # assumption: the article's test rod [Y23, Section 5]
   air: {density: 1.2, drag_coefficient: 1.1}   # sea-level air; cylinder in cross-flow C_D 1.0-1.2
-  losses: {friction_lever: 0.1, smoothing_speed: 1.0, drag_torque: 0.1}   # assumption
-  motor: {kt: 0.7, resistance: 1.5, no_load_current: 80.0, rotor_inertia: 0.1, viscous: 0.0, gear_ratio: 40.0, efficiency: 0.8}   # assumption: 8 mm coreless class
+  losses: {bearing_friction: 0.003, bearing_bore_radius: 0.75, axle_friction: 0.2, axle_radius: 0.5, race_friction: 0.0, smoothing_speed: 1.0, drag_torque: 0.1}   # assumption: ball bearing mu 0.0015-0.005, pin mu 0.15-0.3 (model notes section 9)
+  motor: {kt: 0.7, resistance: 1.5, no_load_current: 80.0, rotor_inertia: 0.1, viscous: 0.0, gear_ratio: 40.0, efficiency: 0.8, backward_efficiency: 0.75, regenerative: false}   # assumption: 8 mm coreless class; eta_b = 2 - 1/eta; a supply that sinks no current
   operating: {drive: frequency, frequency_hz: 10.0, voltage: 2.0, nodes: 360}   # assumption

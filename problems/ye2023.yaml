@@ -84,8 +84,12 @@ loads:                     # optdesign loads (model notes section 7)
   air:
     density: 1.2           # sea-level air [kg/m^3]
     drag_coefficient: 1.1  # circular cylinder in cross-flow, Re ~ 1e2-1e3: C_D ~ 1.0-1.2 (White, Fluid Mechanics, Fig. 7.16)
-  losses:
-    friction_lever: 0.1    # assumption: axle radius ~0.5 mm times friction coefficient ~0.2 [mm]
+  losses:                  # model notes section 9: friction where it acts
+    bearing_friction: 0.003  # assumption: deep-groove ball bearing mu 0.0015 (SKF catalogue, M = mu P d/2) to 0.005 (miniature, shielded)
+    bearing_bore_radius: 0.75 # assumption: a 1.5 x 4 mm miniature bearing for r3 = 1.9 mm; range 0.5-1.0 mm
+    axle_friction: 0.2     # assumption: plain steel pin in a printed/brass hole, mu 0.15-0.3
+    axle_radius: 0.5       # assumption: a 1 mm pin; range 0.3-0.75 mm
+    race_friction: 0.0     # off: the string rolls with the race (capstan mu_s 0.1-0.3 if it slides)
     smoothing_speed: 1.0   # assumption [rad/s], well below the crank's ~60 rad/s
     drag_torque: 0.1       # assumption: gear train drag on the crank [N mm]
   motor:                   # assumption: an 8 mm coreless class (8x20 mm, 3.7 V, ~48000 rpm free, ~2.5 A stall)
@@ -96,6 +100,8 @@ loads:                     # optdesign loads (model notes section 7)
     viscous: 0.0           # assumption: in the no-load current
     gear_ratio: 40.0       # assumption
     efficiency: 0.8        # assumption: two spur stages
+    backward_efficiency: 0.75  # assumption: 2 - 1/eta, friction reversed with the power flow; range 0.5-0.8
+    regenerative: false    # a lab supply does not sink current (model notes section 9)
   operating:
     drive: frequency       # the article's Table 5 used a set voltage (benchmarks/table5.py)
     frequency_hz: 10.0     # assumption: "a relatively low flapping speed" [S5]

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..model.kinematics import crank_grid
 from ..model.symbolic import pair_sum_function
-from .model import FIELDS, JET, MOTOR_FIELDS, as_vector, node_function
+from .model import FIELDS, JET, MOTOR_FIELDS, as_vector, jet_rows, node_function
 from .params import load_model
 from .periodic import warm_start
 from .rollers import CircleRoller
@@ -66,13 +66,7 @@ def peak_tension_term(t):
     X = ca.horzcat(*rows).T
     a, p, off = ca.MX.sym("a"), ca.MX.sym("p", 5), ca.MX.sym("off")
     roller = _Symbolic(p, off)
-    jet = []
-    for side in ("left", "right"):
-        for f in roller.taut(a, side):
-            f = ca.MX(f) if not isinstance(f, ca.MX) else f
-            jet += [f, ca.jacobian(f, a)]
-    jet += [ca.MX(0.0), off]
-    jf = ca.Function("jet", [a, p, off], [ca.vertcat(*jet)]).map(N)
+    jf = ca.Function("jet", [a, p, off], [ca.vertcat(*jet_rows(roller, a))]).map(N)
     jk = jf(alpha.reshape(1, -1), t.p, offset)
     jm = jf((alpha + 0.5 * h).reshape(1, -1), t.p, offset)
     assert jk.shape[0] == JET

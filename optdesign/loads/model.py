@@ -3,13 +3,17 @@
 Units inside: mm, N, s, rad, A, V, ohm; torque N mm, energy mJ (N mm), power
 mW (N mm / s), inertia N mm s^2 (= 1e-3 kg m^2).
 
-Per loop i: stretch s_i(alpha, beta) from rollers.py; elastic tension
-k smax(s_i) with smax(s) = (s + sqrt(s^2 + w^2)) / 2, a smooth max(s, 0)
-of width w (it adds at most k w / 2 of tension at s = 0 and k w^2 / (4 |s|)
-when slack, and gives IPOPT a second derivative); a viscous term c ds/dt,
-switched on with the string (smax'); the potential U = k sum P(s_i) with
-P' = smax, so the elastic torques -dU/dbeta and dU/dalpha are exact for
-any profile (CasADi derivatives, no moment arm written by hand).
+Strings only pull (model notes, sections 7 and 9). Per loop i: stretch s_i(alpha,
+beta) from rollers.py; elastic tension T_el = k smax(s_i) with smax(s) =
+(s + sqrt(s^2 + w^2)) / 2, a smooth max(s, 0) of width w (it adds at most
+k w / 2 of tension at s = 0 and k w^2 / (4 |s|) when slack, and gives IPOPT a
+second derivative); the potential U = k sum P(s_i) with P' = smax, so the
+elastic torques -dU/dbeta and dU/dalpha are exact for any profile. The
+string's hysteresis is a viscous term c ds/dt switched on with the string
+(smax') and cut so that the TOTAL tension never goes below zero: T = T_el
+F(z), z = on c ds/dt / T_el, F(z) = smax(1 + z, eps) / smax(1, eps), a smooth
+max(1 + z, 0) with F(0) = 1 (no damping force at rest) and F(z) - 1 of the
+sign of z (the damping never delivers energy). T > 0 always.
 
 Wing (both share beta through the phase keeper): inertia I_w each, and a
 quasi-steady blade-element drag torque C_air beta_dot |beta_dot| each,
@@ -17,11 +21,34 @@ C_air = rho C_D / 2 * integral c(r) r^3 dr (Sane & Dickinson 2002; Whitney &
 Wood 2010, J. Fluid Mech. 660: the drag-dominated term of the quasi-steady
 model, normal force 1/2 rho C_N U^2 c dr at U = r beta_dot).
 
-Losses: Coulomb friction lambda T at the bearing (on the crank) and at the
-roller axles (on beta), smoothed through zero speed by tanh(omega / omega0);
-the string's hysteresis as the viscous term; a constant drag torque on the
-crank. Motor: i = (V - k_e N omega) / R (k_e = k_t in SI units), crank torque
-N eta (k_t (i - I0) - J_m N omega_dot - b N omega).
+Losses where they act (model notes, section 9). Each strand pulls along its
+tangent line (rollers.py: pulls, the closure model's or the forward
+simulator's tangents); per unit tension a loop pulls its bearing by g_i (the
+sum of its two strands' unit vectors) and its roller by -g_i.
+- Bearing: a ball bearing, torque mu_b r_bore |T_L g_L + T_R g_R| (the VECTOR
+  resultant), at the relative speed of its races: the inner one turns with the
+  crank, the outer one is held by the strings, turning as the mean direction
+  of the two loops' pulls does (rate omega (1 - psi'), psi' = the mean
+  d(angle of g_i)/dalpha).
+- Axles: each roller's own loop, torque mu_a r_axle T_i |g_i| at the roller's
+  speed |beta_dot|.
+- Capstan (off unless mu_s > 0): the outer race cannot follow both loops, so
+  each loop's string slides on it at r3 omega |psi_L' - psi_R'| / 2 with a
+  friction force T_i (exp(mu_s wrap) - 1), wrap = pi.
+- A constant drag torque tau0 on the crank; air drag on the wings.
+Every Coulomb term is smoothed through zero speed by tanh(speed / omega0); the
+bearing's and capstan's power is charged to the crank (its torque times
+omega equals the power they dissipate), the axles' and air's to beta.
+
+Motor and gear: the gear passes power forward at eta and backward (the load
+driving the motor) at eta_b, blended by a smooth |torque| (the gear loss is
+>= 0 everywhere). A supply that cannot sink current (regenerative = 0, the
+default): the current is smax(i, w_i) >= 0 and what the wing returns is heat.
+Set frequency: i = I0 + (G(tau_crank) / N + b N omega) / k_t, G the gear's
+motor-side torque. Set voltage: i = (V - k_e N omega) / R (k_e = k_t in SI
+units), crank drive N g(k_t (i - I0) - b N omega), g the gear's crank-side
+torque, rotor inertia N^2 eta J_m. regenerative = 1 and eta_b = 1 / eta give
+back the symmetric model of issue 8 (a test pins it).
 """
 
 from dataclasses import dataclass, field, replace
@@ -33,6 +60,10 @@ from ..geometry import backend as B
 from .rollers import Roller
 
 SIDES = ("left", "right")
+TENSION_CUT = 0.02  # eps of the damping's cut F(z): F'(0) = 1 - eps^2 / 8 to 1e-4
+GEAR_SMOOTHING = 1e-3  # N mm: the smooth |torque| that blends eta and eta_b
+CURRENT_SMOOTHING = 1e-4  # A: width of the smooth max(i, 0) of a non-regenerative supply
+LOAD_SMOOTHING = 1e-6  # N: the smooth |F| of the bearing's resultant
 
 
 @dataclass(frozen=True)
@@ -43,7 +74,9 @@ class Motor:
     Jm: float  # rotor inertia [N mm s^2]
     b: float  # viscous loss [N mm s / rad]
     N: float  # gear ratio (motor turns per crank turn)
-    eta: float  # gear efficiency [-]
+    eta: float  # gear efficiency, power forward (motor drives the crank) [-]
+    eta_b: float = 0.5  # gear efficiency, power backward (the crank drives the motor) [-]
+    regen: float = 0.0  # 1: the supply sinks current (regenerative), 0: current >= 0
 
 
 @dataclass(frozen=True)
@@ -54,7 +87,11 @@ class LoadModel:
     loss_factor: float  # string hysteresis loss factor [-]
     I_wing: float  # one wing about its roller axis [N mm s^2]
     C_air: float  # one wing's drag torque / beta_dot^2 [N mm s^2]
-    lam: float  # Coulomb friction lever [mm]
+    mu_b: float  # ball bearing friction coefficient, on its bore [-]
+    r_bore: float  # bearing bore radius [mm]
+    mu_a: float  # roller axle friction coefficient [-]
+    r_axle: float  # roller axle radius [mm]
+    mu_s: float  # string on the bearing race (capstan) [-]; 0 = off
     omega0: float  # friction smoothing speed [rad/s]
     tau0: float  # constant drag torque on the crank [N mm]
     motor: Motor
@@ -66,14 +103,25 @@ class LoadModel:
     def with_(self, **changes) -> "LoadModel":
         return replace(self, **changes)
 
+    def with_motor(self, **changes) -> "LoadModel":
+        return replace(self, motor=replace(self.motor, **changes))
+
     @property
     def damping(self) -> float:
         """Viscous string coefficient [N s/mm]: loss factor eta at the mismatch's
         frequency, twice the crank's (the mismatch has period pi)."""
         return self.loss_factor * self.k / (2.0 * 2.0 * 3.141592653589793 * self.frequency)
 
+    def frictionless(self) -> "LoadModel":
+        return self.with_(mu_b=0.0, mu_a=0.0, mu_s=0.0, tau0=0.0)
+
     def lossless(self) -> "LoadModel":
-        return self.with_(loss_factor=0.0, C_air=0.0, lam=0.0, tau0=0.0)
+        return self.frictionless().with_(loss_factor=0.0, C_air=0.0)
+
+    def mode_frequency(self, arm: float) -> float:
+        """The string-wing mode with one loop taut [Hz]: sqrt(k a^2 / (2 I_w)) / 2 pi,
+        a the loop's lever arm (2 r1 for a circle), both wings on the phase keeper."""
+        return (self.k * arm * arm / (2.0 * self.I_wing)) ** 0.5 / (2.0 * 3.141592653589793)
 
 
 def smax(s, w):
@@ -90,6 +138,26 @@ def smax_energy(s, w):
     return 0.25 * s * s + 0.25 * (s * r + w * w * B.asinh(s / w))
 
 
+def sabs(x, w):
+    return B.sqrt(x * x + w * w)
+
+
+def string_tensions(T_el, on, viscous):
+    """T_el F(z): the damping acts only while taut, and never makes T < 0."""
+    z = on * viscous / T_el
+    return T_el * smax(1.0 + z, TENSION_CUT) / smax(1.0, TENSION_CUT)
+
+
+def pull_rate(roller, alpha, side):
+    """(g = the loop's pull on the bearing per unit tension (2), d(angle of g)/dalpha)."""
+    gx, gy = roller.pulls(alpha, side)
+    dgx, dgy = ca.jacobian(gx, alpha), ca.jacobian(gy, alpha)
+    return ca.vertcat(gx, gy), (gx * dgy - gy * dgx) / (gx * gx + gy * gy)
+
+
+LOSSES = ("hysteresis", "bearing", "axles", "capstan", "crank_drag", "air")
+
+
 def mechanics(roller, m: LoadModel, alpha, beta, omega, v):
     """Everything at one state (CasADi symbols): tensions, torques, powers."""
     sl, sr = roller.stretches(alpha, beta, m.s0)
@@ -101,40 +169,72 @@ def mechanics(roller, m: LoadModel, alpha, beta, omega, v):
     rate = ds[:, 0] * omega + ds[:, 1] * v
     on = smax_slope(s, m.width)  # 0 slack .. 1 taut
     T_el = m.k * smax(s, m.width)
-    T_d = m.damping * on * rate
-    T = T_el + T_d
-    grip = B.tanh(omega / m.omega0), B.tanh(v / m.omega0)
-    fric = m.lam * (T_el[0] + T_el[1])
-    tau_crank = dU[0] + ca.dot(T_d, ds[:, 0]) + (fric + m.tau0) * grip[0]  # the crank supplies
-    Q_beta = -dU[1] - ca.dot(T_d, ds[:, 1]) - fric * grip[1] - 2.0 * m.C_air * v * ca.fabs(v)
+    T = string_tensions(T_el, on, m.damping * rate)
+    T_d = T - T_el
+    (gl, pl), (gr, pr) = pull_rate(roller, alpha, "left"), pull_rate(roller, alpha, "right")
+    F = T[0] * gl + T[1] * gr  # the bearing's resultant [N]
+    load_b = B.sqrt(ca.dot(F, F) + LOAD_SMOOTHING**2)
+    rho = 1.0 - 0.5 * (pl + pr)  # bearing races' relative speed per crank speed
+    M_b = m.mu_b * m.r_bore * load_b * rho * B.tanh(omega * rho / m.omega0)  # on the crank: power M_b omega
+    load_a = ca.vertcat(T[0] * B.sqrt(ca.dot(gl, gl)), T[1] * B.sqrt(ca.dot(gr, gr)))  # each axle
+    M_a = m.mu_a * m.r_axle * (load_a[0] + load_a[1]) * B.tanh(v / m.omega0)
+    sigma = roller.r3 * 0.5 * (pl - pr)  # string sliding on the race per crank speed [mm/rad]
+    F_s = (ca.exp(m.mu_s * B.pi) - 1.0) * (T[0] + T[1])
+    M_s = F_s * sigma * B.tanh(omega * sigma / (roller.r3 * m.omega0 + 1e-9))
+    drag = m.tau0 * B.tanh(omega / m.omega0)
+    air = 2.0 * m.C_air * v * ca.fabs(v)
+    tau_crank = dU[0] + ca.dot(T_d, ds[:, 0]) + M_b + M_s + drag  # the crank supplies
+    Q_beta = -dU[1] - ca.dot(T_d, ds[:, 1]) - M_a - air
     accel = Q_beta / (2.0 * m.I_wing)
-    dissipated = (ca.dot(T_d, rate) + fric * (omega * grip[0] + v * grip[1]) + m.tau0 * omega * grip[0]
-                  + 2.0 * m.C_air * ca.fabs(v) ** 3)
+    losses = ca.vertcat(ca.dot(T_d, rate), M_b * omega, M_a * v, M_s * omega, drag * omega, air * v)
     energy = U + m.I_wing * v * v
-    return dict(s=s, T=T, T_el=T_el, U=U, tau_crank=tau_crank, accel=accel,
-                dissipated=dissipated, energy=energy)
+    return dict(s=s, T=T, T_el=T_el, U=U, tau_crank=tau_crank, accel=accel, losses=losses,
+                dissipated=ca.sum1(losses), energy=energy, bearing_load=load_b, axle_load=load_a)
+
+
+def gear_motor_torque(mo: Motor, tau):
+    """Motor-side torque of a crank torque tau (> 0: the motor drives): tau / eta
+    forward, tau eta_b backward, blended by a smooth |tau|."""
+    a, b = 1.0 / mo.eta, mo.eta_b
+    return (0.5 * (a + b) * tau + 0.5 * (a - b) * sabs(tau, GEAR_SMOOTHING)) / mo.N
+
+
+def gear_crank_torque(mo: Motor, tau_m):
+    """Crank-side torque of a motor torque tau_m: N eta tau_m forward, N tau_m / eta_b backward."""
+    a, b = mo.eta, 1.0 / mo.eta_b
+    t = mo.N * tau_m
+    return 0.5 * (a + b) * t + 0.5 * (a - b) * sabs(t, GEAR_SMOOTHING)
+
+
+def supply(mo: Motor, i):
+    """The current a supply gives: i if it sinks current (regen = 1), else smax(i, 0)."""
+    return mo.regen * i + (1.0 - mo.regen) * smax(i, CURRENT_SMOOTHING)
 
 
 def motor_current(m: LoadModel, omega, tau_crank, omega_dot=0.0):
-    """Current for a crank torque at crank speed omega (and acceleration)."""
+    """Current for a crank torque at crank speed omega (and acceleration); the gear's loss [mW]."""
     mo = m.motor
-    return mo.I0 + (tau_crank / (mo.N * mo.eta) + mo.Jm * mo.N * omega_dot + mo.b * mo.N * omega) / mo.kt
+    tau_m = gear_motor_torque(mo, tau_crank)
+    i = mo.I0 + (tau_m + mo.Jm * mo.N * omega_dot + mo.b * mo.N * omega) / mo.kt
+    return supply(mo, i), omega * (mo.N * tau_m - tau_crank)
 
 
 def crank_accel(m: LoadModel, omega, tau_crank):
-    """Voltage drive: omega_dot from the motor's equation of motion."""
+    """Voltage drive: (omega_dot, current, gear loss [mW]) from the motor's equation of motion."""
     mo = m.motor
-    i = (m.voltage - 1e-3 * mo.kt * mo.N * omega) / mo.R
-    drive = mo.N * mo.eta * (mo.kt * (i - mo.I0) - mo.b * mo.N * omega)
-    return (drive - tau_crank) / (mo.N**2 * mo.eta * mo.Jm), i
+    i = supply(mo, (m.voltage - 1e-3 * mo.kt * mo.N * omega) / mo.R)
+    tau_m = mo.kt * (i - mo.I0) - mo.b * mo.N * omega
+    drive = gear_crank_torque(mo, tau_m)
+    return (drive - tau_crank) / (mo.N**2 * mo.eta * mo.Jm), i, omega * (mo.N * tau_m - drive)
 
 
 STATE_NAMES = {"frequency": ("beta", "v"), "voltage": ("beta", "v", "omega")}
 OUTPUTS = ("T_left", "T_right", "tau_crank", "current", "dissipated", "energy", "dt_dalpha",
-           "s_left", "s_right")
-FIELDS = ("k", "s0", "width", "loss_factor", "I_wing", "C_air", "lam", "omega0", "tau0",
-          "frequency", "voltage")
-MOTOR_FIELDS = ("kt", "R", "I0", "Jm", "b", "N", "eta")
+           "s_left", "s_right", "bearing_load", "axle_load_left", "axle_load_right", "gear_loss",
+           *(f"loss_{n}" for n in LOSSES))
+FIELDS = ("k", "s0", "width", "loss_factor", "I_wing", "C_air", "mu_b", "r_bore", "mu_a", "r_axle", "mu_s",
+          "omega0", "tau0", "frequency", "voltage")
+MOTOR_FIELDS = ("kt", "R", "I0", "Jm", "b", "N", "eta", "eta_b", "regen")
 
 
 def as_vector(m: LoadModel) -> list:
@@ -157,12 +257,13 @@ def node_rhs(roller, m: LoadModel, a, x):
     mech = mechanics(roller, m, a, x[0], omega, x[1])
     if m.drive == "frequency":
         rhs = ca.vertcat(x[1], mech["accel"]) / omega
-        current = motor_current(m, omega, mech["tau_crank"])
+        current, gear = motor_current(m, omega, mech["tau_crank"])
     else:
-        wdot, current = crank_accel(m, omega, mech["tau_crank"])
+        wdot, current, gear = crank_accel(m, omega, mech["tau_crank"])
         rhs = ca.vertcat(x[1], mech["accel"], wdot) / omega
     out = ca.vertcat(mech["T"], mech["tau_crank"], current, mech["dissipated"],
-                     mech["energy"], 1.0 / omega, mech["s"])
+                     mech["energy"], 1.0 / omega, mech["s"], mech["bearing_load"], mech["axle_load"], gear,
+                     mech["losses"])
     return rhs, out
 
 
@@ -173,14 +274,16 @@ def ode_function(roller, m: LoadModel) -> ca.Function:
     at a set voltage; outputs OUTPUTS: both tensions [N], the crank's torque
     [N mm], the motor current [A], the dissipated power [mW], the mechanism's
     energy (strings and wings; not the motor's rotor) [mJ], dt/dalpha [s],
-    both stretches [mm]."""
+    both stretches [mm], the bearing's and both axles' loads [N], the gear's
+    loss [mW] and the dissipated power by loss (LOSSES) [mW]."""
     a = ca.SX.sym("alpha")
     x = ca.SX.sym("x", len(STATE_NAMES[m.drive]))
     rhs, out = node_rhs(roller, m, a, x)
     return ca.Function("loads_ode", [a, x], [rhs, out], ["alpha", "x"], ["dx", "out"])
 
 
-JET = 14  # per node: (theta_t, theta_t', a, a', b, b') left and right, theta0 left and right
+PER_SIDE = 10  # theta_t, a, b, g_x, g_y and their alpha-derivatives
+JET = 2 * PER_SIDE + 3  # per node: both sides, theta0 left and right, r3
 
 
 class JetRoller(Roller):
@@ -190,24 +293,35 @@ class JetRoller(Roller):
 
     def __init__(self, jet):
         self.jet = jet
-        self.theta0 = {"left": jet[12], "right": jet[13]}
+        self.theta0 = {"left": jet[2 * PER_SIDE], "right": jet[2 * PER_SIDE + 1]}
+        self.r3 = jet[2 * PER_SIDE + 2]
+
+    def _side(self, eps, side, first, count):
+        j = self.jet[(0 if side == "left" else PER_SIDE) + 2 * first:]
+        return tuple(j[2 * i] + j[2 * i + 1] * eps for i in range(count))
 
     def taut(self, eps, side):
-        j = self.jet[0:6] if side == "left" else self.jet[6:12]
-        return j[0] + j[1] * eps, j[2] + j[3] * eps, j[4] + j[5] * eps
+        return self._side(eps, side, 0, 3)
+
+    def pulls(self, eps, side):
+        return self._side(eps, side, 3, 2)
+
+
+def jet_rows(roller, a) -> list:
+    """The JET expressions of ``roller`` at the (MX) crank angle ``a``."""
+    rows = []
+    for side in SIDES:
+        for f in (*roller.taut(a, side), *roller.pulls(a, side)):
+            f = ca.MX(f) if not isinstance(f, ca.MX) else f
+            rows += [f, ca.jacobian(f, a)]
+    return rows + [ca.MX(roller.theta0["left"]), ca.MX(roller.theta0["right"]), ca.MX(roller.r3)]
 
 
 def jets(roller, alpha) -> ca.DM | ca.MX:
     """JET x len(alpha): the roller's jet at each crank angle (numbers, or
     CasADi when the roller's design is symbolic)."""
     a = ca.MX.sym("a")
-    rows = []
-    for side in SIDES:
-        for f in roller.taut(a, side):
-            f = ca.MX(f) if not isinstance(f, ca.MX) else f
-            rows += [f, ca.jacobian(f, a)]
-    rows += [ca.MX(roller.theta0["left"]), ca.MX(roller.theta0["right"])]
-    fn = ca.Function("jet", [a], [ca.vertcat(*rows)])
+    fn = ca.Function("jet", [a], [ca.vertcat(*jet_rows(roller, a))])
     return fn.map(len(alpha))(ca.DM(alpha).T)
 
 

@@ -25,10 +25,12 @@ def load_model(problem: Problem, drive=None, frequency=None, voltage=None) -> Lo
     inertia, c_air, mass = rod(w.length, w.radius, w.density, air.density, air.drag_coefficient)
     motor = Motor(kt=mo.kt, R=mo.resistance, I0=1e-3 * mo.no_load_current,
                   Jm=1e-4 * mo.rotor_inertia,  # g cm^2 = 1e-7 kg m^2 = 1e-4 N mm s^2
-                  b=mo.viscous, N=mo.gear_ratio, eta=mo.efficiency)
+                  b=mo.viscous, N=mo.gear_ratio, eta=mo.efficiency, eta_b=mo.backward_efficiency,
+                  regen=1.0 if mo.regenerative else 0.0)
     return LoadModel(
         k=s.stiffness, s0=1e-3 * s.pretension_um, width=1e-3 * s.smoothing_um, loss_factor=s.loss_factor,
-        I_wing=inertia, C_air=c_air, lam=loss.friction_lever, omega0=loss.smoothing_speed,
+        I_wing=inertia, C_air=c_air, mu_b=loss.bearing_friction, r_bore=loss.bearing_bore_radius,
+        mu_a=loss.axle_friction, r_axle=loss.axle_radius, mu_s=loss.race_friction, omega0=loss.smoothing_speed,
         tau0=loss.drag_torque, motor=motor, drive=drive or op.drive,
         frequency=frequency or op.frequency_hz, voltage=voltage or op.voltage,
         extra={"wing_mass_g": 1e3 * mass, "wing_inertia_kg_m2": 1e-3 * inertia},

@@ -17,7 +17,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..model.kinematics import crank_grid
-from .model import FIELDS, JET, MOTOR_FIELDS, OUTPUTS, STATE_NAMES, LoadModel, as_vector, jets, node_function, ode_function
+from .model import FIELDS, JET, LOSSES, MOTOR_FIELDS, OUTPUTS, STATE_NAMES, LoadModel, as_vector, jets, node_function, ode_function
 
 EXPAND = True  # the node function is small: an SX Hessian is the fast one
 
@@ -61,7 +61,7 @@ def warm_start(roller, m: LoadModel, alpha) -> np.ndarray:
 class Periodic:
     alpha: np.ndarray  # nodes [rad]
     x: np.ndarray  # states at the nodes (n x N)
-    out: np.ndarray  # OUTPUTS at the nodes (7 x N)
+    out: np.ndarray  # OUTPUTS at the nodes (len(OUTPUTS) x N)
     success: bool
     exit_status: str
     iterations: int
@@ -141,9 +141,18 @@ class Judged:
     dissipated: float  # energy dissipated over it [mJ]
     energy_change: float  # change of the mechanism's energy over it [mJ]
     turns: int
+    losses: dict = None  # energy per turn by loss (LOSSES, and "gear") [mJ]
 
     def series(self, name):
         return self.out[OUTPUTS.index(name)]
+
+
+def stiff(m: LoadModel) -> bool:
+    """The string's damping relaxes the wing within a small part of a crank
+    turn (at low frequency and high stiffness): an explicit integrator would
+    take millions of steps, so the judge uses Radau there. Relaxation time
+    2 I_w / (c a^2) with a ~ 2.4 mm, against 1e-3 of the turn."""
+    return 2.0 * m.I_wing / max(m.damping * 2.4**2, 1e-300) < 1e-3 / m.frequency or m.k > 200.0
 
 
 def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=1e-12):
@@ -154,16 +163,18 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     f = ode_function(roller, m)
     n = len(x0)
     a = ca.SX.sym("a")
-    y = ca.SX.sym("y", n + 3)
+    split = [OUTPUTS.index(f"loss_{name}") for name in LOSSES] + [OUTPUTS.index("gear_loss")]
+    y = ca.SX.sym("y", n + 3 + len(split))
     dx, out = f(a, y[:n])
-    dy = ca.vertcat(dx, out[2], out[4] * out[6], out[6])
+    dt = out[OUTPUTS.index("dt_dalpha")]
+    dy = ca.vertcat(dx, out[2], out[4] * dt, dt, *(out[i] * dt for i in split))
     F = ca.Function("aug", [a, y], [dy, ca.jacobian(dy, y)])
     rhs = lambda t, z: np.asarray(F(t, z)[0]).ravel()  # noqa: E731
     jac = lambda t, z: np.asarray(F(t, z)[1])  # noqa: E731
     start = 2 * np.pi * (turns - 1)
     t_eval = None if alpha is None else start + alpha
-    y0 = np.concatenate([np.asarray(x0, float), [0.0, 0.0, 0.0]])
-    kw = {"method": "DOP853"} if m.drive == "frequency" else {"method": "Radau", "jac": jac}
+    y0 = np.concatenate([np.asarray(x0, float), np.zeros(3 + len(split))])
+    kw = {"method": "DOP853"} if m.drive == "frequency" and not stiff(m) else {"method": "Radau", "jac": jac}
     res = solve_ivp(rhs, (0.0, 2 * np.pi * turns), y0, rtol=rtol, atol=atol, t_eval=t_eval,
                     dense_output=True, **kw)
     if not res.success:
@@ -188,6 +199,7 @@ def judge(roller, m: LoadModel, p: Periodic, turns: int = 4) -> Judged:
         tension_error=float(np.max(np.abs(out[:2] - T_nlp)) / peak) if peak > 0 else 0.0,
         work=float(end[n] - start[n]), dissipated=float(end[n + 1] - start[n + 1]),
         energy_change=e(end) - e(start), turns=turns,
+        losses={name: float(end[n + 3 + i] - start[n + 3 + i]) for i, name in enumerate((*LOSSES, "gear"))},
     )
 
 

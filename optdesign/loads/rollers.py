@@ -13,6 +13,14 @@ from the forward simulator's closure (tangencies solved, string-length
 residual differenced in theta) and are carried as periodic Fourier series in
 alpha, so they too evaluate on numbers and CasADi symbols alike.
 
+Each strand pulls along its tangent line. The closure model (and the cam's
+forward simulator) gives each strand's line by its left normal angle psi,
+the line directed from the roller to the bearing with the roller on its
+right, so the strand's unit vector is (sin psi, -cos psi) and per unit
+tension the loop pulls its bearing by g = sum over both strands of
+(-sin psi, cos psi) and its roller by -g (pulls(), model notes section 9).
+The strands are microns from taut, so their lines are the taut ones.
+
 Assembly (the model notes' conventions): the phase keeper holds both wings at
 one flapping angle beta, theta_left = theta_left0 - beta and theta_right =
 theta_right0 + beta, with the offsets of the kinematic best assembly.
@@ -56,14 +64,28 @@ class Periodic:
         return out
 
 
+def pull_of(psi_e, psi_c):
+    """The loop's pull on the bearing per unit tension: both strands' unit vectors toward the roller."""
+    return -B.sin(psi_e) - B.sin(psi_c), B.cos(psi_e) + B.cos(psi_c)
+
+
 class Roller:
-    """Interface: taut(alpha, side) -> (theta_taut, a, b); theta0[side]."""
+    """Interface: taut(alpha, side) -> (theta_taut, a, b); pulls(alpha, side) ->
+    (g_x, g_y); theta0[side]; r3 (the bearing radius)."""
 
     kind = "?"
     theta0: dict
     kinematic_stroke: float  # rad
+    r3: float
 
     def taut(self, alpha, side):
+        raise NotImplementedError
+
+    def pulls(self, alpha, side):
+        raise NotImplementedError
+
+    def lever_arm(self) -> float:
+        """The mean string paid out per radian of roller turn [mm] (2 r1 for a circle)."""
         raise NotImplementedError
 
     def stretch(self, alpha, theta, side, s0):
@@ -91,12 +113,25 @@ class CircleRoller(Roller):
                        "right": float(k.theta_right[0] - k.flap_right[0])}
         self.kinematic_stroke = float(k.stroke_left)
 
-    def taut(self, alpha, side):
+    @property
+    def r3(self):
+        return self.design.r3 if self.p is None else self.p[2]
+
+    def _q(self):
         if self.p is None:
-            q = self.design.as_dict()
-        else:
-            q = dict(zip(("r0", "r1", "r3", "d", "L"), (self.p[i] for i in range(5))))
+            return self.design.as_dict()
+        return dict(zip(("r0", "r1", "r3", "d", "L"), (self.p[i] for i in range(5))))
+
+    def taut(self, alpha, side):
+        q = self._q()
         return drive_loop(alpha, side, **q).theta, 2.0 * q["r1"], 0.0
+
+    def pulls(self, alpha, side):
+        loop = drive_loop(alpha, side, **self._q())
+        return pull_of(loop.psi_ext, loop.psi_crossed)
+
+    def lever_arm(self) -> float:
+        return 2.0 * float(self.design.r1)
 
 
 class CamRoller(Roller):
@@ -104,6 +139,7 @@ class CamRoller(Roller):
 
     def __init__(self, profile: FourierSupport, design: Design, L: float):
         self.profile, self.design, self.L = profile, design, float(L)
+        self.r3 = float(design.r3)
         alpha = crank_grid(FIT_POINTS)
         k = simulate_cam(profile, design.with_(L=self.L), FIT_POINTS)
         self.theta0 = {"left": float(k.theta_left[0] + k.flap_left[0]),
@@ -117,11 +153,19 @@ class CamRoller(Roller):
             lm = self.exact_stretch(alpha, th - DTHETA, side, x)
             a = (lp - lm) / (2 * DTHETA)
             b = (lp + lm) / DTHETA**2  # the taut length residual is 0
-            self.series[side] = tuple(Periodic.fit(v, FIT_HARMONICS) for v in (th, a, b))
+            self.series[side] = tuple(Periodic.fit(v, FIT_HARMONICS) for v in (th, a, b, *pull_of(x[1], x[2])))
+        self._arm = float(np.mean(self.series["left"][1].c[0]))
 
     def taut(self, alpha, side):
-        th, a, b = self.series[side]
+        th, a, b = self.series[side][:3]
         return th(alpha), a(alpha), b(alpha)
+
+    def pulls(self, alpha, side):
+        gx, gy = self.series[side][3:]
+        return gx(alpha), gy(alpha)
+
+    def lever_arm(self) -> float:
+        return self._arm
 
     def exact_stretch(self, alpha, theta, side, x0, s0=0.0, iters=30):
         """The forward simulator's string-length residual at (alpha, theta):

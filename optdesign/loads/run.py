@@ -1,6 +1,11 @@
 """The loads stage: one design, one roller (circle or the transcription cam),
 one operating point or a frequency sweep; every figure from the judge
-(solve_ivp from the collocation's periodic state), never from the NLP."""
+(solve_ivp from the collocation's periodic state), never from the NLP.
+
+The judge is enforced: beyond JUDGE_BETA_DEG of beta or JUDGE_TENSION of the
+peak tension between the NLP and solve_ivp the stage raises SolveFailed
+(exit 3; the stage writer writes failure.json). A motor whose stall torque
+cannot turn the crank is named as such, not by IPOPT's status."""
 
 from dataclasses import asdict, dataclass
 
@@ -9,13 +14,17 @@ import numpy as np
 from ..errors import SolveFailed, UserError
 from ..model import Design
 from ..problem.schema import Problem
-from .model import LoadModel
+from .model import LOSSES, LoadModel
 from .params import load_model
-from .periodic import Judged, Periodic, judge, kinematic_beta, robust_collocation
+from .periodic import Judged, Periodic, judge, kinematic_beta, quasi_static, robust_collocation
 from .rollers import CamRoller, CircleRoller
 
 ROLLERS = ("circle", "cam")
 JUDGE_TURNS = 3
+JUDGE_BETA_DEG = 0.1  # largest |beta_ivp - beta_nlp| [deg]
+JUDGE_TENSION = 0.01  # largest |T_ivp - T_nlp| / peak T_nlp
+RESONANCE_BAND = 0.15  # a crank harmonic within 15 % of the mode is near resonance
+HARMONICS = 4  # the crank harmonics that count
 
 
 def make_roller(problem: Problem, design: Design, kind: str, verbose=False, where="", cam_outcome=None):
@@ -63,6 +72,30 @@ def rms_in_time(y, dt):
     return float(np.sqrt(np.sum(y * y * dt) / np.sum(dt)))
 
 
+def resonance(mode_hz: float, crank_hz: float) -> list[int]:
+    """The crank harmonics n = 1..HARMONICS with |n f - f_mode| <= RESONANCE_BAND f_mode."""
+    return [n for n in range(1, HARMONICS + 1) if abs(n * crank_hz - mode_hz) <= RESONANCE_BAND * mode_hz]
+
+
+def resonance_warning(s: dict) -> str:
+    """The warning line of a summary near resonance ('' otherwise)."""
+    if not s["near_resonance"]:
+        return ""
+    hs = ", ".join(f"{n} x {s['frequency_hz']:.3g} Hz" for n in s["near_resonance_harmonics"])
+    return (f"warning: crank harmonic(s) {hs} within {100 * RESONANCE_BAND:.0f} % of the string-wing mode "
+            f"{s['mode_frequency_hz']:.3g} Hz: tensions are amplified (peak {s['tension_peak_N']:.3g} N)")
+
+
+def energy_split(j: Judged) -> dict:
+    """Energy per turn [mJ]: the crank's work, each loss, the stored energy's
+    change and the balance residual work - losses - change (relative to the work)."""
+    losses = {name: j.losses[name] for name in LOSSES}
+    residual = j.work - sum(losses.values()) - j.energy_change
+    return {"crank_work": j.work, **losses, "stored_change": j.energy_change,
+            "balance_residual_rel": abs(residual) / max(abs(j.work), 1e-12),
+            "gear": j.losses["gear"], "note": "gear: on the motor side of the crank, not in the balance"}
+
+
 def summarise(r: LoadsResult) -> dict:
     j, m = r.judged, r.model
     dt = j.series("dt_dalpha") * (2 * np.pi / j.alpha.size)  # time weight of each node
@@ -71,22 +104,38 @@ def summarise(r: LoadsResult) -> dict:
     tau = j.series("tau_crank")
     slack = (j.series("s_left") < 0) | (j.series("s_right") < 0)
     motor = asdict(m.motor)
+    mode = m.mode_frequency(r.roller.lever_arm())
+    near = resonance(mode, 1.0 / period)
+    bearing = j.series("bearing_load")
+    axles = np.vstack([j.series("axle_load_left"), j.series("axle_load_right")])
+    current = j.series("current")
     return {
         "tension_peak_N": float(T.max()),
+        "tension_min_N": float(T.min()),
         "tension_rms_N": rms_in_time(np.sqrt(0.5 * (T[0] ** 2 + T[1] ** 2)), dt),
+        "bearing_load_mean_N": float(np.sum(bearing * dt) / period),
+        "bearing_load_peak_N": float(bearing.max()),
+        "axle_load_mean_N": float(np.sum(axles.mean(axis=0) * dt) / period),
         "crank_torque_peak_Nmm": float(np.max(np.abs(tau))),
         "crank_torque_rms_Nmm": rms_in_time(tau, dt),
-        "current_rms_mA": 1e3 * rms_in_time(j.series("current"), dt),
+        "current_rms_mA": 1e3 * rms_in_time(current, dt),
+        "current_min_mA": 1e3 * float(current.min()),
+        "current_peak_mA": 1e3 * float(current.max()),
         "power_mean_mW": j.work / period,
         "frequency_hz": 1.0 / period,
+        "mode_frequency_hz": mode,
+        "near_resonance": bool(near),
+        "near_resonance_harmonics": near,
         "stroke_loaded_deg": float(np.degrees(np.ptp(j.x[0]))),
         "stroke_kinematic_deg": float(np.degrees(r.roller.kinematic_stroke)),
         "slack_fraction": float(np.sum(dt * slack) / period),
         "dissipated_per_turn_mJ": j.dissipated,
         "crank_work_per_turn_mJ": j.work,
+        "energy_per_turn_mJ": energy_split(j),
         "judge": {"method": "solve_ivp from the collocation's state at alpha = 0",
                   "turns": j.turns, "beta_max_diff_deg": j.beta_error_deg,
                   "tension_max_diff_of_peak": j.tension_error,
+                  "limits": {"beta_deg": JUDGE_BETA_DEG, "tension_of_peak": JUDGE_TENSION},
                   "energy_balance_rel": abs(j.work - j.dissipated - j.energy_change) / max(abs(j.work), 1e-12)},
         "nlp": {"nodes": int(r.periodic.alpha.size), "success": r.periodic.success,
                 "exit_status": r.periodic.exit_status, "iterations": r.periodic.iterations},
@@ -98,13 +147,52 @@ def summarise(r: LoadsResult) -> dict:
             "stiffness_N_per_mm": m.k, "pretension_um": 1e3 * m.s0, "smoothing_um": 1e3 * m.width,
             "loss_factor": m.loss_factor, "damping_N_s_per_mm": m.damping,
             "wing_inertia_kg_m2": 1e-3 * m.I_wing, "wing_drag_N_m_s2": 1e-3 * m.C_air,
-            "friction_lever_mm": m.lam, "friction_smoothing_rad_s": m.omega0, "drag_torque_Nmm": m.tau0,
+            "lever_arm_mm": r.roller.lever_arm(),
+            "bearing_friction": m.mu_b, "bearing_bore_radius_mm": m.r_bore,
+            "axle_friction": m.mu_a, "axle_radius_mm": m.r_axle, "race_friction": m.mu_s,
+            "friction_smoothing_rad_s": m.omega0, "drag_torque_Nmm": m.tau0,
             "motor": {"kt_mNm_per_A": motor["kt"], "resistance_ohm": motor["R"],
                       "no_load_current_mA": 1e3 * motor["I0"], "rotor_inertia_Nmm_s2": motor["Jm"],
-                      "viscous_Nmm_s": motor["b"], "gear_ratio": motor["N"], "efficiency": motor["eta"]},
+                      "viscous_Nmm_s": motor["b"], "gear_ratio": motor["N"], "efficiency": motor["eta"],
+                      "backward_efficiency": motor["eta_b"], "regenerative": bool(motor["regen"])},
             **m.extra,
         },
     }
+
+
+def stall_torque(m: LoadModel) -> float:
+    """The crank torque the motor gives at standstill, V / R of current [N mm]."""
+    mo = m.motor
+    return mo.N * mo.eta * mo.kt * (m.voltage / mo.R - mo.I0)
+
+
+def check_stall(problem: Problem, roller, m: LoadModel, failed: bool = False):
+    """SolveFailed naming the stall when the motor at m.voltage cannot turn the
+    crank: its stall torque at or below zero (V / R below the no-load current),
+    or, after a failed solve, below the quasi-static peak crank torque."""
+    if m.drive != "voltage":
+        return
+    stall = stall_torque(m)
+    if stall <= 0:
+        raise SolveFailed(f"{problem.name}: the motor cannot turn the crank at {m.voltage:g} V (stall): "
+                          f"V/R = {1e3 * m.voltage / m.motor.R:.3g} mA is below its no-load current "
+                          f"{1e3 * m.motor.I0:.3g} mA (loads.motor)")
+    if failed:
+        _, _, tau = quasi_static(roller, m, np.linspace(0, 2 * np.pi, 180, endpoint=False))
+        need = float(np.max(tau)) + m.tau0
+        if stall < need:
+            raise SolveFailed(f"{problem.name}: the motor cannot turn the crank at {m.voltage:g} V (stall): "
+                              f"stall torque {stall:.3g} N mm at the crank, below the peak {need:.3g} N mm it needs")
+
+
+def check_judge(problem: Problem, j: Judged):
+    """SolveFailed when the judge disagrees with the NLP beyond the stated limits."""
+    if j.beta_error_deg > JUDGE_BETA_DEG:
+        raise SolveFailed(f"{problem.name}: the loads judge (solve_ivp) differs from the periodic NLP by "
+                          f"{j.beta_error_deg:.3g} deg of beta (limit {JUDGE_BETA_DEG:g} deg)")
+    if j.tension_error > JUDGE_TENSION:
+        raise SolveFailed(f"{problem.name}: the loads judge (solve_ivp) differs from the periodic NLP by "
+                          f"{100 * j.tension_error:.3g} % of peak tension (limit {100 * JUDGE_TENSION:g} %)")
 
 
 def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", nodes=None, x0=None,
@@ -113,13 +201,16 @@ def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", no
     nodes = nodes or problem.loads.operating.nodes
     if nodes % 2 or nodes < 16:
         raise UserError(f"loads.operating.nodes: must be even and >= 16, got {nodes}")
+    check_stall(problem, roller, model)
     p = robust_collocation(roller, model, nodes, x0=x0, verbose=verbose)
     if not p.success:
+        check_stall(problem, roller, model, failed=True)
         raise SolveFailed(f"{problem.name}: the periodic loads NLP did not converge (IPOPT {p.exit_status})")
     try:
         j = judge(roller, model, p, JUDGE_TURNS)
     except RuntimeError as exc:
         raise SolveFailed(f"{problem.name}: the judge's integration failed: {exc}") from None
+    check_judge(problem, j)
     return LoadsResult(problem, which, roller, model, p, j)
 
 

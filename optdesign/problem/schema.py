@@ -11,7 +11,17 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from ..design import objectives
-from ..limits import CAM_HARMONICS, CAM_NODES, MARCH_STEPS, SOLVER_NODES, SOLVER_STARTS, YIELD_SAMPLES
+from ..limits import (
+    CAM_HARMONICS,
+    CAM_NODES,
+    LOADS_FREQUENCY,
+    LOADS_VOLTAGE,
+    MARCH_STEPS,
+    SOLVER_NODES,
+    SOLVER_STARTS,
+    STRING_STIFFNESS,
+    YIELD_SAMPLES,
+)
 
 VARIABLES = ("r0", "r1", "r3", "d")  # the design search's unknowns
 OBJECTIVES = objectives.NAMES  # the table in design/objectives.py
@@ -173,7 +183,8 @@ class Cam(Strict):
 class StringLoad(Strict):
     """The drive strings as springs in tension only."""
 
-    stiffness: float = Field(20.0, gt=0, description="one loop's stiffness k = EA / length, frame compliance in series [N/mm]")
+    stiffness: float = Field(20.0, ge=STRING_STIFFNESS.lower, le=STRING_STIFFNESS.upper,
+                             description="one loop's stiffness k = EA / length, frame compliance in series [N/mm]")
     pretension_um: float = Field(20.0, description="assembly pretension s0: stretch at the taut angle [um]")
     loss_factor: float = Field(0.05, ge=0, description="hysteresis loss factor of the string (viscous, at twice the crank frequency) [-]")
     smoothing_um: float = Field(0.5, gt=0, description="width of the smooth max(s, 0) [um]")
@@ -195,10 +206,17 @@ class Air(Strict):
 
 
 class Losses(Strict):
-    """Losses that grow with string tension, and a constant drag."""
+    """Friction where it acts (model notes section 9), and a constant drag."""
 
-    friction_lever: float = Field(0.1, ge=0, description="Coulomb friction lever lambda: torque lambda T at bearing and axles [mm]")
-    smoothing_speed: float = Field(1.0, gt=0, description="friction smoothed by tanh(omega / this) [rad/s]")
+    bearing_friction: float = Field(0.003, ge=0, le=1, description=(
+        "ball bearing friction coefficient mu_b: torque mu_b r_bore |vector resultant of the four strand forces| [-]"))
+    bearing_bore_radius: float = Field(0.75, ge=0, description="bearing bore radius r_bore [mm]")
+    axle_friction: float = Field(0.2, ge=0, le=1, description=(
+        "roller axle friction coefficient mu_a: torque mu_a r_axle |the roller's own two strand forces| [-]"))
+    axle_radius: float = Field(0.5, ge=0, description="roller axle (pin) radius r_axle [mm]")
+    race_friction: float = Field(0.0, ge=0, le=1, description=(
+        "capstan friction mu_s of the strings sliding on the bearing's race; 0 = off [-]"))
+    smoothing_speed: float = Field(1.0, gt=0, description="friction smoothed by tanh(speed / this) [rad/s]")
     drag_torque: float = Field(0.0, ge=0, description="constant drag torque on the crank [N mm]")
 
 
@@ -211,15 +229,31 @@ class MotorBlock(Strict):
     rotor_inertia: float = Field(0.1, ge=0, description="rotor inertia [g cm^2]")
     viscous: float = Field(0.0, ge=0, description="viscous loss b [N mm s/rad]")
     gear_ratio: float = Field(40.0, gt=0, description="motor turns per crank turn [-]")
-    efficiency: float = Field(0.8, gt=0, le=1, description="gear efficiency [-]")
+    efficiency: float = Field(0.8, gt=0, le=1, description="gear efficiency, power forward (motor drives the crank) [-]")
+    backward_efficiency: float = Field(0.75, gt=0, le=1, description=(
+        "gear efficiency, power backward (the wing drives the motor) [-]"))
+    regenerative: bool = Field(False, description=(
+        "the supply sinks current (true); false: current >= 0, what the wing returns is heat"))
+
+    @field_validator("*", mode="before")
+    @classmethod
+    def _no_booleans(cls, v, info):
+        """Booleans only where a field is one (YAML's yes/true elsewhere is refused)."""
+        if isinstance(v, bool) and info.field_name != "regenerative":
+            raise ValueError("booleans are not numbers")
+        if info.field_name == "regenerative" and not isinstance(v, bool):
+            raise ValueError("regenerative must be true or false")
+        return v
 
 
 class Operating(Strict):
     """The operating point: a set crank frequency or a set motor voltage."""
 
     drive: Literal["frequency", "voltage"] = Field("frequency", description="set crank frequency, or set motor voltage")
-    frequency_hz: float = Field(10.0, gt=0, description="crank frequency (and the hysteresis' reference) [Hz]")
-    voltage: float = Field(2.0, gt=0, description="motor voltage under a voltage drive [V]")
+    frequency_hz: float = Field(10.0, ge=LOADS_FREQUENCY.lower, le=LOADS_FREQUENCY.upper,
+                                description="crank frequency (and the hysteresis' reference) [Hz]")
+    voltage: float = Field(2.0, ge=LOADS_VOLTAGE.lower, le=LOADS_VOLTAGE.upper,
+                           description="motor voltage under a voltage drive [V]")
     nodes: int = Field(360, ge=16, le=20000, description="collocation nodes over one crank turn (even)")
 
 
