@@ -55,6 +55,7 @@ from dataclasses import dataclass, field, replace
 from functools import cache
 
 import casadi as ca
+import numpy as np
 
 from ..geometry import backend as B
 from .rollers import Roller
@@ -267,21 +268,6 @@ def node_rhs(roller, m: LoadModel, a, x):
     return rhs, out
 
 
-def ode_function(roller, m: LoadModel) -> ca.Function:
-    """(alpha, x) -> (dx/dalpha, outputs): the ODE in the crank angle, for the judge.
-
-    x = [beta, v (= dbeta/dt)] at a set frequency, plus omega (= dalpha/dt)
-    at a set voltage; outputs OUTPUTS: both tensions [N], the crank's torque
-    [N mm], the motor current [A], the dissipated power [mW], the mechanism's
-    energy (strings and wings; not the motor's rotor) [mJ], dt/dalpha [s],
-    both stretches [mm], the bearing's and both axles' loads [N], the gear's
-    loss [mW] and the dissipated power by loss (LOSSES) [mW]."""
-    a = ca.SX.sym("alpha")
-    x = ca.SX.sym("x", len(STATE_NAMES[m.drive]))
-    rhs, out = node_rhs(roller, m, a, x)
-    return ca.Function("loads_ode", [a, x], [rhs, out], ["alpha", "x"], ["dx", "out"])
-
-
 PER_SIDE = 10  # theta_t, a, b, g_x, g_y and their alpha-derivatives
 JET = 2 * PER_SIDE + 3  # per node: both sides, theta0 left and right, r3
 
@@ -320,14 +306,43 @@ def jet_rows(roller, a) -> list:
 def jets(roller, alpha) -> ca.DM | ca.MX:
     """JET x len(alpha): the roller's jet at each crank angle (numbers, or
     CasADi when the roller's design is symbolic)."""
+    if hasattr(roller, "jet_values"):
+        return ca.DM(roller.jet_values(np.asarray(alpha, float)))
     a = ca.MX.sym("a")
     fn = ca.Function("jet", [a], [ca.vertcat(*jet_rows(roller, a))])
     return fn.map(len(alpha))(ca.DM(alpha).T)
 
 
+def jet_function(roller):
+    """alpha (numbers) -> the JET x n jet as numpy: what the judge evaluates at every step."""
+    if hasattr(roller, "jet_values"):
+        return roller.jet_values
+    a = ca.MX.sym("a")
+    fn = ca.Function("jet", [a], [ca.vertcat(*jet_rows(roller, a))]).expand()
+    maps = {}
+
+    def values(alpha):
+        alpha = np.atleast_1d(np.asarray(alpha, float))
+        if alpha.size == 1:
+            return np.asarray(fn(alpha[0]))
+        if alpha.size not in maps:
+            maps[alpha.size] = fn.map(alpha.size)
+        return np.asarray(maps[alpha.size](alpha.reshape(1, -1)))
+
+    return values
+
+
 @cache
 def node_function(drive: str) -> ca.Function:
-    """(x, jet, P) -> (dx/dalpha, outputs) at one node: the collocation's piece."""
+    """(x, jet, P) -> (dx/dalpha, outputs) at one node: the collocation's piece,
+    and the judge's right-hand side (fed the exact jet at each angle).
+
+    x = [beta, v (= dbeta/dt)] at a set frequency, plus omega (= dalpha/dt)
+    at a set voltage; outputs OUTPUTS: both tensions [N], the crank's torque
+    [N mm], the motor current [A], the dissipated power [mW], the mechanism's
+    energy (strings and wings; not the motor's rotor) [mJ], dt/dalpha [s],
+    both stretches [mm], the bearing's and both axles' loads [N], the gear's
+    loss [mW] and the dissipated power by loss (LOSSES) [mW]."""
     x = ca.SX.sym("x", len(STATE_NAMES[drive]))
     jet = ca.SX.sym("jet", JET)
     P = ca.SX.sym("P", len(FIELDS) + len(MOTOR_FIELDS))

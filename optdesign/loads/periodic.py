@@ -17,7 +17,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..model.kinematics import crank_grid
-from .model import FIELDS, JET, LOSSES, MOTOR_FIELDS, OUTPUTS, STATE_NAMES, LoadModel, as_vector, jets, node_function, ode_function
+from .model import (FIELDS, JET, LOSSES, MOTOR_FIELDS, OUTPUTS, STATE_NAMES, LoadModel, as_vector, jet_function, jets,
+                    node_function)
 
 EXPAND = True  # the node function is small: an SX Hessian is the fast one
 
@@ -155,22 +156,42 @@ def stiff(m: LoadModel) -> bool:
     return 2.0 * m.I_wing / max(m.damping * 2.4**2, 1e-300) < 1e-3 / m.frequency or m.k > 200.0
 
 
+class Outputs:
+    """OUTPUTS of the model at numeric crank angles and states: the node
+    function fed the roller's exact jet at each angle."""
+
+    def __init__(self, roller, m: LoadModel):
+        self.jet = jet_function(roller)
+        self.f = node_function(m.drive)
+        self.P = np.asarray(as_vector(m), float)
+
+    def __call__(self, alpha, x) -> np.ndarray:
+        alpha = np.atleast_1d(np.asarray(alpha, float))
+        x = np.asarray(x, float).reshape(-1, alpha.size)
+        return np.asarray(self.f.map(alpha.size)(x, self.jet(alpha), self.P)[1], float)
+
+
 def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=1e-12):
     """solve_ivp over ``turns`` crank turns from x0 at alpha = 0, with the crank's
-    work, the dissipated energy and time as extra states; the last turn sampled
-    at ``alpha``. A voltage drive is stiff (the motor's electrical damping
-    settles the crank speed in microseconds): Radau with the exact Jacobian."""
-    f = ode_function(roller, m)
+    work, the dissipated energy, time and each loss as extra states; the last
+    turn sampled at ``alpha``. The right-hand side is the node function fed
+    the roller's exact jet at each angle. A voltage drive is stiff (the motor's
+    electrical damping settles the crank speed in microseconds), and so is a
+    string whose damping relaxes the wing within a small part of the turn:
+    Radau with the exact Jacobian there."""
     n = len(x0)
-    a = ca.SX.sym("a")
+    f = node_function(m.drive)
+    jetf = jet_function(roller)
     split = [OUTPUTS.index(f"loss_{name}") for name in LOSSES] + [OUTPUTS.index("gear_loss")]
     y = ca.SX.sym("y", n + 3 + len(split))
-    dx, out = f(a, y[:n])
+    jet = ca.SX.sym("jet", JET)
+    P = ca.DM(as_vector(m))
+    dx, out = f(y[:n], jet, P)
     dt = out[OUTPUTS.index("dt_dalpha")]
     dy = ca.vertcat(dx, out[2], out[4] * dt, dt, *(out[i] * dt for i in split))
-    F = ca.Function("aug", [a, y], [dy, ca.jacobian(dy, y)])
-    rhs = lambda t, z: np.asarray(F(t, z)[0]).ravel()  # noqa: E731
-    jac = lambda t, z: np.asarray(F(t, z)[1])  # noqa: E731
+    F = ca.Function("aug", [y, jet], [dy, ca.jacobian(dy, y)])
+    rhs = lambda t, z: np.asarray(F(z, jetf(t)[:, 0])[0]).ravel()  # noqa: E731
+    jac = lambda t, z: np.asarray(F(z, jetf(t)[:, 0])[1])  # noqa: E731
     start = 2 * np.pi * (turns - 1)
     t_eval = None if alpha is None else start + alpha
     y0 = np.concatenate([np.asarray(x0, float), np.zeros(3 + len(split))])
@@ -179,7 +200,7 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
                     dense_output=True, **kw)
     if not res.success:
         raise RuntimeError(f"solve_ivp failed: {res.message}")
-    return res, f
+    return res, Outputs(roller, m)
 
 
 def judge(roller, m: LoadModel, p: Periodic, turns: int = 4) -> Judged:
@@ -187,10 +208,10 @@ def judge(roller, m: LoadModel, p: Periodic, turns: int = 4) -> Judged:
     res, f = integrate(roller, m, p.x[:, 0], turns, p.alpha, rtol=1e-8)
     n = p.x.shape[0]
     x = res.y[:n]
-    out = np.asarray(f.map(p.alpha.size)(p.alpha.reshape(1, -1), x)[1], float)
+    out = f(p.alpha, x)
     start = res.sol(2 * np.pi * (turns - 1))
     end = res.sol(2 * np.pi * turns)
-    e = lambda y: float(np.asarray(f(2 * np.pi * turns, y[:n])[1]).ravel()[5])  # noqa: E731
+    e = lambda y: float(f(2 * np.pi * turns, y[:n])[OUTPUTS.index("energy"), 0])  # noqa: E731
     T_nlp = p.out[:2]
     peak = float(np.max(T_nlp))
     return Judged(

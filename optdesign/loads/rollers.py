@@ -57,10 +57,25 @@ class Periodic:
         return cls(np.concatenate([[F[0].real], 2 * F[1 : m + 1].real]),
                    np.concatenate([[0.0], -2 * F[1 : m + 1].imag]))
 
+    def derivative(self) -> "Periodic":
+        k = np.arange(self.c.size)
+        return Periodic(np.concatenate([[0.0], (k * self.s)[1:]]), -k * self.c)
+
+    def values(self, alpha) -> np.ndarray:
+        """Numbers at the crank angles ``alpha`` (numpy, fast)."""
+        a = np.atleast_1d(np.asarray(alpha, float))
+        k = np.arange(self.c.size)[:, None] * a[None, :]
+        return self.c @ np.cos(k) + self.s @ np.sin(k)
+
     def __call__(self, alpha):
-        out = float(self.c[0])
-        for k in range(1, self.c.size):
-            out = out + self.c[k] * B.cos(k * alpha) + self.s[k] * B.sin(k * alpha)
+        """cos k alpha and sin k alpha by the angle-addition recurrence: one cos and
+        one sin, then four products per harmonic (small CasADi graphs)."""
+        c1, s1 = B.cos(alpha), B.sin(alpha)
+        ck, sk = c1, s1
+        out = float(self.c[0]) + self.c[1] * ck + self.s[1] * sk if self.c.size > 1 else float(self.c[0])
+        for k in range(2, self.c.size):
+            ck, sk = ck * c1 - sk * s1, sk * c1 + ck * s1
+            out = out + self.c[k] * ck + self.s[k] * sk
         return out
 
 
@@ -166,6 +181,18 @@ class CamRoller(Roller):
 
     def lever_arm(self) -> float:
         return self._arm
+
+    def jet_values(self, alpha) -> np.ndarray:
+        """The loads model's jet (model.JET rows) at numeric crank angles, from the
+        series and their exact derivatives (one cos and sin table for all rows)."""
+        if not hasattr(self, "_jet_cs"):
+            fs = [g for side in ("left", "right") for f in self.series[side] for g in (f, f.derivative())]
+            self._jet_cs = (np.vstack([f.c for f in fs]), np.vstack([f.s for f in fs]))
+        C, S = self._jet_cs
+        a = np.atleast_1d(np.asarray(alpha, float))
+        k = np.arange(C.shape[1])[:, None] * a[None, :]
+        const = np.array([[self.theta0["left"]], [self.theta0["right"]], [self.r3]]) * np.ones((1, a.size))
+        return np.vstack([C @ np.cos(k) + S @ np.sin(k), const])
 
     def exact_stretch(self, alpha, theta, side, x0, s0=0.0, iters=30):
         """The forward simulator's string-length residual at (alpha, theta):

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from optdesign.loads.model import FIELDS, JET, MOTOR_FIELDS, as_vector, jets, node_function
+from optdesign.loads.model import FIELDS, JET, MOTOR_FIELDS, OUTPUTS, as_vector, jets, node_function
 from optdesign.loads.periodic import collocation, integrate, judge
 
 
@@ -42,7 +42,7 @@ def test_without_losses_and_air_the_crank_does_no_work(circle, model):
     res, f = integrate(circle, m, p.x[:, 0], 1)
     n = p.x.shape[0]
     work = res.y[n, -1]
-    e = lambda y: float(np.asarray(f(y[0], y[1][:n])[1]).ravel()[5])  # noqa: E731
+    e = lambda y: float(f(y[0], y[1][:n])[OUTPUTS.index("energy"), 0])  # noqa: E731
     dE = e((2 * np.pi, res.y[:, -1])) - e((0.0, res.y[:, 0]))
     moved = np.max(res.y[n]) - np.min(res.y[n])
     assert moved > 1.0  # mJ moved back and forth within the turn
