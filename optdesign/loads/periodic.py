@@ -17,8 +17,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..model.kinematics import crank_grid
-from .model import (FIELDS, JET, LOSSES, MOTOR_FIELDS, OUTPUTS, STATE_NAMES, LoadModel, as_vector, jet_function, jets,
-                    node_function)
+from .model import FIELDS, JET, LOSSES, MOTOR_FIELDS, OUTPUTS, STATE_NAMES, LoadModel, as_vector, jet_function, jets, node_function
 
 EXPAND = True  # the node function is small: an SX Hessian is the fast one
 
