@@ -1,16 +1,27 @@
-"""Table 5 of the article: RMS motor current, circle against cam, at 2 V and 2.5 V.
+"""Table 5 of the article as a PREDICTION: RMS motor current, circle against cam, at 2 V and 2.5 V.
 
 Voltage drive, the article's test load (8 cm carbon rod, 0.75 mm radius, on
 each roller), the Table 2 design; the cam is the transcription cam the
 toolkit designs for it. The motor, gear, string and losses are assumptions
-(problems/ye2023.yaml, an 8 mm coreless class). Two parameters, the string
-stiffness k and the friction lever lambda, are fitted to the two 2 V
-currents (circle 223.9, cam 158.7 mA); the two 2.5 V currents (230.4, 173.2
-mA) are then predictions. Then the spread of those predictions when each
-other assumed number moves to the ends of a plausible range (no refit).
-Every figure is the judge's (solve_ivp from the periodic state) at the fit.
+(problems/ye2023.yaml, an 8 mm coreless class; each `# assumption` below with
+its source or range). Two parameters are fitted on the CIRCLE's two currents
+only (2 V: 223.9 mA, 2.5 V: 230.4 mA), each held inside its cited range:
+
+- the motor's no-load current I0  # assumption: 50-110 mA for an 8 mm coreless motor with a gear head
+- the roller axles' friction coefficient mu_a  # assumption: 0.15-0.3, a plain pin (model notes section 9)
+
+and the CAM's two currents (158.7, 173.2 mA) are then predicted. Then the
+spread of the four currents and the cam/circle ratio when each other assumed
+number moves to the ends of its range (no refit): which assumptions move the
+answer most. Every figure reported is the judge's (solve_ivp from the
+periodic state), at the fit.
+
+`--json`: the last line is one object {fit_on, fitted, predicted_mA
+{circle_2V, circle_2.5V, cam_2V, cam_2.5V}, measured_mA, ...}.
 """
 
+import argparse
+import json
 from pathlib import Path
 
 import numpy as np
@@ -25,10 +36,25 @@ from optdesign.loads.run import solve_loads
 from optdesign.problem import design_of, load_problem
 
 ROOT = Path(__file__).resolve().parents[1]
-MEASURED = {(2.0, "circle"): 223.9, (2.0, "cam"): 158.7, (2.5, "circle"): 230.4, (2.5, "cam"): 173.2}  # mA
-RANGES = {  # plausible ranges of the other assumptions (low, high)
-    "motor.kt": (0.5, 0.9), "motor.R": (1.0, 3.0), "motor.I0": (0.05, 0.11), "motor.N": (30.0, 60.0),
-    "motor.eta": (0.6, 0.9), "s0": (0.005, 0.05), "loss_factor": (0.0, 0.15), "C_air": (0.5, 2.0),
+MEASURED = {(2.0, "circle"): 223.9, (2.0, "cam"): 158.7, (2.5, "circle"): 230.4, (2.5, "cam"): 173.2}  # mA, Table 5
+KEYS = {(2.0, "circle"): "circle_2V", (2.5, "circle"): "circle_2.5V", (2.0, "cam"): "cam_2V", (2.5, "cam"): "cam_2.5V"}
+FIT = {  # name: (low, high) of its cited range: the fit stays inside
+    "motor.I0": (0.05, 0.11),  # assumption [A]: 8 mm coreless with gear head, 50-110 mA no-load
+    "mu_a": (0.15, 0.3),  # assumption: plain pin friction, model notes section 9
+}
+RANGES = {  # the other assumptions (low, high): each moved alone, no refit
+    "k": (10.0, 100.0),  # assumption [N/mm]: 0.2 mm line EA/L 1e4-1e5 N/m, frame compliance in series
+    "motor.kt": (0.5, 0.9),  # assumption [mN m/A]: 8 mm coreless class
+    "motor.R": (1.0, 3.0),  # assumption [ohm]: 8 mm coreless class
+    "motor.N": (30.0, 60.0),  # assumption: gear ratio of a two-stage spur head
+    "motor.eta": (0.6, 0.9),  # assumption: two spur stages
+    "motor.eta_b": (0.5, 0.8),  # assumption: backward efficiency, 2 - 1/eta and below
+    "mu_b": (0.0015, 0.005),  # assumption: deep-groove ball bearing (SKF: 0.0015), miniature shielded 0.005
+    "r_axle": (0.3, 0.75),  # assumption [mm]: pin radius
+    "s0": (0.005, 0.05),  # assumption [mm]: assembly pretension
+    "loss_factor": (0.0, 0.15),  # assumption: hysteresis of a polymer/aramid line
+    "C_air": (0.5, 2.0),  # factor on the rod's blade-element drag (C_D 1.0-1.2, end effects)
+    "tau0": (0.0, 0.3),  # assumption [N mm]: gear train drag on the crank
 }
 
 
@@ -40,76 +66,93 @@ def rms(p):
 
 def varied(m, name, value):
     if name.startswith("motor."):
-        from dataclasses import replace
-
-        return m.with_(motor=replace(m.motor, **{name[6:]: value}))
+        return m.with_motor(**{name[6:]: value})
     if name == "C_air":
         return m.with_(C_air=m.C_air * value)
     return m.with_(**{name: value})
 
 
-def main():
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    args = ap.parse_args(argv)
     problem = load_problem(ROOT / "problems" / "ye2023.yaml")
     d = design_of(problem)
     s = synthesise(d, cam_spec(problem, d))
     rollers = {"circle": CircleRoller(d), "cam": CamRoller(s.profile, s.design, d.L)}
     base = load_model(problem, "voltage")
-
     last = {}  # warm starts: the latest converged state of each (voltage, roller)
 
-    def currents(m, volts):
+    def currents(m, volts=(2.0, 2.5), which=("circle", "cam")):
         out = {}
         for v in volts:
-            for r in rollers:
+            for r in which:
                 p = robust_collocation(rollers[r], m.with_(voltage=v), x0=last.get((v, r)))
                 if not p.success:  # from the kinematic start instead
                     p = robust_collocation(rollers[r], m.with_(voltage=v))
                 out[(v, r)] = rms(p) if p.success else np.nan
-                if p.success and (v, r) not in last:
+                if p.success:
                     last[(v, r)] = p.x
         return out
 
-    def residual(q):
-        m = base.with_(k=float(np.exp(q[0])), lam=float(q[1]))
-        c = currents(m, (2.0,))
-        return [(c[key] - MEASURED[key]) / MEASURED[key] for key in ((2.0, "circle"), (2.0, "cam"))]
+    names = list(FIT)
+    lo, hi = np.array([FIT[n][0] for n in names]), np.array([FIT[n][1] for n in names])
 
-    fit = least_squares(residual, [np.log(base.k), base.lam], bounds=([np.log(1.0), 0.0], [np.log(500.0), 2.0]),
-                        diff_step=1e-2, xtol=1e-8, ftol=1e-8)
-    m = base.with_(k=float(np.exp(fit.x[0])), lam=float(fit.x[1]))
-    print(f"fit on the two 2 V currents: k = {m.k:.4g} N/mm, lambda = {m.lam:.4g} mm "
-          f"(residuals {100 * fit.fun[0]:+.2f} %, {100 * fit.fun[1]:+.2f} %; at a bound: {bool(fit.active_mask.any())})")
-    print(f"{'V':>4} {'roller':>7} {'model mA':>9} {'measured':>9} {'Hz':>6} {'judge beta':>11} {'judge T':>8}")
+    def model_at(q):
+        m = base
+        for n, v in zip(names, q):
+            m = varied(m, n, float(v))
+        return m
+
+    def residual(u):  # u in [0, 1] per parameter: the fit's scale
+        c = currents(model_at(lo + u * (hi - lo)), which=("circle",))
+        return [(c[(v, "circle")] - MEASURED[(v, "circle")]) / MEASURED[(v, "circle")] for v in (2.0, 2.5)]
+
+    u0 = np.array([(base.motor.I0 - lo[0]) / (hi[0] - lo[0]), (base.mu_a - lo[1]) / (hi[1] - lo[1])])
+    fit = least_squares(residual, np.clip(u0, 0.01, 0.99), bounds=(0.0, 1.0), diff_step=1e-2, xtol=1e-6, ftol=1e-6)
+    q = lo + fit.x * (hi - lo)
+    m = model_at(q)
+    fitted = dict(zip(names, (float(x) for x in q)))
+    at_bound = [n for n, u in zip(names, fit.x) if u < 1e-3 or u > 1 - 1e-3]
+    print("fit on the circle's two currents: " + ", ".join(f"{n} = {v:.4g}" for n, v in fitted.items())
+          + f" (residuals {100 * fit.fun[0]:+.2f} %, {100 * fit.fun[1]:+.2f} %; at a bound of its range: {at_bound or 'none'})")
+    print(f"{'V':>4} {'roller':>7} {'model mA':>9} {'measured':>9} {'error':>7} {'Hz':>6} {'judge beta':>11} {'judge T':>8}")
     judged = {}
     for v in (2.0, 2.5):
         for r in rollers:
             res = solve_loads(problem, rollers[r], m.with_(voltage=v), x0=last.get((v, r))).summary()
             judged[(v, r)] = res["current_rms_mA"]
-            tag = "fitted" if v == 2.0 else "PREDICTED"
-            print(f"{v:4.1f} {r:>7} {res['current_rms_mA']:9.1f} {MEASURED[(v, r)]:9.1f} {res['frequency_hz']:6.2f} "
+            tag = "fitted" if r == "circle" else "PREDICTED"
+            err = 100 * (res["current_rms_mA"] / MEASURED[(v, r)] - 1)
+            print(f"{v:4.1f} {r:>7} {res['current_rms_mA']:9.1f} {MEASURED[(v, r)]:9.1f} {err:+6.1f}% {res['frequency_hz']:6.2f} "
                   f"{res['judge']['beta_max_diff_deg']:9.2g} deg {100 * res['judge']['tension_max_diff_of_peak']:6.2g} %  {tag}")
+    ratio = {v: judged[(v, "cam")] / judged[(v, "circle")] for v in (2.0, 2.5)}
     for v in (2.0, 2.5):
-        print(f"cam/circle at {v} V: model {judged[(v, 'cam')] / judged[(v, 'circle')]:.3f}, "
-              f"measured {MEASURED[(v, 'cam')] / MEASURED[(v, 'circle')]:.3f}")
-    print("spread of the 2.5 V predictions, each other assumption at the ends of its range (k, lambda held):")
-    lo = {"circle": [], "cam": [], "ratio": []}
-    failed = 0
+        print(f"cam/circle at {v} V: model {ratio[v]:.3f}, measured {MEASURED[(v, 'cam')] / MEASURED[(v, 'circle')]:.3f}")
+    step = {r: 100 * (judged[(2.5, r)] / judged[(2.0, r)] - 1) for r in rollers}
+    print(f"2 V -> 2.5 V step: circle {step['circle']:+.1f} % (measured +2.9 %), cam {step['cam']:+.1f} % (measured +9.1 %)")
+    print("spread, each other assumption alone at the ends of its range (fit held; NLP figures):")
+    spread = {}
     for name, (a, b) in RANGES.items():
-        row = []
-        for value in (a, b):
-            c = currents(varied(m, name, value), (2.5,))
-            row.append((c[(2.5, "circle")], c[(2.5, "cam")]))
-            failed += int(np.isnan(c[(2.5, "circle")]) or np.isnan(c[(2.5, "cam")]))
-            lo["circle"].append(c[(2.5, "circle")])
-            lo["cam"].append(c[(2.5, "cam")])
-            lo["ratio"].append(c[(2.5, "cam")] / c[(2.5, "circle")])
-        print(f"  {name:12s} {a:g} .. {b:g}: circle {row[0][0]:.0f} .. {row[1][0]:.0f} mA, "
-              f"cam {row[0][1]:.0f} .. {row[1][1]:.0f} mA")
-    lo = {k: np.array(v) for k, v in lo.items()}
-    print(f"  overall: circle {np.nanmin(lo['circle']):.0f}-{np.nanmax(lo['circle']):.0f} mA (measured 230.4), "
-          f"cam {np.nanmin(lo['cam']):.0f}-{np.nanmax(lo['cam']):.0f} mA (173.2), "
-          f"ratio {np.nanmin(lo['ratio']):.3f}-{np.nanmax(lo['ratio']):.3f} (0.752); {failed} of "
-          f"{2 * len(RANGES)} variations did not converge (nan)")
+        rows = [currents(varied(m, name, value)) for value in (a, b)]
+        spread[name] = {"low": a, "high": b,
+                        "cam_2V_mA": [rows[0][(2.0, "cam")], rows[1][(2.0, "cam")]],
+                        "ratio_2V": [rows[i][(2.0, "cam")] / rows[i][(2.0, "circle")] for i in (0, 1)],
+                        "circle_step_pct": [100 * (rows[i][(2.5, "circle")] / rows[i][(2.0, "circle")] - 1) for i in (0, 1)]}
+        sp = spread[name]
+        print(f"  {name:12s} {a:g} .. {b:g}: cam 2 V {sp['cam_2V_mA'][0]:.0f} .. {sp['cam_2V_mA'][1]:.0f} mA, "
+              f"ratio {sp['ratio_2V'][0]:.3f} .. {sp['ratio_2V'][1]:.3f}, circle step "
+              f"{sp['circle_step_pct'][0]:+.1f} .. {sp['circle_step_pct'][1]:+.1f} %")
+    order = sorted(spread, key=lambda n: -np.nan_to_num(abs(spread[n]["ratio_2V"][1] - spread[n]["ratio_2V"][0])))
+    print(f"  the cam/circle ratio moves most with: {', '.join(order[:4])}")
+    if args.json:
+        print(json.dumps({
+            "fit_on": ["circle_2V", "circle_2.5V"], "fitted": fitted, "fitted_at_range_bound": at_bound,
+            "predicted_mA": {KEYS[k]: judged[k] for k in KEYS}, "measured_mA": {KEYS[k]: MEASURED[k] for k in KEYS},
+            "ratio_2V": {"model": ratio[2.0], "measured": MEASURED[(2.0, "cam")] / MEASURED[(2.0, "circle")]},
+            "step_pct": {"circle": step["circle"], "cam": step["cam"], "measured_circle": 2.9, "measured_cam": 9.1},
+            "most_influential_on_ratio": order[:4], "spread": spread,
+        }))
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@ frequency sweep's sweep.csv and sweep.pdf. Every figure is the judge's."""
 
 import numpy as np
 
+from ..loads.run import HARMONICS, resonance_warning
 from .style import crank_axis, new_figure, pdf_pages, save
 
 
@@ -19,6 +20,9 @@ def loads_columns(r) -> dict:
         "crank_torque_Nmm": tau,
         "current_mA": 1e3 * j.series("current"),
         "power_mW": tau * omega,
+        "bearing_load_N": j.series("bearing_load"),
+        "axle_load_left_N": j.series("axle_load_left"),
+        "axle_load_right_N": j.series("axle_load_right"),
     }
 
 
@@ -50,11 +54,30 @@ def write_loads(out, r) -> str:
         ax.legend(loc="upper right")
         crank_axis(ax)
         save(pages, fig)
+        current_waveform(pages, r, cols, s)
+    warning = resonance_warning(s)
     return (f"{r.title}: {s['frequency_hz']:.2f} Hz, peak tension {s['tension_peak_N']:.3g} N, "
             f"RMS crank torque {s['crank_torque_rms_Nmm']:.3g} N mm, RMS current {s['current_rms_mA']:.1f} mA, "
             f"stroke {s['stroke_kinematic_deg']:.1f} -> {s['stroke_loaded_deg']:.1f} deg "
             f"(judge: {s['judge']['beta_max_diff_deg']:.2g} deg, {100 * s['judge']['tension_max_diff_of_peak']:.2g} % of peak)"
-            f" -> {out.target}")
+            f" -> {out.target}" + (f"\n{warning}" if warning else ""))
+
+
+def current_waveform(pages, r, cols, s):
+    """The motor current against time over two crank turns, as the article's
+    Figure 23 shows it, with its RMS (Eq. 27)."""
+    t, i = cols["time_s"], cols["current_mA"]
+    period = 1.0 / s["frequency_hz"]
+    fig, ax = new_figure()
+    ax.plot(np.concatenate([t, t + period]), np.concatenate([i, i]), lw=1.2)
+    ax.axhline(s["current_rms_mA"], color="0.4", ls="--", label=f"RMS {s['current_rms_mA']:.1f} mA")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("motor current [mA]")
+    supply = "regenerative supply" if s["parameters"]["motor"]["regenerative"] else "supply sinks no current"
+    ax.set_title(f"{r.title}: motor current ({supply}; cf. the article's Fig. 23)")
+    ax.legend(loc="upper right")
+    ax.grid(True, alpha=0.3)
+    save(pages, fig)
 
 
 SWEEP_COLUMNS = ("frequency_hz", "stroke_loaded_deg", "stroke_kinematic_deg", "tension_peak_N", "tension_rms_N",
@@ -66,6 +89,8 @@ def write_loads_sweep(out, results) -> str:
     cols = {c: [row[c] for row in rows] for c in SWEEP_COLUMNS}
     cols["judge_beta_diff_deg"] = [row["judge"]["beta_max_diff_deg"] for row in rows]
     cols["judge_tension_diff_of_peak"] = [row["judge"]["tension_max_diff_of_peak"] for row in rows]
+    cols["mode_frequency_hz"] = [row["mode_frequency_hz"] for row in rows]
+    cols["near_resonance"] = [int(row["near_resonance"]) for row in rows]
     out.write_csv("sweep.csv", cols)
     f = cols["frequency_hz"]
     with pdf_pages(out.path("sweep.pdf")) as pages:
@@ -75,9 +100,19 @@ def write_loads_sweep(out, results) -> str:
             ax.plot(f, cols[key], "o-")
             ax.set_ylabel(label)
             ax.grid(True, alpha=0.3)
+        mode = rows[0]["mode_frequency_hz"]
+        marks = [n for n in range(1, HARMONICS + 1) if f[0] <= mode / n <= f[-1]]
+        for ax in axes:  # the string-wing mode and its sub-harmonics mode/n (crank harmonic n meets it)
+            for n in marks:
+                ax.axvline(mode / n, color="tab:red", ls="-" if n == 1 else ":", alpha=0.6,
+                           label=f"mode {mode:.3g} Hz and mode/n" if ax is axes[0] and n == marks[0] else None)
         axes[0].axhline(rows[0]["stroke_kinematic_deg"], color="0.5", ls="--", label="kinematic")
         axes[0].legend(loc="best")
         axes[0].set_title(f"{results[0].title}: frequency sweep")
         axes[-1].set_xlabel("crank frequency [Hz]")
         save(pages, fig)
-    return f"{results[0].title}: {len(rows)} frequencies {f[0]:g}-{f[-1]:g} Hz -> {out.target}"
+    near = [row["frequency_hz"] for row in rows if row["near_resonance"]]
+    warning = (f"\nwarning: {len(near)} of {len(rows)} frequencies ({', '.join(f'{x:.3g}' for x in near[:6])} Hz"
+               f"{', ...' if len(near) > 6 else ''}) put a crank harmonic within 15 % of the string-wing mode "
+               f"{rows[0]['mode_frequency_hz']:.3g} Hz") if near else ""
+    return f"{results[0].title}: {len(rows)} frequencies {f[0]:g}-{f[-1]:g} Hz -> {out.target}{warning}"

@@ -1,5 +1,8 @@
 """Quasi-static claims of the loads model (model notes, section 7)."""
 
+import re
+from pathlib import Path
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
@@ -10,13 +13,33 @@ from optdesign.model import simulate
 from optdesign.model.kinematics import crank_grid
 
 
+ROOT = Path(__file__).resolve().parents[2]
+SIGN = re.compile(r"each\s+loop's\s+stretch\s+is\s+`s0\s*([-+\u2212])\s*stuck_slack\s*/\s*2`")
+
+
+def documented_signs() -> dict:
+    """The sign of the documented sentence "each loop's stretch is `s0 ± stuck_slack/2`",
+    in README.md and every docs/*.md that states it: {file: [+1 or -1, ...]}."""
+    found = {}
+    for path in [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]:
+        if path.is_file():
+            signs = [1 if m.group(1) == "+" else -1 for m in SIGN.finditer(path.read_text(encoding="utf-8"))]
+            if signs:
+                found[path.name] = signs
+    return found
+
+
 def test_both_taut_beta_is_the_mean_and_tension_follows_stuck_slack(circle, model):
     """With no inertia, air or losses, and a pretension above half the peak
     stuck/slack (both loops taut), beta is the mean of the two taut flapping
     angles and each tension is k (s0 + stuck_slack / 2), with stuck_slack as
     simulate reports it (> 0 stuck). This pins simulate's sign convention to the
     stretch s = s0 + 2 r1 (theta - theta_taut) of the loads model: a flipped
-    sign on either side fails here."""
+    sign on either side fails here. And it quotes the documentation: the sign
+    each document states for "each loop's stretch is `s0 ± stuck_slack/2`"
+    is the one the model gives, so a document with the wrong sign fails too."""
+    docs = documented_signs()
+    assert docs, "no README.md or docs/*.md states each loop's stretch as `s0 ± stuck_slack/2`"
     k = simulate(circle.design, 720)
     m = model.with_(s0=1e-3 * (0.5 * 1e3 * k.stuck_slack_peak + 20.0))  # 20 um above half the peak
     alpha = crank_grid(720)
@@ -25,6 +48,12 @@ def test_both_taut_beta_is_the_mean_and_tension_follows_stuck_slack(circle, mode
     assert_allclose(beta, kinematic_beta(circle, alpha), rtol=0, atol=1e-9)
     stretch = m.s0 + 0.5 * k.stuck_slack
     expected = m.k * stretch
+    for name, signs in docs.items():  # what the documents say, against the model
+        for sign in signs:
+            said = m.s0 + sign * 0.5 * k.stuck_slack
+            assert np.max(np.abs(T[0] / m.k - said)) < 1e-3 * np.max(np.abs(k.stuck_slack)), (
+                f"{name} states each loop's stretch as s0 {'+' if sign > 0 else '-'} stuck_slack/2; "
+                f"the model gives s0 + stuck_slack/2")
     # the smooth max adds at most k w^2 / (4 s) at stretch s >= 20 um: 6.3e-5 N here
     bound = m.k * m.width**2 / (4 * stretch.min())
     for side in (0, 1):
