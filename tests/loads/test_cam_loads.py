@@ -35,8 +35,9 @@ def test_cam_stretch_is_the_simulators_length_residual(cam):
             assert np.max(np.abs(exact - approx)) < 2e-3 * np.max(np.abs(exact))
 
 
+@pytest.mark.slow
 def test_circle_needs_more_rms_crank_torque_than_the_cam(ye2023, cam):
-    """Table 2 at ye2023's operating point, under both drives."""
+    """Table 2 at ye2023's operating point, under both drives (four judged solves, ~100 s: slow)."""
     d = design_of(ye2023)
     for drive in ("frequency", "voltage"):
         m = load_model(ye2023, drive)

@@ -12,7 +12,6 @@ from optdesign.loads.periodic import kinematic_beta, quasi_static
 from optdesign.model import simulate
 from optdesign.model.kinematics import crank_grid
 
-
 ROOT = Path(__file__).resolve().parents[2]
 SIGN = re.compile(r"each\s+loop's\s+stretch\s+is\s+`s0\s*([-+\u2212])\s*stuck_slack\s*/\s*2`")
 

@@ -8,9 +8,9 @@ from numpy.testing import assert_allclose
 
 from optdesign.loads.model import OUTPUTS, as_vector, jets, mechanics, node_function
 from optdesign.loads.periodic import collocation, judge, kinematic_beta
-from optdesign.model import Design
 from optdesign.loads.rollers import CircleRoller
 from optdesign.loads.run import resonance
+from optdesign.model import Design
 
 NODES = 120
 
