@@ -294,13 +294,14 @@ class JetRoller(Roller):
 
 
 def jet_rows(roller, a) -> list:
-    """The JET expressions of ``roller`` at the (MX) crank angle ``a``."""
+    """The JET expressions of ``roller`` at the (MX or SX) crank angle ``a``."""
+    kind = type(a)
     rows = []
     for side in SIDES:
         for f in (*roller.taut(a, side), *roller.pulls(a, side)):
-            f = ca.MX(f) if not isinstance(f, ca.MX) else f
+            f = kind(f) if not isinstance(f, kind) else f
             rows += [f, ca.jacobian(f, a)]
-    return rows + [ca.MX(roller.theta0["left"]), ca.MX(roller.theta0["right"]), ca.MX(roller.r3)]
+    return rows + [kind(roller.theta0["left"]), kind(roller.theta0["right"]), kind(roller.r3)]
 
 
 def jets(roller, alpha) -> ca.DM | ca.MX:

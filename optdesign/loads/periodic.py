@@ -17,7 +17,20 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..model.kinematics import crank_grid
-from .model import FIELDS, JET, LOSSES, MOTOR_FIELDS, OUTPUTS, STATE_NAMES, LoadModel, as_vector, jet_function, jets, node_function
+from .model import (
+    FIELDS,
+    JET,
+    LOSSES,
+    MOTOR_FIELDS,
+    OUTPUTS,
+    STATE_NAMES,
+    LoadModel,
+    as_vector,
+    jet_function,
+    jet_rows,
+    jets,
+    node_function,
+)
 
 EXPAND = True  # the node function is small: an SX Hessian is the fast one
 
@@ -183,14 +196,16 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     jetf = jet_function(roller)
     split = [OUTPUTS.index(f"loss_{name}") for name in LOSSES] + [OUTPUTS.index("gear_loss")]
     y = ca.SX.sym("y", n + 3 + len(split))
-    jet = ca.SX.sym("jet", JET)
-    P = ca.DM(as_vector(m))
-    dx, out = f(y[:n], jet, P)
+    a = ca.SX.sym("a")
+    numeric = hasattr(roller, "jet_values")  # a cam: its series in numpy; a circle: its jet in the graph
+    jet = ca.SX.sym("jet", JET) if numeric else ca.vertcat(*jet_rows(roller, a))
+    dx, out = f(y[:n], jet, ca.DM(as_vector(m)))
     dt = out[OUTPUTS.index("dt_dalpha")]
     dy = ca.vertcat(dx, out[2], out[4] * dt, dt, *(out[i] * dt for i in split))
-    F = ca.Function("aug", [y, jet], [dy, ca.jacobian(dy, y)])
-    rhs = lambda t, z: np.asarray(F(z, jetf(t)[:, 0])[0]).ravel()  # noqa: E731
-    jac = lambda t, z: np.asarray(F(z, jetf(t)[:, 0])[1])  # noqa: E731
+    F = ca.Function("aug", [y, jet if numeric else a], [dy, ca.jacobian(dy, y)])
+    at = (lambda t: jetf(t)[:, 0]) if numeric else (lambda t: t)  # noqa: E731
+    rhs = lambda t, z: np.asarray(F(z, at(t))[0]).ravel()  # noqa: E731
+    jac = lambda t, z: np.asarray(F(z, at(t))[1])  # noqa: E731
     start = 2 * np.pi * (turns - 1)
     t_eval = None if alpha is None else start + alpha
     y0 = np.concatenate([np.asarray(x0, float), np.zeros(3 + len(split))])
