@@ -7,8 +7,8 @@ toolkit designs for it. The motor, gear, string and losses are assumptions
 its source or range). Two parameters are fitted on the CIRCLE's two currents
 only (2 V: 223.9 mA, 2.5 V: 230.4 mA), each held inside its cited range:
 
+- the loop stiffness k  # assumption: 10-100 N/mm, EA/L of a 0.2 mm line (1e4-1e5 N/m), frame compliance in series
 - the motor's no-load current I0  # assumption: 50-110 mA for an 8 mm coreless motor with a gear head
-- the roller axles' friction coefficient mu_a  # assumption: 0.15-0.3, a plain pin (model notes section 9)
 
 and the CAM's two currents (158.7, 173.2 mA) are then predicted. Then the
 spread of the four currents and the cam/circle ratio when each other assumed
@@ -39,11 +39,12 @@ ROOT = Path(__file__).resolve().parents[1]
 MEASURED = {(2.0, "circle"): 223.9, (2.0, "cam"): 158.7, (2.5, "circle"): 230.4, (2.5, "cam"): 173.2}  # mA, Table 5
 KEYS = {(2.0, "circle"): "circle_2V", (2.5, "circle"): "circle_2.5V", (2.0, "cam"): "cam_2V", (2.5, "cam"): "cam_2.5V"}
 FIT = {  # name: (low, high) of its cited range: the fit stays inside
-    "motor.I0": (0.05, 0.11),  # assumption [A]: 8 mm coreless with gear head, 50-110 mA no-load
-    "mu_a": (0.15, 0.3),  # assumption: plain pin friction, model notes section 9
-}
-RANGES = {  # the other assumptions (low, high): each moved alone, no refit
     "k": (10.0, 100.0),  # assumption [N/mm]: 0.2 mm line EA/L 1e4-1e5 N/m, frame compliance in series
+    "motor.I0": (0.05, 0.11),  # assumption [A]: 8 mm coreless with gear head, 50-110 mA no-load
+}
+SPREAD_NODES = 180  # the spread's NLPs (the fit and the reported figures: 360)
+RANGES = {  # the other assumptions (low, high): each moved alone, no refit
+    "mu_a": (0.15, 0.3),  # assumption: plain pin friction, model notes section 9
     "motor.kt": (0.5, 0.9),  # assumption [mN m/A]: 8 mm coreless class
     "motor.R": (1.0, 3.0),  # assumption [ohm]: 8 mm coreless class
     "motor.N": (30.0, 60.0),  # assumption: gear ratio of a two-stage spur head
@@ -83,16 +84,17 @@ def main(argv=None):
     base = load_model(problem, "voltage")
     last = {}  # warm starts: the latest converged state of each (voltage, roller)
 
-    def currents(m, volts=(2.0, 2.5), which=("circle", "cam")):
+    def currents(m, volts=(2.0, 2.5), which=("circle", "cam"), nodes=360):
         out = {}
         for v in volts:
             for r in which:
-                p = robust_collocation(rollers[r], m.with_(voltage=v), x0=last.get((v, r)))
-                if not p.success:  # from the kinematic start instead
-                    p = robust_collocation(rollers[r], m.with_(voltage=v))
+                key = (v, r, nodes)
+                p = robust_collocation(rollers[r], m.with_(voltage=v), nodes, x0=last.get(key))
+                if not p.success and key in last:  # from the kinematic start instead
+                    p = robust_collocation(rollers[r], m.with_(voltage=v), nodes)
                 out[(v, r)] = rms(p) if p.success else np.nan
                 if p.success:
-                    last[(v, r)] = p.x
+                    last[key] = p.x
         return out
 
     names = list(FIT)
@@ -108,7 +110,7 @@ def main(argv=None):
         c = currents(model_at(lo + u * (hi - lo)), which=("circle",))
         return [(c[(v, "circle")] - MEASURED[(v, "circle")]) / MEASURED[(v, "circle")] for v in (2.0, 2.5)]
 
-    u0 = np.array([(base.motor.I0 - lo[0]) / (hi[0] - lo[0]), (base.mu_a - lo[1]) / (hi[1] - lo[1])])
+    u0 = np.array([(base.k - lo[0]) / (hi[0] - lo[0]), (base.motor.I0 - lo[1]) / (hi[1] - lo[1])])
     fit = least_squares(residual, np.clip(u0, 0.01, 0.99), bounds=(0.0, 1.0), diff_step=1e-2, xtol=1e-6, ftol=1e-6)
     q = lo + fit.x * (hi - lo)
     m = model_at(q)
@@ -120,7 +122,7 @@ def main(argv=None):
     judged = {}
     for v in (2.0, 2.5):
         for r in rollers:
-            res = solve_loads(problem, rollers[r], m.with_(voltage=v), x0=last.get((v, r))).summary()
+            res = solve_loads(problem, rollers[r], m.with_(voltage=v), x0=last.get((v, r, 360))).summary()
             judged[(v, r)] = res["current_rms_mA"]
             tag = "fitted" if r == "circle" else "PREDICTED"
             err = 100 * (res["current_rms_mA"] / MEASURED[(v, r)] - 1)
@@ -131,10 +133,10 @@ def main(argv=None):
         print(f"cam/circle at {v} V: model {ratio[v]:.3f}, measured {MEASURED[(v, 'cam')] / MEASURED[(v, 'circle')]:.3f}")
     step = {r: 100 * (judged[(2.5, r)] / judged[(2.0, r)] - 1) for r in rollers}
     print(f"2 V -> 2.5 V step: circle {step['circle']:+.1f} % (measured +2.9 %), cam {step['cam']:+.1f} % (measured +9.1 %)")
-    print("spread, each other assumption alone at the ends of its range (fit held; NLP figures):")
+    print(f"spread, each other assumption alone at the ends of its range (fit held; NLP figures, {SPREAD_NODES} nodes):")
     spread = {}
     for name, (a, b) in RANGES.items():
-        rows = [currents(varied(m, name, value)) for value in (a, b)]
+        rows = [currents(varied(m, name, value), nodes=SPREAD_NODES) for value in (a, b)]
         spread[name] = {"low": a, "high": b,
                         "cam_2V_mA": [rows[0][(2.0, "cam")], rows[1][(2.0, "cam")]],
                         "ratio_2V": [rows[i][(2.0, "cam")] / rows[i][(2.0, "circle")] for i in (0, 1)],

@@ -10,7 +10,7 @@ from optdesign.cli import main
 ROOT = Path(__file__).resolve().parents[2]
 YE = ROOT / "problems" / "ye2023.yaml"
 COLUMNS = ["alpha_deg", "time_s", "beta_deg", "tension_left_N", "tension_right_N",
-           "crank_torque_Nmm", "current_mA", "power_mW"]
+           "crank_torque_Nmm", "current_mA", "power_mW", "bearing_load_N", "axle_load_left_N", "axle_load_right_N"]
 SUMMARY = ("tension_peak_N", "tension_rms_N", "crank_torque_peak_Nmm", "crank_torque_rms_Nmm",
            "current_rms_mA", "power_mean_mW", "frequency_hz", "stroke_loaded_deg",
            "stroke_kinematic_deg", "slack_fraction")
