@@ -35,5 +35,5 @@ YIELD_SAMPLES = Limit(100, 10_000_000)  # tolerances.samples and yield --samples
 # loads stage answers in bounded time (the judge's integration is stiff-safe) or
 # fails with one line.
 LOADS_FREQUENCY = Limit(0.5, 100.0)  # loads.operating.frequency_hz, --frequency, --sweep-frequency [Hz]
-LOADS_VOLTAGE = Limit(0.05, 24.0)  # loads.operating.voltage, --voltage [V]
+LOADS_VOLTAGE = Limit(0.001, 24.0)  # loads.operating.voltage, --voltage [V]; below V/R = I0 the stage says stall at once
 STRING_STIFFNESS = Limit(0.1, 1000.0)  # loads.string.stiffness [N/mm]

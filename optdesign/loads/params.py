@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from ..limits import LOADS_FREQUENCY, LOADS_VOLTAGE
 from ..problem.schema import Problem
 from .model import LoadModel, Motor
 
@@ -20,6 +21,12 @@ def rod(length_mm, radius_mm, density, rho_air, cd):
 
 
 def load_model(problem: Problem, drive=None, frequency=None, voltage=None) -> LoadModel:
+    """The problem's loads model; a frequency or voltage given here (the command
+    line, a sweep) is held to limits.py's bounds as the file's are (UserError)."""
+    if frequency is not None:
+        LOADS_FREQUENCY.check(float(frequency), "--frequency (limits.LOADS_FREQUENCY) [Hz]")
+    if voltage is not None:
+        LOADS_VOLTAGE.check(float(voltage), "--voltage (limits.LOADS_VOLTAGE) [V]")
     L = problem.loads
     s, w, air, loss, mo, op = L.string, L.wing_load, L.air, L.losses, L.motor, L.operating
     inertia, c_air, mass = rod(w.length, w.radius, w.density, air.density, air.drag_coefficient)
@@ -32,6 +39,7 @@ def load_model(problem: Problem, drive=None, frequency=None, voltage=None) -> Lo
         I_wing=inertia, C_air=c_air, mu_b=loss.bearing_friction, r_bore=loss.bearing_bore_radius,
         mu_a=loss.axle_friction, r_axle=loss.axle_radius, mu_s=loss.race_friction, omega0=loss.smoothing_speed,
         tau0=loss.drag_torque, motor=motor, drive=drive or op.drive,
-        frequency=frequency or op.frequency_hz, voltage=voltage or op.voltage,
+        frequency=op.frequency_hz if frequency is None else float(frequency),
+        voltage=op.voltage if voltage is None else float(voltage),
         extra={"wing_mass_g": 1e3 * mass, "wing_inertia_kg_m2": 1e-3 * inertia},
     )

@@ -51,10 +51,21 @@ def test_shipped_cams_only_pull(path):
 
 
 def test_a_motor_that_cannot_turn_the_crank_says_stall(ye2023):
-    """loads --voltage 0.001: V/R is far below the no-load current: one line naming the stall."""
-    m = load_model(ye2023, "voltage", voltage=0.001)
-    with pytest.raises(SolveFailed, match=r"cannot turn the crank at 0.001 V \(stall\)"):
-        solve_loads(ye2023, CircleRoller(design_of(ye2023)), m)
+    """loads --voltage 0.001 (issue 16; the lowest voltage limits.py allows) and 0.1 V:
+    V/R is below the no-load current: one line naming the stall, not IPOPT's status."""
+    for v in (0.001, 0.1):
+        m = load_model(ye2023, "voltage", voltage=v)
+        with pytest.raises(SolveFailed, match=rf"cannot turn the crank at {v:g} V \(stall\)"):
+            solve_loads(ye2023, CircleRoller(design_of(ye2023)), m)
+
+
+@pytest.mark.parametrize("kw", [{"frequency": 0.01}, {"frequency": float("nan")}, {"frequency": float("inf")},
+                                {"voltage": 1e-4}, {"voltage": float("nan")}, {"frequency": 1e-9}])
+def test_a_frequency_or_voltage_beyond_the_limits_is_refused(ye2023, kw):
+    """Issue 16: 0.01 Hz ran past 100 s, 1e-9 Hz past 10 minutes, nan crashed: UserError first."""
+    drive = "frequency" if "frequency" in kw else "voltage"
+    with pytest.raises(UserError, match=r"must be between"):
+        load_model(ye2023, drive, **kw)
 
 
 def test_the_judge_is_enforced(ye2023):
