@@ -76,6 +76,7 @@ def varied(m, name, value):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    ap.add_argument("--no-spread", action="store_true", help="skip the spread over the other assumptions (minutes)")
     args = ap.parse_args(argv)
     problem = load_problem(ROOT / "problems" / "ye2023.yaml")
     d = design_of(problem)
@@ -135,7 +136,7 @@ def main(argv=None):
     print(f"2 V -> 2.5 V step: circle {step['circle']:+.1f} % (measured +2.9 %), cam {step['cam']:+.1f} % (measured +9.1 %)")
     print(f"spread, each other assumption alone at the ends of its range (fit held; NLP figures, {SPREAD_NODES} nodes):")
     spread = {}
-    for name, (a, b) in RANGES.items():
+    for name, (a, b) in ({} if args.no_spread else RANGES).items():
         rows = [currents(varied(m, name, value), nodes=SPREAD_NODES) for value in (a, b)]
         spread[name] = {"low": a, "high": b,
                         "cam_2V_mA": [rows[0][(2.0, "cam")], rows[1][(2.0, "cam")]],

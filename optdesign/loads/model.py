@@ -11,9 +11,10 @@ second derivative); the potential U = k sum P(s_i) with P' = smax, so the
 elastic torques -dU/dbeta and dU/dalpha are exact for any profile. The
 string's hysteresis is a viscous term c ds/dt switched on with the string
 (smax') and cut so that the TOTAL tension never goes below zero: T = T_el
-F(z), z = on c ds/dt / T_el, F(z) = smax(1 + z, eps) / smax(1, eps), a smooth
-max(1 + z, 0) with F(0) = 1 (no damping force at rest) and F(z) - 1 of the
-sign of z (the damping never delivers energy). T > 0 always.
+F(z), z = on c ds/dt / T_el, F(z) = smax(1 + kappa z, eps) / smax(1, eps), a
+smooth max(1 + z, 0) with F(0) = 1 (no damping force at rest), F'(0) = 1
+(kappa; small damping is c ds/dt unchanged) and F(z) - 1 of the sign of z
+(the damping never delivers energy). T > 0 always.
 
 Wing (both share beta through the phase keeper): inertia I_w each, and a
 quasi-steady blade-element drag torque C_air beta_dot |beta_dot| each,
@@ -61,7 +62,7 @@ from ..geometry import backend as B
 from .rollers import Roller
 
 SIDES = ("left", "right")
-TENSION_CUT = 0.02  # eps of the damping's cut F(z): F'(0) = 1 - eps^2 / 8 to 1e-4
+TENSION_CUT = 0.3  # eps of the damping's cut F(z) (0.02 took IPOPT 18 iterations against 12)
 GEAR_SMOOTHING = 1e-3  # N mm: the smooth |torque| that blends eta and eta_b
 CURRENT_SMOOTHING = 1e-4  # A: width of the smooth max(i, 0) of a non-regenerative supply
 LOAD_SMOOTHING = 1e-6  # N: the smooth |F| of the bearing's resultant
@@ -144,9 +145,13 @@ def sabs(x, w):
 
 
 def string_tensions(T_el, on, viscous):
-    """T_el F(z): the damping acts only while taut, and never makes T < 0."""
-    z = on * viscous / T_el
-    return T_el * smax(1.0 + z, TENSION_CUT) / smax(1.0, TENSION_CUT)
+    """T_el F(z): the damping acts only while taut, and never makes T < 0.
+    F(z) = smax(1 + kappa z, eps) / smax(1, eps), kappa = smax(1, eps) / smax'(1, eps),
+    so F(0) = 1 and F'(0) = 1 exactly: a small viscous term is c ds/dt unchanged."""
+    e = TENSION_CUT
+    top = smax(1.0, e)
+    kappa = top / smax_slope(1.0, e)
+    return T_el * smax(1.0 + kappa * on * viscous / T_el, e) / top
 
 
 def pull_rate(roller, alpha, side):
