@@ -8,8 +8,15 @@ The public API, for notebooks and scripts (each name loads on first use, so
     k = od.simulate(problem)                  # kinematics of the baseline
     o = od.optimize(problem)                  # design search, judged by the exact model
     cam = od.synthesise_cam(problem, "optimum", o)
+    loads = od.loads(problem, "optimum", "circle", o)   # tension, torque and current over a turn
+    study = od.yield_of(problem, "optimum", upstream=o)  # Monte Carlo yield under the tolerances
+    with od.using(od.Options(verbose=True)):  # solver logs for the block
+        od.optimize(problem)
     fig = od.plot_kinematics(k)               # a matplotlib Figure
 """
+
+import sys
+import types
 
 __version__ = "0.1.0"
 
@@ -27,7 +34,13 @@ _EXPORTS = {
     "with_settings": "optdesign.pipeline",
     "run_all": "optdesign.pipeline",
     "plot_kinematics": "optdesign.pipeline",
-    "OutputDir": "optdesign.report.output",
+    "loads": "optdesign.pipeline",
+    "yield_of": "optdesign.pipeline",
+    "animate": "optdesign.pipeline",
+    "codesign": "optdesign.pipeline",  # optdesign.codesign (issue 13) through the pipeline's stage
+    "Options": "optdesign.options",
+    "using": "optdesign.options",
+    "OutputDir": "optdesign.output",
     "OBJECTIVES": "optdesign.design.objectives",
     "UserError": "optdesign.errors",
     "SolveFailed": "optdesign.errors",
@@ -50,3 +63,25 @@ def __getattr__(name):
 
 def __dir__():
     return sorted(__all__)
+
+
+def _stage(name: str) -> property:
+    """``od.loads`` and ``od.codesign`` are the stages (functions), although
+    subpackages of the same name exist: importing ``optdesign.loads.run``
+    binds the subpackage here, which the property ignores (the subpackage
+    stays importable by its full name, from sys.modules)."""
+
+    def get(module):
+        import importlib
+
+        return getattr(importlib.import_module(_EXPORTS[name]), name)
+
+    return property(get, lambda module, value: None)
+
+
+class _API(types.ModuleType):
+    loads = _stage("loads")
+    codesign = _stage("codesign")
+
+
+sys.modules[__name__].__class__ = _API

@@ -1,7 +1,9 @@
 """The `optdesign` command: parse arguments, run one stage, map errors to exit codes."""
 
 import argparse
+import re
 import sys
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -10,7 +12,7 @@ from . import limits
 from .errors import SolveFailed, UserError
 from .model import GeometryError
 
-EXIT_OK, EXIT_USER = 0, 2
+EXIT_OK, EXIT_USER, EXIT_INTERRUPTED = 0, 2, 130
 
 
 def _load(args):
@@ -27,20 +29,36 @@ def _out_dir(args, problem, default_sub: str = "") -> Path:
     return Path(args.results) / problem.name / default_sub
 
 
+def _folder(args, problem, command: str, **choices) -> Path:
+    from .pipeline import default_folder
+
+    return _out_dir(args, problem, default_folder(command, **choices))
+
+
+@contextmanager
+def _results(command: str, target: Path, problem):
+    """The command's output folder (its row of pipeline/outputs.py), checked
+    before any work; exit 3 leaves failure.json."""
+    from .pipeline import failing_with_record, results_folder
+
+    with results_folder(command, target) as out, failing_with_record(out, problem.name, command):
+        yield out
+
+
 def cmd_simulate(args) -> int:
     from . import pipeline
-    from .report.output import OutputDir, keep_all_but
     from .report.stages import write_simulate
 
     problem = _load(args)
     limits.SIMULATE_POINTS.check(args.points, "--points")
-    with OutputDir(_out_dir(args, problem), keep=keep_all_but(*pipeline.SIMULATE_FILES)) as out:
+    with _results("simulate", _folder(args, problem, "simulate"), problem) as out:
         line = write_simulate(out, problem, pipeline.simulate(problem, points=args.points))
     print(line)
     return EXIT_OK
 
 
-def parse_values(text: str, option: str = "--values") -> np.ndarray:
+def parse_values(text: str, option: str = "--values", limit: limits.Limit | None = None) -> np.ndarray:
+    """START:STOP:COUNT, each end finite (and within ``limit``)."""
     parts = text.split(":")
     try:
         start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
@@ -50,47 +68,46 @@ def parse_values(text: str, option: str = "--values") -> np.ndarray:
         raise UserError(f"{option} {text!r}: expected START:STOP:COUNT, e.g. 1.0:2.0:21") from None
     if not (np.isfinite(start) and np.isfinite(stop)) or start == stop:
         raise UserError(f"{option} {text!r}: need finite START != STOP")
+    if limit is not None:
+        limit.check(start, f"{option} {text!r}: START")
+        limit.check(stop, f"{option} {text!r}: STOP")
     limits.SWEEP_COUNT.check(count, f"{option} {text!r}: COUNT")
     return np.linspace(start, stop, count)
 
 
 def cmd_sweep(args) -> int:
     from . import pipeline
-    from .report.output import OutputDir
     from .report.stages import write_sweep_result
 
     problem = _load(args)
     values = parse_values(args.values)
     limits.SWEEP_POINTS.check(args.points, "--points")
-    with OutputDir(_out_dir(args, problem, f"sweep-{args.param}"), owns=pipeline.OWNS["sweep"]) as out:
-        s = pipeline.sweep(problem, args.param, values, args.points, pipeline.tqdm_progress(f"sweep {args.param}"))
-        line = write_sweep_result(out, problem, s)
+    with _results("sweep", _folder(args, problem, "sweep", param=args.param), problem) as out:
+        line = write_sweep_result(out, problem, pipeline.sweep(problem, args.param, values, args.points))
     print(line)
     return EXIT_OK
 
 
 def cmd_optimize(args) -> int:
     from . import pipeline
-    from .report.output import OutputDir, keep_matching
     from .report.stages import write_optimize
 
     problem = _load(args)
-    with OutputDir(_out_dir(args, problem), keep=keep_matching(*pipeline.OPTIMIZE_KEEPS),
-                   owns=pipeline.OWNS["optimize"]) as out:
-        o = pipeline.optimize(problem, pipeline.tqdm_progress(f"{problem.name}: starts"), args.verbose)
-        line = write_optimize(out, o)
+    with _results("optimize", _folder(args, problem, "optimize"), problem) as out:
+        line = write_optimize(out, pipeline.optimize(problem))
     print(line)
     return EXIT_OK
 
 
 def cmd_run_all(args) -> int:
-    """Every problem file in a folder, one after another; a bad one does not stop the rest."""
+    """Every problem file in a folder (-j at once); a bad one does not stop the rest."""
     from . import pipeline
 
+    steps = pipeline.steps_named(args.stages)  # an unknown stage: exit 2 before any work
     worst = EXIT_OK
-    for _path, exc in pipeline.run_all(args.folder, args.results, args.verbose, pipeline.tqdm_progress):
+    for _path, exc in pipeline.run_all(args.folder, args.results, jobs=args.jobs, stages=[s.name for s in steps]):
         if exc is not None:
-            print(f"optdesign: error: {exc}", file=sys.stderr)
+            print(f"optdesign: error: {_relaxing(exc)}", file=sys.stderr)
             worst = max(worst, getattr(exc, "exit_code", EXIT_USER))
     return worst
 
@@ -98,7 +115,6 @@ def cmd_run_all(args) -> int:
 def cmd_cam(args) -> int:
     from . import pipeline
     from .cam.waveform import load_waveform
-    from .report.output import OutputDir
     from .report.stages import write_cam_result
 
     problem = _load(args)
@@ -106,11 +122,10 @@ def cmd_cam(args) -> int:
     if args.nodes is not None:
         limits.CAM_NODES.check(args.nodes, "--nodes")
     wave = load_waveform(args.waveform) if args.waveform else None
-    with OutputDir(_out_dir(args, problem, f"cam-{args.design}"), owns=pipeline.OWNS["cam"]) as out:
+    with _results("cam", _folder(args, problem, "cam", design=args.design), problem) as out:
         r = pipeline.synthesise_cam(problem, args.design, method=args.method, nodes=args.nodes,
-                                    point_bearing=args.point_bearing, waveform=wave, verbose=args.verbose,
-                                    where=str(args.problem), waveform_tolerance=args.waveform_tolerance,
-                                    progress=pipeline.tqdm_progress(f"{problem.name}: starts"))
+                                    point_bearing=args.point_bearing, waveform=wave,
+                                    waveform_tolerance=args.waveform_tolerance)
         line = write_cam_result(out, r)
     print(line)
     r.outcome.check_waveform(problem.name)  # written (summary and cam.pdf say by how much), then exit 3
@@ -120,17 +135,13 @@ def cmd_cam(args) -> int:
 def cmd_animate(args) -> int:
     """mechanism.gif of one design, circle or cam rollers (issue 9)."""
     from . import pipeline
-    from .report.animate import animation_frames, write_animation
-    from .report.output import OutputDir
+    from .report.stages import write_animation_result
 
     problem = _load(args)
-    target = _out_dir(args, problem, f"animation-{args.design}-{args.roller}")
-    with OutputDir(target, owns=pipeline.OWNS["animate"]) as out:  # the path is checked before any work
-        design = pipeline.design_for(problem, args.design, progress=pipeline.tqdm_progress(f"{problem.name}: starts"),
-                                     verbose=args.verbose)
-        frames = animation_frames(problem, design, args.roller, args.verbose)
-        n = write_animation(out.path("mechanism.gif"), frames, f"{problem.name} ({args.design})")
-    print(f"{problem.name}: {n} frames, {args.roller} rollers ({args.design}) -> {target / 'mechanism.gif'}")
+    with _results("animate", _folder(args, problem, "animate", design=args.design, roller=args.roller),
+                  problem) as out:  # the path is checked before any work
+        line = write_animation_result(out, pipeline.animate(problem, args.design, args.roller))
+    print(line)
     return EXIT_OK
 
 
@@ -142,7 +153,7 @@ def add_waveform_tolerance(p) -> None:
 def check_waveform_tolerance(value):
     from .problem.schema import WAVEFORM_TOLERANCE_MAX_DEG as top
 
-    if value is not None and not 0 < value <= top:
+    if value is not None and not 0 < value <= top:  # NaN fails this too
         raise UserError(f"--waveform-tolerance must be in (0, {top:g}] deg, got {value:g}")
     return value
 
@@ -163,22 +174,20 @@ def add_version(parser) -> None:
 
 def cmd_loads(args) -> int:
     from . import pipeline
-    from .report.output import OutputDir
     from .report.stages import write_loads_result
 
     problem = _load(args)
-    if args.frequency is not None and args.frequency <= 0:
-        raise UserError(f"--frequency: must be > 0 Hz, got {args.frequency:g}")
-    if args.voltage is not None and args.voltage <= 0:
-        raise UserError(f"--voltage: must be > 0 V, got {args.voltage:g}")
-    sweep = parse_values(args.sweep_frequency, "--sweep-frequency") if args.sweep_frequency else None
-    if sweep is not None and (sweep.min() <= 0 or args.voltage is not None):
-        raise UserError("--sweep-frequency: frequencies must be > 0 Hz, and it sets the frequency (no --voltage)")
-    sub = f"loads-{args.design}-{args.roller}" + ("-sweep" if sweep is not None else "")
-    with OutputDir(_out_dir(args, problem, sub), owns=pipeline.OWNS["loads"]) as out:  # checked before any work
+    if args.frequency is not None:
+        limits.FREQUENCY_HZ.check(args.frequency, "--frequency")
+    if args.voltage is not None:
+        limits.VOLTAGE.check(args.voltage, "--voltage")
+    sweep = (parse_values(args.sweep_frequency, "--sweep-frequency", limits.FREQUENCY_HZ)
+             if args.sweep_frequency else None)
+    folder = _folder(args, problem, "loads", design=args.design, roller=args.roller,
+                     sweep="-sweep" if sweep is not None else "")
+    with _results("loads", folder, problem) as out:  # checked before any work
         r = pipeline.loads(problem, args.design, args.roller, frequency=args.frequency, voltage=args.voltage,
-                           sweep=sweep, verbose=args.verbose, where=str(args.problem),
-                           progress=pipeline.tqdm_progress(f"{problem.name}: loads"))
+                           sweep=sweep)
         line = write_loads_result(out, r)
     print(line)
     return EXIT_OK
@@ -186,16 +195,16 @@ def cmd_loads(args) -> int:
 
 def cmd_yield(args) -> int:
     from . import pipeline
-    from .report.output import OutputDir
     from .report.stages import write_yield_result
 
     problem = _load(args)
     if args.samples is not None:
         limits.YIELD_SAMPLES.check(args.samples, "--samples")
-    with OutputDir(_out_dir(args, problem, f"yield-{args.design}"), owns=pipeline.OWNS["yield"]) as out:
-        study = pipeline.yield_of(problem, args.design, args.samples, progress=pipeline.tqdm_progress(problem.name),
-                                  verbose=args.verbose)
-        line = write_yield_result(out, problem, study)
+    if args.keep_samples is not None:
+        limits.KEEP_SAMPLES.check(args.keep_samples, "--keep-samples")
+    with _results("yield", _folder(args, problem, "yield", design=args.design), problem) as out:
+        study = pipeline.yield_of(problem, args.design, args.samples)
+        line = write_yield_result(out, problem, study, args.keep_samples)
     print(line)
     return EXIT_OK
 
@@ -225,6 +234,7 @@ class Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     from .model.sweep import SWEEP_PARAMS
+    from .pipeline.stages import DEFAULT_SIMULATE_POINTS, DEFAULT_SWEEP_POINTS
 
     parser = Parser(prog="optdesign", description=__doc__)
     parser.add_argument("-v", "--verbose", action="store_true", help="show solver logs")
@@ -242,13 +252,15 @@ def build_parser() -> argparse.ArgumentParser:
         return p
 
     p = common(sub.add_parser("simulate", help="kinematics of the problem's design"))
-    p.add_argument("--points", type=int, default=3600, help="crank angles (default 3600)")
+    p.add_argument("--points", type=int, default=DEFAULT_SIMULATE_POINTS,
+                   help=f"crank angles (default {DEFAULT_SIMULATE_POINTS})")
     p.set_defaults(run=cmd_simulate)
 
     p = common(sub.add_parser("sweep", help="stroke and trajectory against one parameter"))
     p.add_argument("--param", required=True, choices=SWEEP_PARAMS)
     p.add_argument("--values", required=True, metavar="START:STOP:COUNT")
-    p.add_argument("--points", type=int, default=720, help="crank angles per run (default 720)")
+    p.add_argument("--points", type=int, default=DEFAULT_SWEEP_POINTS,
+                   help=f"crank angles per run (default {DEFAULT_SWEEP_POINTS})")
     p.set_defaults(run=cmd_sweep)
 
     p = common(sub.add_parser("optimize", help="design search, robustness and report"))
@@ -276,7 +288,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = common(sub.add_parser("yield", help="Monte Carlo yield of a design under the problem's tolerances"))
     p.add_argument("--design", choices=["baseline", "optimum", "robust"], default="optimum")
-    p.add_argument("--samples", type=int, help="Monte Carlo samples (default: tolerances.samples)")
+    p.add_argument("--samples", type=int,
+                   help=f"Monte Carlo samples (default: tolerances.samples; at most {limits.YIELD_SAMPLES.upper})")
+    p.add_argument("--keep-samples", type=int, metavar="N",
+                   help="builds kept in samples.csv and yield.pdf's scatter (default 100000; all are counted)")
     p.set_defaults(run=cmd_yield)
 
     p = sub.add_parser("run-all", help="optimize and make cams for every problem file in a folder")
@@ -284,6 +299,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--results", default="results", type=results_root,
                        help="results root (default: results)")
     p.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS)
+    p.add_argument("-j", "--jobs", type=int, metavar="N",
+                   help="problems at once, in worker processes (default: min(cores, problems))")
+    p.add_argument("--stages", metavar="A,B,...",
+                   help="run only these stages, in run-all's order (default: all; e.g. optimize,cam)")
     p.set_defaults(run=cmd_run_all)
 
     p = sub.add_parser("schema", help="print the problem file's JSON Schema")
@@ -294,19 +313,69 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    from .options import Options, using
+    from .output import COMMITTED
+
     args = build_parser().parse_args(argv)
+    COMMITTED.clear()  # what this command commits (an interrupt's message lists it)
     try:
-        return args.run(args)
-    except (UserError, SolveFailed) as exc:
-        print(f"optdesign: error: {exc}", file=sys.stderr)
-        return exc.exit_code
-    except GeometryError as exc:
-        where = f"{args.problem}: " if getattr(args, "problem", None) else ""
-        print(f"optdesign: error: {where}{exc}", file=sys.stderr)
-        return EXIT_USER
+        with using(Options(verbose=args.verbose, progress=True)):
+            return args.run(args)
+    except (UserError, SolveFailed, GeometryError) as exc:
+        print(f"optdesign: error: {_relaxing(_named(args, exc))}", file=sys.stderr)
+        return getattr(exc, "exit_code", EXIT_USER)
     except KeyboardInterrupt:
-        print("optdesign: interrupted; no partial results written", file=sys.stderr)
-        return 130
+        return _interrupted()
+    except SystemError as exc:  # Ctrl-C inside a CasADi call made from numpy or scipy
+        if not _from_interrupt(exc):
+            raise
+        return _interrupted()
+
+
+def _named(args, exc) -> str:
+    """The message, with the problem file in front unless it names it already."""
+    text, where = str(exc), getattr(args, "problem", None)
+    head = text.split(": ", 1)[0]
+    if not where or str(where) in text or text.startswith("-") or "/" in head or Path(head).exists():
+        return text  # it names the file, the option or the output folder already
+    return f"{where}: {text}"
+
+
+def _relaxing(text) -> str:
+    """A failure that names a constraint also names the settings that relax it."""
+    from .design.constraints import RELAXED_BY
+
+    text = str(text)
+    named = [c for c in RELAXED_BY if re.search(rf"\b{c}\b", text)]
+    if not named or "relax it" in text:
+        return text
+    hints = "; ".join(f"{c}: {', '.join(RELAXED_BY[c])}" for c in named)
+    return f"{text} (settings that relax it: {hints})"
+
+
+def _from_interrupt(exc: BaseException) -> bool:
+    """A KeyboardInterrupt is the cause or context of ``exc`` (or of those)."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
+def _interrupted() -> int:
+    """One line that says what is on disk: the folders committed before the interrupt, or nothing."""
+    from .output import COMMITTED
+
+    done = list(dict.fromkeys(str(p) for p in COMMITTED))
+    if done:
+        shown = ", ".join(done[:3]) + (f" and {len(done) - 3} more" if len(done) > 3 else "")
+        print(f"optdesign: interrupted; committed before the interrupt, complete: {shown}; "
+              "nothing partial written", file=sys.stderr)
+    else:
+        print("optdesign: interrupted; nothing written, the old results are unchanged", file=sys.stderr)
+    return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

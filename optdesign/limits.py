@@ -1,33 +1,65 @@
 """The one stated limit of each size, shared by the schema and the command
 line options (beyond it: exit 2, one line). The upper limits keep a run
-within memory and minutes on a laptop."""
+within memory and minutes on a laptop; the physical ranges (frequency,
+voltage, string stiffness) are where the loads model answers in bounded time.
+A float limit also refuses NaN and infinities."""
 
+import math
 from dataclasses import dataclass
 
 from .errors import UserError
 
 
+def _num(x) -> str:
+    return str(x) if isinstance(x, int) else f"{x:g}"
+
+
 @dataclass(frozen=True)
 class Limit:
-    lower: int
-    upper: int
+    lower: float
+    upper: float
     even: bool = False
+    unit: str = ""  # shown after the numbers in messages
 
-    def check(self, value: int, what: str) -> int:
-        """``value``, or a UserError naming ``what`` (an option or a field)."""
+    def check(self, value, what: str):
+        """``value``, or a UserError naming ``what`` (an option or a field) and the amount."""
+        unit = f" {self.unit}" if self.unit else ""
+        if isinstance(value, float) and not math.isfinite(value):
+            raise UserError(f"{what}: must be a finite number between {_num(self.lower)} and {_num(self.upper)}{unit}, "
+                            f"got {value}")
         if not self.lower <= value <= self.upper:
-            raise UserError(f"{what}: must be between {self.lower} and {self.upper}, got {value}")
+            raise UserError(f"{what}: must be between {_num(self.lower)} and {_num(self.upper)}{unit}, "
+                            f"got {_num(value)}")
         if self.even and value % 2:
             raise UserError(f"{what}: must be even, got {value}")
         return value
 
+    def bounds(self) -> dict:
+        """The limit as pydantic Field constraints (ge, le, multiple_of): JSON Schema states it too."""
+        return {"ge": self.lower, "le": self.upper, **({"multiple_of": 2} if self.even else {})}
 
+    def text(self) -> str:
+        unit = f" {self.unit}" if self.unit else ""
+        return f"[{_num(self.lower)}, {_num(self.upper)}]{unit}" + (", even" if self.even else "")
+
+
+# --- sizes -------------------------------------------------------------------
 SIMULATE_POINTS = Limit(8, 100_000)  # simulate --points: crank angles of one turn
 SWEEP_POINTS = Limit(8, 3600)  # sweep --points: crank angles per run
-SWEEP_COUNT = Limit(2, 1000)  # sweep --values START:STOP:COUNT
+SWEEP_COUNT = Limit(2, 1000)  # sweep --values START:STOP:COUNT, loads --sweep-frequency A:B:N
 CAM_NODES = Limit(16, 4000, even=True)  # cam.nodes and cam --nodes
 CAM_HARMONICS = Limit(1, 120)  # cam.harmonics
 MARCH_STEPS = Limit(8, 20_000)  # cam.march_steps
 SOLVER_NODES = Limit(8, 2000)  # solver.nodes
 SOLVER_STARTS = Limit(1, 200)  # solver.starts
-YIELD_SAMPLES = Limit(100, 10_000_000)  # tolerances.samples and yield --samples
+LOADS_NODES = Limit(16, 20_000, even=True)  # loads.operating.nodes: collocation nodes over one turn
+# tolerances.samples and yield --samples: 1,000,000 builds take about 1 GB and a minute (issue 16);
+# the 10,000,000 allowed before would have needed about 10 GB.
+YIELD_SAMPLES = Limit(100, 1_000_000)
+KEEP_SAMPLES = Limit(0, 1_000_000)  # yield --keep-samples: rows of samples.csv (and points of its scatter)
+
+# --- physical ranges (the loads model answers inside them in bounded time) ----
+FREQUENCY_HZ = Limit(1.0, 200.0, unit="Hz")  # loads.operating.frequency_hz, --frequency, --sweep-frequency
+VOLTAGE = Limit(0.01, 48.0, unit="V")  # loads.operating.voltage, --voltage
+STRING_STIFFNESS = Limit(0.01, 10_000.0, unit="N/mm")  # loads.string.stiffness
+WAVEFORM_FLAP_DEG = Limit(-360.0, 360.0, unit="deg")  # flap_deg values of a --waveform file

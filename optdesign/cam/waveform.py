@@ -6,6 +6,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import UserError
+from ..limits import WAVEFORM_FLAP_DEG
 
 MIN_POINTS = 16
 
@@ -28,6 +29,9 @@ def load_waveform(path) -> tuple[np.ndarray, np.ndarray]:
     if not np.all(np.isfinite(data)):
         raise UserError(f"{path}: waveform has NaN or infinite values")
     a, f = data[:, 0], data[:, 1]
+    worst = f[np.argmax(np.abs(f))] if f.size else 0.0
+    if not WAVEFORM_FLAP_DEG.lower <= worst <= WAVEFORM_FLAP_DEG.upper:  # 1e300 would reach IPOPT (exit 3)
+        raise UserError(f"{path}: waveform flap_deg must lie in {WAVEFORM_FLAP_DEG.text()}, got {worst:g}")
     if a.size < MIN_POINTS:
         raise UserError(f"{path}: waveform has {a.size} points; at least {MIN_POINTS} are needed")
     if np.any(np.diff(a) <= 0):

@@ -54,9 +54,30 @@ class Constraint:
     # does not back it off. The built part's closure is judged instead.
     nominal: bool = False
 
+    @property
+    def relaxed_by(self) -> tuple[str, ...]:
+        """Problem-file settings that loosen this constraint (for failure messages)."""
+        return RELAXED_BY.get(self.name, ())
+
     def margin(self, q):
         v, b = self.value(q), self.bound(q)
         return b - v if self.sense == "<=" else v - b
+
+
+# The problem-file settings that loosen each constraint: a failure names them.
+RELAXED_BY = {
+    "bearing_width": ("envelope.D_width",),
+    "roller_width": ("envelope.D_width",),
+    "span": ("envelope.D_span",),
+    "collision": ("collision_margin",),
+    "wingtip_clearance": ("wing.redundancy", "stroke.tolerance_deg", "wing.clearance_reading"),
+    "flapping_span": ("envelope.D_flapping_span", "wing.length"),
+    "roller_min": ("manufacturing.r1_min",),
+    "bearing_min": ("manufacturing.r3_min",),
+    "stroke_min": ("stroke.target_deg", "stroke.tolerance_deg"),
+    "stroke_max": ("stroke.target_deg", "stroke.tolerance_deg"),
+    "string_reaches": ("bounds.L",),
+}
 
 
 def theta_allow_max_deg(problem: Problem, d, r1):

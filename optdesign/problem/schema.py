@@ -6,12 +6,25 @@ taken from the article's Table 1 (Ye et al. 2023), so a short file still
 states a complete problem.
 """
 
+import types
+import typing
 from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from ..design import objectives
-from ..limits import CAM_HARMONICS, CAM_NODES, MARCH_STEPS, SOLVER_NODES, SOLVER_STARTS, YIELD_SAMPLES
+from ..limits import (
+    CAM_HARMONICS,
+    CAM_NODES,
+    FREQUENCY_HZ,
+    LOADS_NODES,
+    MARCH_STEPS,
+    SOLVER_NODES,
+    SOLVER_STARTS,
+    STRING_STIFFNESS,
+    VOLTAGE,
+    YIELD_SAMPLES,
+)
 
 VARIABLES = ("r0", "r1", "r3", "d")  # the design search's unknowns
 OBJECTIVES = objectives.NAMES  # the table in design/objectives.py
@@ -22,11 +35,25 @@ class Strict(BaseModel):
 
     @field_validator("*", mode="before")
     @classmethod
-    def _no_booleans(cls, v):
-        """YAML reads yes/true as True, which pydantic would take for 1."""
+    def _strict_numbers(cls, v, info):
+        """YAML reads yes/true as True, which pydantic would take for 1, and
+        r0: "1.7" (a quoted number) as text, which pydantic would parse: a
+        number field takes numbers only."""
         if isinstance(v, bool):
             raise ValueError("booleans are not numbers")
+        if isinstance(v, str) and _numeric(cls.model_fields[info.field_name].annotation):
+            raise ValueError("must be a number, not text (remove the quotes)")
         return v
+
+
+def _numeric(annotation) -> bool:
+    """int, float, or either or None."""
+    if annotation in (int, float):
+        return True
+    if typing.get_origin(annotation) in (typing.Union, types.UnionType):
+        args = [a for a in typing.get_args(annotation) if a is not type(None)]
+        return bool(args) and all(a in (int, float) for a in args)
+    return False
 
 
 class DesignBlock(Strict):
@@ -136,7 +163,7 @@ class Cam(Strict):
     designs: list[Literal["optimum", "baseline", "robust"]] = Field(
         default_factory=lambda: ["optimum"], description="designs that make optimize gives a cam"
     )
-    nodes: int = Field(360, ge=CAM_NODES.lower, le=CAM_NODES.upper, description="crank nodes of the transcription (even)")
+    nodes: int = Field(360, **CAM_NODES.bounds(), description="crank nodes of the transcription (even)")
     harmonics: int = Field(6, ge=CAM_HARMONICS.lower, le=CAM_HARMONICS.upper, description="Fourier order K of the support function")
     stroke_tolerance_deg: float = Field(0.5, gt=0, description="cam stroke within this of the circle's [deg]")
     min_radius: float | None = Field(None, gt=0, description="the profile contains this disc [mm]; default 0.5 r1")
@@ -158,13 +185,6 @@ class Cam(Strict):
                      "(best constant offset) [deg]; beyond it the cam exits 3"),
     )
 
-    @field_validator("nodes")
-    @classmethod
-    def _even_nodes(cls, v):
-        if v % 2:
-            raise ValueError(f"nodes must be even, got {v}")
-        return v
-
 
 
 # --- loads (optdesign loads; model notes section 7) ----------------------------
@@ -173,7 +193,8 @@ class Cam(Strict):
 class StringLoad(Strict):
     """The drive strings as springs in tension only."""
 
-    stiffness: float = Field(20.0, gt=0, description="one loop's stiffness k = EA / length, frame compliance in series [N/mm]")
+    stiffness: float = Field(20.0, **STRING_STIFFNESS.bounds(),
+                             description="one loop's stiffness k = EA / length, frame compliance in series [N/mm]")
     pretension_um: float = Field(20.0, description="assembly pretension s0: stretch at the taut angle [um]")
     loss_factor: float = Field(0.05, ge=0, description="hysteresis loss factor of the string (viscous, at twice the crank frequency) [-]")
     smoothing_um: float = Field(0.5, gt=0, description="width of the smooth max(s, 0) [um]")
@@ -218,9 +239,10 @@ class Operating(Strict):
     """The operating point: a set crank frequency or a set motor voltage."""
 
     drive: Literal["frequency", "voltage"] = Field("frequency", description="set crank frequency, or set motor voltage")
-    frequency_hz: float = Field(10.0, gt=0, description="crank frequency (and the hysteresis' reference) [Hz]")
-    voltage: float = Field(2.0, gt=0, description="motor voltage under a voltage drive [V]")
-    nodes: int = Field(360, ge=16, le=20000, description="collocation nodes over one crank turn (even)")
+    frequency_hz: float = Field(10.0, **FREQUENCY_HZ.bounds(),
+                                description="crank frequency (and the hysteresis' reference) [Hz]")
+    voltage: float = Field(2.0, **VOLTAGE.bounds(), description="motor voltage under a voltage drive [V]")
+    nodes: int = Field(360, **LOADS_NODES.bounds(), description="collocation nodes over one crank turn (even)")
 
 
 class Loads(Strict):

@@ -47,15 +47,22 @@ def yield_record(problem: Problem, study: YieldStudy) -> dict:
     }
 
 
-def write_yield(out, problem: Problem, study: YieldStudy) -> dict:
+KEEP_SAMPLES = 100_000  # rows of samples.csv (and points of yield.pdf's scatter) unless told
+
+
+def write_yield(out, problem: Problem, study: YieldStudy, keep: int | None = None) -> dict:
+    """yield.json (every build counted), samples.csv and yield.pdf's scatter
+    (the first ``keep`` builds, default KEEP_SAMPLES: files a laptop opens)."""
     rec = yield_record(problem, study)
-    out.write_json("yield.json", rec)
     b = study.mc.builds
+    rows = min(b.P.shape[1], KEEP_SAMPLES if keep is None else keep)
+    rec["samples_csv_rows"] = rows
+    out.write_json("yield.json", rec)
     cols = {n: b.P[i] for i, n in enumerate(PARAMS)}
     cols.update(stroke_deg=b.stroke_deg, stuck_slack_peak_um=b.peak_um, closes=b.closes, passed=b.passed)
-    out.write_csv("samples.csv", cols)
+    out.write_csv("samples.csv", {k: np.asarray(v)[:rows] for k, v in cols.items()})
     with pdf_pages(out.path("yield.pdf")) as pages:
-        yield_pages(pages, problem, study)
+        yield_pages(pages, problem, study, rows)
     return rec
 
 
@@ -65,7 +72,7 @@ def _limits(problem: Problem, mc: YieldResult) -> list[float]:
     return [float(c.bound(None)) for c in judged(problem) if c.name in ("stroke_min", "stroke_max")]
 
 
-def yield_pages(pages, problem: Problem, study: YieldStudy) -> None:
+def yield_pages(pages, problem: Problem, study: YieldStudy, shown: int | None = None) -> None:
     mc, b = study.mc, study.mc.builds
     lo, hi = mc.interval
     fig, (a1, a2) = new_figure(1, 2)
@@ -92,9 +99,10 @@ def yield_pages(pages, problem: Problem, study: YieldStudy) -> None:
     i, j = PARAMS.index(x), PARAMS.index(y)
     x0 = mc.design.as_vector()
     fig, ax = new_figure(figsize=(8.27, 6.5))
+    first = np.arange(ok.size) < (ok.size if shown is None else shown)  # the builds samples.csv holds
     for mask, colour, label in ((ok, "C2", "passes"), (~ok, "C3", "fails")):
-        ax.plot(1e3 * (b.P[i, mask] - x0[i]), 1e3 * (b.P[j, mask] - x0[j]), ".", ms=2, color=colour,
-                label=f"{label} ({int(mask.sum())})")
+        ax.plot(1e3 * (b.P[i, mask & first] - x0[i]), 1e3 * (b.P[j, mask & first] - x0[j]), ".", ms=2,
+                color=colour, label=f"{label} ({int(mask.sum())})", rasterized=True)
     share = study.first_order["constraints"].get(mc.limiting()[0], study.first_order["stroke"])["share"]
     ax.set_xlabel(f"error of {x} [µm] (first-order variance share {100 * share[x]:.0f} %)")
     ax.set_ylabel(f"error of {y} [µm] (first-order variance share {100 * share[y]:.0f} %)")

@@ -48,14 +48,24 @@ def write_optimize(out, o) -> str:
             f"(IPOPT {r.time_s:.1f} s)")
 
 
-def write_yield_result(out, problem, study) -> str:
+def write_yield_result(out, problem, study, keep: int | None = None) -> str:
+    """yield.json, samples.csv (its first ``keep`` builds) and yield.pdf."""
     from .robust_report import write_yield
 
-    rec = write_yield(out, problem, study)
+    rec = write_yield(out, problem, study, keep)
     lo, hi = rec["interval_95"]
     return (f"{problem.name} ({study.which}): yield {100 * rec['yield']:.2f} % [{100 * lo:.2f}, {100 * hi:.2f}] "
-            f"of {rec['samples']} builds, limited by {rec['limiting']['name']}; most influential: "
-            f"{', '.join(rec['most_influential'])} -> {out.target}")
+            f"of {rec['samples']} builds, {limited_by(problem, rec)} -> {out.target}")
+
+
+def limited_by(problem, rec) -> str:
+    """What limits the yield, or why nothing does (zero tolerances, no failing build)."""
+    t = problem.tolerances
+    if all(getattr(t, n) == 0 for n in ("r0", "r1", "r3", "d", "L")):
+        return "every tolerance is zero, so every build is the drawing (nothing limits it)"
+    if rec["yield"] >= 1:
+        return "no build fails (nothing limits it)"
+    return f"limited by {rec['limiting']['name']}; most influential: {', '.join(rec['most_influential'])}"
 
 
 def write_cam_result(out, r) -> str:
@@ -83,3 +93,11 @@ def march_warning(rec) -> str:
     if m.get("holds_the_stroke", True):
         return ""
     return f" (the march does NOT hold the stroke: {m['stroke_change_deg']:+.2f} deg, beyond cam.stroke_tolerance_deg)"
+
+
+def write_animation_result(out, r) -> str:
+    """mechanism.gif of an animate stage result (pipeline.AnimationResult)."""
+    from .animate import write_animation
+
+    n = write_animation(out.path("mechanism.gif"), r.frames, r.title)
+    return f"{r.problem.name}: {n} frames, {r.roller} rollers ({r.which}) -> {out.target / 'mechanism.gif'}"

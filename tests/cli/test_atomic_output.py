@@ -12,7 +12,7 @@ import pytest
 import yaml
 
 from optdesign.cli import main
-from optdesign.report.output import SLOW_COMMIT, OutputDir, recover
+from optdesign.output import SLOW_COMMIT, OutputDir, recover
 from tests.conftest import PROBLEMS, ROOT
 
 STEPS = ("staged", "old-moved-aside", "new-in-place", "old-removed")

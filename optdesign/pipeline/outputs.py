@@ -1,0 +1,89 @@
+"""The output-ownership tables: what each command writes into its folder, and
+what it keeps of the old one. Every rule about which results folder a command
+may replace is read from here (by the CLI, run-all and OutputDir's checks),
+so adding a command or a file is one row.
+
+``RESULTS/<name>/`` is shared: simulate, optimize and run-all write its top
+level; each other command writes its own subfolder (``UNITS``), which the
+shared-folder commands keep as they found it. A command may always replace a
+folder that it made itself, and refuses one that holds what no command of its
+row writes or keeps (a user's notes, the results root): nothing is deleted
+that another command wrote.
+"""
+
+import fnmatch
+from contextlib import contextmanager
+from dataclasses import dataclass
+
+from ..errors import SolveFailed
+from ..output import OutputDir, keep_all_but, keep_matching
+
+
+@dataclass(frozen=True)
+class Writes:
+    """One command's share of the results: its default folder under
+    ``RESULTS/<name>/`` (a format of the command's choices; "" is the
+    problem's folder itself) and the top-level names it writes there."""
+
+    folder: str
+    files: tuple[str, ...]
+
+
+FAILURE = "failure.json"  # what every command writes instead when it exits 3
+
+WRITES = {
+    "simulate": Writes("", ("kinematics.csv", "kinematics.pdf", "summary.json")),
+    "optimize": Writes("", ("design.json", "report.pdf", "tradeoff.csv", "region_*.pdf", "figure5_replica.pdf",
+                            "kinematics.csv", "kinematics.pdf", "summary.json", "baseline", FAILURE)),
+    "sweep": Writes("sweep-{param}", ("sweep.csv", "fit.json", "sweep.pdf", FAILURE)),
+    "cam": Writes("cam-{design}", ("profile.csv", "profile.dxf", "profile.svg", "summary.json", "cam.pdf", FAILURE)),
+    "loads": Writes("loads-{design}-{roller}{sweep}", ("loads.csv", "summary.json", "loads.pdf", "sweep.csv",
+                                                       "sweep.pdf", FAILURE)),
+    "yield": Writes("yield-{design}", ("yield.json", "samples.csv", "yield.pdf", FAILURE)),
+    "animate": Writes("animation-{design}-{roller}", ("mechanism.gif", FAILURE)),
+}
+# The subfolders of RESULTS/<name>/ that each belong to one command's run.
+UNITS = tuple(sorted({w.folder.split("{")[0] + "*" for w in WRITES.values() if w.folder}))
+# run-all writes optimize's files and its steps' subfolders (cam-<design>/, loads-<design>-<roller>/).
+WRITES["run-all"] = Writes("", (*WRITES["optimize"].files, "cam-*", "loads-*"))
+
+# What each command carries over from its old folder (the rest of the old set goes).
+KEEPS = {
+    "simulate": keep_all_but(*WRITES["simulate"].files),  # it shares the folder: only its own files are new
+    "optimize": keep_matching(*UNITS),
+    "run-all": keep_matching(*UNITS),  # what run-all does not write this time stays: never deleted
+}
+
+# The names that mark a folder as optdesign's (a folder holding none of them is
+# a user's, never replaced): every literal file name of the table.
+MARKERS = tuple(sorted({n for w in WRITES.values() for n in w.files if "." in n and not any(c in n for c in "*?[")}))
+
+
+def owns(command: str) -> tuple[str, ...]:
+    return WRITES[command].files
+
+
+def default_folder(command: str, **choices) -> str:
+    """The command's folder under RESULTS/<name>/, e.g. default_folder("cam", design="robust")."""
+    return WRITES[command].folder.format(**choices)
+
+
+def is_unit(name: str) -> bool:
+    return any(fnmatch.fnmatchcase(name, u) for u in UNITS)
+
+
+def results_folder(command: str, target) -> OutputDir:
+    """The OutputDir of ``command`` at ``target``, with its row's rules."""
+    return OutputDir(target, keep=KEEPS.get(command), owns=owns(command), ours=MARKERS)
+
+
+@contextmanager
+def failing_with_record(out: OutputDir, problem: str, stage: str):
+    """Exit 3 always leaves failure.json (over the old set), never nothing."""
+    try:
+        yield out
+    except SolveFailed as exc:
+        if not out.failed:
+            out.fail_with(FAILURE, {"problem": problem, "success": False, "stage": stage, "message": str(exc)})
+            raise SolveFailed(f"{exc} (details: {out.target / FAILURE})") from exc
+        raise

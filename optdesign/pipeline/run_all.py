@@ -1,0 +1,238 @@
+"""run-all: for each problem file, the steps of ``STEPS`` in order into the
+problem's folder, which is committed as ONE unit: all of it is new, or none of
+it (a failure commits only failure.json over the old set).
+
+A step is ``Step(name, function, writes)``: function(run) runs its stage
+(reading upstream results from ``run.results``, e.g. ``run.results["optimize"]``,
+when that step ran in the same pass), stores its result in ``run.results[name]``,
+writes into ``run.out`` (``run.out.sub("folder")`` for a subfolder) and returns
+its message line(s); ``writes`` are the top-level names it writes. Adding a
+stage to run-all is one line in ``STEPS``. What the steps that run do not
+write stays as it was: other commands' subfolders, and the files of steps left
+out by ``stages``.
+
+Problems run one after another (``jobs=1``) or in a process pool; each
+problem's bytes are the same either way, and so is the printed output (in file
+order).
+"""
+
+import multiprocessing
+import os
+import signal
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .. import options, output
+from ..errors import SolveFailed, UserError
+from ..model import GeometryError
+from ..output import OutputDir, keep_matching
+from ..problem import Problem, load_problem
+from .outputs import FAILURE, MARKERS, UNITS, WRITES
+from .stages import loads, optimize, synthesise_cam
+
+
+@dataclass
+class Run:
+    """One problem's pass through the steps."""
+
+    problem: Problem
+    out: OutputDir  # the problem's folder, committed as one unit
+    results: dict = field(default_factory=dict)  # step name -> its result
+
+
+@dataclass(frozen=True)
+class Step:
+    name: str
+    run: Callable  # Run -> message line(s)
+    writes: tuple[str, ...]  # top-level names (patterns) it writes into the problem's folder
+
+
+def optimize_step(run: Run) -> str:
+    from ..report.stages import write_optimize
+
+    o = optimize(run.problem)
+    run.results["optimize"] = o
+    return write_optimize(run.out, o)
+
+
+def cam_step(run: Run) -> str:
+    from ..report.stages import write_cam_result
+
+    lines = []
+    for which in run.problem.cam.designs:
+        r = synthesise_cam(run.problem, which, run.results.get("optimize"))
+        run.results[f"cam-{which}"] = r
+        lines.append(write_cam_result(run.out.sub(f"cam-{which}"), r))
+    return "\n".join(lines)
+
+
+def loads_step(run: Run) -> str:
+    """Loads at the problem's operating point: baseline and optimum, circle and cam."""
+    from ..report.stages import write_loads_result
+
+    lines = []
+    for which in ("baseline", "optimum"):
+        for roller in ("circle", "cam"):
+            cam = run.results.get(f"cam-{which}")
+            r = loads(run.problem, which, roller, run.results.get("optimize"),
+                      cam_outcome=cam.outcome if cam and roller == "cam" else None)
+            lines.append(write_loads_result(run.out.sub(f"loads-{which}-{roller}"), r))
+    return "\n".join(lines)
+
+
+STEPS = [
+    Step("optimize", optimize_step, WRITES["optimize"].files),
+    Step("cam", cam_step, ("cam-*",)),
+    Step("loads", loads_step, ("loads-*",)),
+    # TODO(codesign, issue 13): the codesign branch adds its step here, one line:
+    # Step("codesign", codesign_step, ("codesign-*",)), and "codesign-*" to WRITES["run-all"].
+]
+RUN_ALL = STEPS  # the name before the split
+STAGE_NAMES = tuple(s.name for s in STEPS)
+
+
+def steps_named(names) -> list[Step]:
+    """The steps ``names`` (a list, or "optimize,cam"), in run-all's order; an unknown one is a UserError."""
+    if names is None:
+        return list(STEPS)
+    if isinstance(names, str):
+        names = [n.strip() for n in names.split(",")]
+    unknown = [n for n in names if n not in STAGE_NAMES]
+    if unknown or not names:
+        raise UserError(f"--stages {','.join(names)!s}: unknown stage {', '.join(unknown) or '(none given)'}; "
+                        f"use some of {','.join(STAGE_NAMES)}")
+    return [s for s in STEPS if s.name in names]
+
+
+def _keep(steps: list[Step]):
+    """What a pass keeps of the old folder: every unit, and all that its steps do not write."""
+    units, written = keep_matching(*UNITS), keep_matching(*(w for s in steps for w in s.writes))
+    return lambda name: units(name) or not written(name)
+
+
+def run_problem(path, results_root, steps=None) -> list[str]:
+    """The steps on one problem file into RESULTS/<name>/; its message lines."""
+    problem = load_problem(path)
+    steps = list(steps or STEPS)
+    lines = []
+    with OutputDir(Path(results_root) / problem.name, keep=_keep(steps), owns=WRITES["run-all"].files,
+                   ours=MARKERS) as out:
+        run = Run(problem, out)
+        for step in steps:
+            try:
+                lines.append(step.run(run))
+            except SolveFailed as exc:
+                if not out.failed:  # the old set stays, with what broke
+                    out.fail_with(FAILURE, {"problem": problem.name, "success": False,
+                                            "stage": step.name, "message": str(exc)})
+                raise
+    return lines
+
+
+def _named(path, exc):
+    """``exc`` with the problem file in its message (once)."""
+    if str(path) in str(exc):
+        return exc
+    try:
+        return type(exc)(f"{path}: {exc}")
+    except TypeError:
+        return exc
+
+
+def _one(path, results_root, steps) -> tuple[list[str], Exception | None]:
+    try:
+        return run_problem(path, results_root, steps), None
+    except (UserError, SolveFailed, GeometryError) as exc:
+        return [], _named(path, exc)
+
+
+def _worker_start() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # idle workers ignore Ctrl-C; a task takes it
+
+
+def _worker_task(path, results_root, stage_names, opts: options.Options):
+    """One problem in a worker: (lines, error, folders committed)."""
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with options.using(opts):
+            lines, exc = _one(path, results_root, steps_named(stage_names))
+        return lines, exc, [str(p) for p in output.COMMITTED]
+    finally:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        output.COMMITTED.clear()
+
+
+def default_jobs(problems: int) -> int:
+    return max(1, min(os.cpu_count() or 1, problems))
+
+
+def run_all(folder, results_root, echo=print, *, jobs: int | None = None, stages=None) -> list:
+    """Every *.yaml in ``folder``: [(path, error or None)]. A bad or failing
+    problem does not stop the rest; an interrupt stops all. ``jobs``: worker
+    processes (default min(cores, problems); 1 runs here); ``stages``: the
+    step names to run (default all)."""
+    steps = steps_named(stages)
+    files = sorted(Path(folder).glob("*.yaml"))
+    if not files:
+        raise UserError(f"{folder}: no *.yaml problem files")
+    jobs = default_jobs(len(files)) if jobs is None else jobs
+    if jobs < 1:
+        raise UserError(f"-j {jobs}: must be at least 1")
+    outcomes = []
+    if jobs == 1 or len(files) == 1:
+        for path in files:
+            lines, exc = _one(path, results_root, steps)
+            for line in lines:
+                echo(line)
+            outcomes.append((path, exc))
+        return outcomes
+    names = [s.name for s in steps]
+    context = multiprocessing.get_context("forkserver" if "forkserver" in multiprocessing.get_all_start_methods()
+                                          else "spawn")
+    pool = ProcessPoolExecutor(min(jobs, len(files)), mp_context=context, initializer=_worker_start)
+    futures = [pool.submit(_worker_task, str(p), str(results_root), names, options.current()) for p in files]
+    try:
+        for path, future in zip(files, futures, strict=True):
+            lines, exc, committed = _result(future)
+            output.COMMITTED.extend(Path(c) for c in committed)
+            for line in lines:
+                echo(line)
+            outcomes.append((path, exc))
+    except KeyboardInterrupt:
+        _stop(pool, futures)
+        raise
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+    return outcomes
+
+
+def _result(future):
+    try:
+        return future.result()
+    except output.InterruptedAfterCommit as exc:  # a worker committed, then stopped
+        output.COMMITTED.append(Path(str(exc)))
+        raise KeyboardInterrupt from None
+
+
+def _stop(pool: ProcessPoolExecutor, futures) -> None:
+    """Ctrl-C: no new problem starts, running ones get SIGINT (they write
+    nothing new); what a worker committed before it stopped is recorded."""
+    for f in futures:
+        f.cancel()
+    for pid in list(getattr(pool, "_processes", {}) or {}):
+        try:
+            os.kill(pid, signal.SIGINT)
+        except ProcessLookupError:
+            pass
+    for f in futures:
+        if f.cancelled():
+            continue
+        try:
+            _, _, committed = f.result()
+            output.COMMITTED.extend(Path(c) for c in committed)
+        except output.InterruptedAfterCommit as exc:
+            output.COMMITTED.append(Path(str(exc)))
+        except BaseException:  # noqa: BLE001, S110 (interrupted or failed: nothing of it committed)
+            pass

@@ -1,0 +1,178 @@
+"""The pipeline's stages as library functions, for the command line and
+notebooks alike.
+
+A stage takes a Problem (and a design or an upstream result) and returns a
+result object; it writes nothing. The writers in optdesign/report/stages.py
+write a result into an OutputDir and return the one line the CLI prints.
+Logs and progress bars follow ``optdesign.options`` (set once, by the CLI or
+a notebook's ``with using(Options(verbose=True)):``), not arguments.
+"""
+
+import importlib.util
+from dataclasses import dataclass
+
+from .. import options
+from ..design.optimize import Outcome
+from ..design.optimize import design_search as _design_search
+from ..design.optimize import optimize as _optimize
+from ..errors import SolveFailed, UserError
+from ..model import Design, Kinematics
+from ..problem import Problem, design_of
+
+DEFAULT_SIMULATE_POINTS = 3600  # crank angles of simulate's default turn (and of every judged design)
+DEFAULT_SWEEP_POINTS = 720  # crank angles per run of a sweep
+
+
+def bar(desc: str):
+    """``items -> items`` behind a progress bar when the options ask for one."""
+    return lambda items: options.progress(items, desc)
+
+
+def _verbose() -> bool:
+    return options.current().verbose
+
+
+def simulate(problem: Problem, design: Design | None = None, points: int = DEFAULT_SIMULATE_POINTS) -> Kinematics:
+    """Kinematics of ``design`` (default: the problem's baseline)."""
+    from ..model import simulate as simulate_design
+
+    return simulate_design(design or design_of(problem), points)
+
+
+def sweep(problem: Problem, param: str, values, points: int = DEFAULT_SWEEP_POINTS, design=None):
+    """Simulate the design (default: the baseline) over values of one parameter."""
+    from ..model.sweep import sweep as sweep_design
+
+    return sweep_design(design or design_of(problem), param, values, points, bar(f"sweep {param}"))
+
+
+def design_search(problem: Problem):
+    """The multi-start search of the problem's objective (a SolveResult)."""
+    return _design_search(problem, bar(f"{problem.name}: starts"), _verbose())
+
+
+def optimize(problem: Problem) -> Outcome:
+    """The design search, then the exact model's judgement of optimum and baseline."""
+    return _optimize(problem, bar(f"{problem.name}: starts"), _verbose())
+
+
+@dataclass
+class CamResult:
+    problem: Problem
+    which: str  # "baseline" or "optimum"
+    method: str  # whose profile is exported: "transcription" or "march"
+    outcome: object  # cam.run.CamOutcome
+
+    @property
+    def title(self) -> str:
+        return f"{self.problem.name} ({self.which})"
+
+
+def design_for(problem: Problem, which: str, upstream: Outcome | None = None) -> Design:
+    """The baseline, the nominal optimum, or the robust design (from
+    ``upstream`` when given); a search that fails raises SolveFailed."""
+    from ..design.robust import robust_search
+
+    if which == "baseline":
+        return design_of(problem)
+    if which not in ("optimum", "robust"):
+        raise UserError(f"--design {which!r}: use baseline, optimum or robust")
+    result = upstream.result if upstream is not None else design_search(problem)
+    if not result.success:
+        raise SolveFailed(f"{problem.name}: no optimum: {result.message}")
+    if which == "optimum":
+        return result.design
+    found = upstream.robust.search if upstream is not None else robust_search(problem, result.design, verbose=_verbose())
+    if not found.success:
+        raise SolveFailed(f"{problem.name}: no robust design: {found.message}")
+    return found.point.design
+
+
+def yield_of(problem: Problem, which: str = "optimum", samples: int | None = None, upstream: Outcome | None = None):
+    """The yield stage: Monte Carlo of the ``which`` design under the
+    problem's tolerances, with first-order variance shares (design.yield_.YieldStudy)."""
+    from ..design.yield_ import yield_study
+
+    design = design_for(problem, which, upstream)
+    return yield_study(problem, design, which, samples, bar(problem.name))
+
+
+def synthesise_cam(problem: Problem, which: str = "baseline", upstream: Outcome | None = None, *,
+                   method: str = "transcription", nodes: int | None = None, point_bearing: bool = False,
+                   waveform=None, waveform_tolerance: float | None = None) -> CamResult:
+    """The cam stage: transcription and march for the ``which`` design, each
+    judged by the forward simulator. ``waveform``: (alpha, flap) [rad], as
+    cam.waveform.load_waveform reads it; ``waveform_tolerance`` [deg] overrides
+    cam.waveform_tolerance_deg (the verdict: ``result.outcome.check_waveform``)."""
+    from ..cam.run import cam_spec, run_cam
+
+    design = design_for(problem, which, upstream)
+    spec = cam_spec(problem, design, nodes, point_bearing, waveform)
+    return CamResult(problem, which, method, run_cam(problem, design, spec, _verbose(), waveform_tolerance))
+
+
+def with_settings(problem: Problem, **sections) -> Problem:
+    """A copy of ``problem`` with some settings changed and validated again,
+    e.g. with_settings(p, solver={"starts": 2}, cam={"nodes": 72})."""
+    from ..problem import parse_problem
+
+    data = problem.model_dump(exclude_unset=True)
+    for section, changes in sections.items():
+        data[section] = {**data.get(section, {}), **changes} if isinstance(changes, dict) else changes
+    return parse_problem(data, f"{problem.name} (with_settings)")
+
+
+def plot_kinematics(k: Kinematics, title: str = ""):
+    """The kinematics page of simulate's PDF as a matplotlib Figure."""
+    from ..report.kinematics import plot_kinematics_page
+
+    class Keep(list):  # stands in for the PDF that the page is saved to
+        savefig = list.append
+
+    figures = Keep()
+    plot_kinematics_page(figures, k, title or "kinematics")
+    return figures[0]
+
+
+def loads(problem: Problem, which: str = "baseline", roller: str = "circle", upstream: Outcome | None = None, *,
+          frequency=None, voltage=None, sweep=None, cam_outcome=None):
+    """The loads stage (optdesign/loads/run.py): a LoadsResult, or a list of them over ``sweep`` [Hz]."""
+    from ..loads.run import loads as run_loads
+    from ..loads.run import sweep_frequency
+
+    design = design_for(problem, which, upstream)
+    if sweep is not None:
+        return sweep_frequency(problem, design, sweep, which, roller, bar(f"{problem.name}: loads"),
+                               verbose=_verbose())
+    return run_loads(problem, design, which, roller, frequency, voltage, verbose=_verbose(),
+                     cam_outcome=cam_outcome)
+
+
+@dataclass
+class AnimationResult:
+    problem: Problem
+    which: str
+    roller: str
+    frames: object  # report.animate.MechanismFrames
+
+    @property
+    def title(self) -> str:
+        return f"{self.problem.name} ({self.which})"
+
+
+def animate(problem: Problem, which: str = "baseline", roller: str = "circle",
+            upstream: Outcome | None = None) -> AnimationResult:
+    """The animate stage: the frames of mechanism.gif (the writer is report.stages.write_animation_result)."""
+    from ..report.animate import animation_frames
+
+    design = design_for(problem, which, upstream)
+    return AnimationResult(problem, which, roller, animation_frames(problem, design, roller, _verbose()))
+
+
+def codesign(problem: Problem, *args, **kwargs):
+    """The co-design stage (issue 13): optdesign.codesign.codesign, when this build has it."""
+    if importlib.util.find_spec("optdesign.codesign") is None:
+        raise UserError("codesign: not available in this build (optdesign.codesign is missing)")
+    from ..codesign import codesign as run_codesign  # optional module, not a cycle: layer 8 below this one
+
+    return run_codesign(problem, *args, **kwargs)
