@@ -3,7 +3,7 @@
 (``outputs``). Layer 10: it may import every layer below it."""
 
 from .outputs import KEEPS, MARKERS, UNITS, WRITES, default_folder, failing_with_record, owns, results_folder
-from .run_all import RUN_ALL, STAGE_NAMES, STEPS, Run, Step, run_all, run_problem, steps_named
+from .runall import RUN_ALL, STAGE_NAMES, STEPS, Run, Step, run_all, run_problem, steps_named
 from .stages import (
     DEFAULT_SIMULATE_POINTS,
     DEFAULT_SWEEP_POINTS,

@@ -1,0 +1,44 @@
+"""Exit 3 always leaves failure.json over the old set (issue 16, defect 10)."""
+
+import json
+
+import pytest
+import yaml
+
+import optdesign.pipeline as pipeline
+from optdesign.cli import main
+from optdesign.errors import SolveFailed
+from tests.conftest import TABLE2
+
+
+def unreachable(*args, **kwargs):
+    raise SolveFailed("p: no robust design: no back-off reaches the target yield")
+
+
+@pytest.mark.parametrize("args,stage,folder", [
+    (["yield", "--design", "robust"], "yield_of", "yield-robust"),
+    (["cam", "--design", "robust"], "synthesise_cam", "cam-robust"),
+    (["loads", "--voltage", "0.01"], "loads", "loads-baseline-circle"),
+    (["animate", "--design", "robust"], "animate", "animation-robust-circle"),
+])
+def test_a_failed_stage_writes_failure_json_and_exits_3(tmp_path, capsys, monkeypatch, args, stage, folder):
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": TABLE2}))
+    monkeypatch.setattr(pipeline, stage, unreachable)
+    assert main([args[0], str(f), *args[1:], "--results", str(tmp_path / "r")]) == 3
+    err = capsys.readouterr().err
+    record = tmp_path / "r" / "p" / folder / "failure.json"
+    assert len(err.strip().splitlines()) == 1 and str(record) in err, err
+    rec = json.loads(record.read_text())
+    assert rec["success"] is False and "no robust design" in rec["message"] and rec["stage"] == args[0]
+
+
+def test_a_failure_keeps_the_old_set_beside_the_record(tmp_path, monkeypatch):
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": TABLE2}))
+    target = tmp_path / "y"
+    target.mkdir()
+    (target / "yield.json").write_text("old\n")
+    monkeypatch.setattr(pipeline, "yield_of", unreachable)
+    assert main(["yield", str(f), "-o", str(target)]) == 3
+    assert (target / "yield.json").read_text() == "old\n" and (target / "failure.json").exists()

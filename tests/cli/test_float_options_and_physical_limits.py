@@ -1,0 +1,98 @@
+"""Every float option is finite and within stated limits; frequency, voltage,
+string stiffness and the node counts have limits in limits.py that the schema
+states too (issue 16, defects 6-8, and the leftovers: quoted numbers, 1e300 in
+a waveform, the sample limit). Beyond them: exit 2, one line, nothing written."""
+
+import pytest
+import yaml
+
+from optdesign import limits
+from optdesign.cli import main
+from optdesign.problem.schema import Problem
+from tests.conftest import PROBLEMS, TABLE2
+
+YE = str(PROBLEMS / "ye2023.yaml")
+
+
+@pytest.mark.parametrize("args,message", [
+    (["loads", YE, "--frequency", "nan"], "--frequency: must be a finite number between 1 and 200 Hz, got nan"),
+    (["loads", YE, "--frequency", "inf"], "--frequency: must be a finite number"),
+    (["loads", YE, "--frequency", "0.01"], "--frequency: must be between 1 and 200 Hz, got 0.01"),  # hung
+    (["loads", YE, "--voltage", "nan"], "--voltage: must be a finite number"),
+    (["loads", YE, "--voltage=-inf"], "--voltage: must be a finite number"),
+    (["loads", YE, "--voltage", "1e6"], "--voltage: must be between 0.01 and 48 V"),
+    (["loads", YE, "--sweep-frequency", "1e-9:1e-8:2"], "START: must be between 1 and 200 Hz"),  # ran 10 min
+    (["loads", YE, "--sweep-frequency", "10:nan:3"], "need finite START != STOP"),
+    (["cam", YE, "--waveform-tolerance", "nan"], "--waveform-tolerance must be in (0, 180] deg"),
+    (["yield", YE, "--samples", "10000000"], "--samples: must be between 100 and 1000000"),  # 10 GB
+    (["yield", YE, "--keep-samples", "-1"], "--keep-samples: must be between 0 and 1000000"),
+    (["sweep", YE, "--param", "d", "--values", "nan:11:3"], "need finite START != STOP"),
+])
+def test_float_and_size_options_beyond_their_limits_exit_2(tmp_path, capsys, args, message):
+    assert main([*args, "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1, err
+    assert list(tmp_path.iterdir()) == []
+
+
+def variant(tmp_path, **sections):
+    data = {"name": "p", "design": dict(TABLE2)}
+    for key, value in sections.items():
+        data[key] = value
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump(data))
+    return f
+
+
+@pytest.mark.parametrize("sections,field", [
+    ({"loads": {"operating": {"nodes": 17}}}, "loads.operating.nodes: Input should be a multiple of 2"),
+    ({"cam": {"nodes": 17}}, "cam.nodes: Input should be a multiple of 2"),
+    ({"loads": {"string": {"stiffness": 1e9}}}, "loads.string.stiffness: Input should be less than or equal to"),
+    ({"loads": {"operating": {"frequency_hz": 0.01}}}, "loads.operating.frequency_hz"),
+    ({"loads": {"operating": {"voltage": 1000.0}}}, "loads.operating.voltage"),
+    ({"design": {**TABLE2, "r0": "1.7"}}, "design.r0: Value error, must be a number, not text"),
+    ({"solver": {"starts": "8"}}, "solver.starts: Value error, must be a number"),
+])
+@pytest.mark.parametrize("command", ["simulate", "loads"])
+def test_every_command_refuses_a_field_beyond_its_limit_naming_the_file(tmp_path, capsys, sections, field, command):
+    """Defect 8: nodes 17 passed simulate's schema; loads refused it without the file."""
+    f = variant(tmp_path, **sections)
+    assert main([command, str(f), "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert f"{f}: {field}" in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "o").exists()
+
+
+def test_the_schema_states_the_physical_limits_and_the_even_node_counts():
+    defs = Problem.model_json_schema()["$defs"]
+    for section, field, limit in (("Operating", "frequency_hz", limits.FREQUENCY_HZ),
+                                  ("Operating", "voltage", limits.VOLTAGE),
+                                  ("StringLoad", "stiffness", limits.STRING_STIFFNESS),
+                                  ("Operating", "nodes", limits.LOADS_NODES),
+                                  ("Cam", "nodes", limits.CAM_NODES)):
+        prop = defs[section]["properties"][field]
+        assert (prop["minimum"], prop["maximum"]) == (limit.lower, limit.upper), (section, field)
+    assert defs["Operating"]["properties"]["nodes"]["multipleOf"] == 2
+    assert defs["Cam"]["properties"]["nodes"]["multipleOf"] == 2
+
+
+def test_a_float_limit_refuses_nan_and_infinities():
+    for bad in (float("nan"), float("inf"), -float("inf")):
+        with pytest.raises(Exception, match="finite"):
+            limits.FREQUENCY_HZ.check(bad, "f")
+    assert limits.FREQUENCY_HZ.check(10.0, "f") == 10.0
+
+
+def test_no_allowed_sample_count_needs_more_than_2_gb():
+    """1,000,000 builds measured about 1.0 GB (issue 16); the limit stays there."""
+    assert limits.YIELD_SAMPLES.upper <= 1_000_000
+
+
+def test_a_waveform_of_huge_values_is_exit_2_not_an_ipopt_failure(tmp_path, capsys):
+    w = tmp_path / "w.csv"
+    rows = ["alpha_deg,flap_deg"] + [f"{a},{1e300 if a == 90 else 10.0}" for a in range(0, 360, 10)]
+    w.write_text("\n".join(rows) + "\n")
+    assert main(["cam", YE, "--waveform", str(w), "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "flap_deg must lie in [-360, 360] deg, got 1e+300" in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "o").exists()

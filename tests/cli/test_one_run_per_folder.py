@@ -1,0 +1,30 @@
+"""One lock per results folder: a second run into a folder that is being
+written is refused before any work, never silently the later commit."""
+
+import yaml
+
+from optdesign.cli import main
+from optdesign.output import OutputDir
+from tests.conftest import TABLE2
+
+
+def test_a_second_run_into_a_folder_being_written_is_refused(tmp_path, capsys):
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": TABLE2}))
+    target = tmp_path / "same"
+    with OutputDir(target) as first:  # e.g. an optimize still running
+        first.write_json("summary.json", {"first": True})
+        assert main(["simulate", str(f), "--points", "64", "-o", str(target)]) == 2
+        err = capsys.readouterr().err
+        assert "another optdesign run is writing it" in err and len(err.strip().splitlines()) == 1, err
+    assert (target / "summary.json").read_text().strip() == '{\n  "first": true\n}'.strip()
+    assert main(["simulate", str(f), "--points", "64", "-o", str(target)]) == 0  # free again
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["p.yaml", "same"]  # no lock file left
+
+
+def test_a_run_into_a_subfolder_of_a_folder_being_written_is_refused(tmp_path, capsys):
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": TABLE2}))
+    with OutputDir(tmp_path / "r" / "p"):  # run-all on problem p
+        assert main(["simulate", str(f), "--points", "64", "-o", str(tmp_path / "r" / "p" / "sub")]) == 2
+        assert "another optdesign run is writing it" in capsys.readouterr().err
