@@ -1,0 +1,59 @@
+"""Ctrl-C at any moment of loads, yield, cam, animate and run-all: exit 130,
+one line, nothing new on disk (issue 16, defect 4). Real processes and signals."""
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from tests.conftest import PROBLEMS, ROOT
+
+SOLVING = "iter    objective"  # IPOPT's iteration header (shown with -v)
+LOADS_XFAIL = pytest.mark.xfail(strict=False, reason="loads/periodic.py calls nlpsol around the Ctrl-C guard "
+                                                     "until the solvers branch (issue 15, item 2) lands")
+
+
+def command(name, tmp_path):
+    f = tmp_path / "ye2023.yaml"
+    shutil.copy(PROBLEMS / "ye2023.yaml", f)
+    out = ["-o", str(tmp_path / "out")]
+    return {
+        "loads": ["loads", str(f), *out],
+        "yield": ["yield", str(f), "--design", "optimum", "--samples", "2000", *out],
+        "cam": ["cam", str(f), *out],
+        "animate": ["animate", str(f), "--roller", "cam", *out],
+        "run-all": ["run-all", str(tmp_path), "--results", str(tmp_path / "out")],
+    }[name]
+
+
+def interrupt(args, after_s, timeout=300):
+    """Start `optdesign -v ARGS`; SIGINT ``after_s`` past IPOPT's first iteration header: (rc, stderr)."""
+    p = subprocess.Popen([sys.executable, "-u", "-m", "optdesign", "-v", *args], cwd=ROOT,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        for line in p.stdout:
+            if SOLVING in line:
+                time.sleep(after_s)
+                p.send_signal(signal.SIGINT)
+                break
+        p.stdout.read()
+        err = p.stderr.read()
+        return p.wait(timeout=timeout), err
+    finally:
+        if p.poll() is None:
+            os.kill(p.pid, signal.SIGKILL)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("after_s", [0.05, 0.6, 2.5])
+@pytest.mark.parametrize("name", [pytest.param("loads", marks=LOADS_XFAIL), "yield", "cam", "animate", "run-all"])
+def test_ctrl_c_gives_exit_130_one_line_and_nothing_new(tmp_path, name, after_s):
+    args = command(name, tmp_path)
+    rc, err = interrupt(args, after_s)
+    assert rc == 130, err
+    assert len(err.strip().splitlines()) == 1 and "interrupted" in err and "nothing written" in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ye2023.yaml"]  # no output, staging or lock
