@@ -115,6 +115,7 @@ def cmd_run_all(args) -> int:
 def cmd_cam(args) -> int:
     from . import pipeline
     from .cam.waveform import load_waveform
+    from .pipeline.outputs import FAILURE
     from .report.stages import write_cam_result
 
     problem = _load(args)
@@ -127,8 +128,15 @@ def cmd_cam(args) -> int:
                                     point_bearing=args.point_bearing, waveform=wave,
                                     waveform_tolerance=args.waveform_tolerance)
         line = write_cam_result(out, r)
+        try:
+            r.outcome.check_waveform(problem.name)
+            missed = None
+        except SolveFailed as exc:  # the cam is written (summary and cam.pdf say by how much), then exit 3
+            missed = SolveFailed(f"{exc} (details: {out.target / FAILURE})")
+            out.write_json(FAILURE, {"problem": problem.name, "success": False, "stage": "cam", "message": str(exc)})
     print(line)
-    r.outcome.check_waveform(problem.name)  # written (summary and cam.pdf say by how much), then exit 3
+    if missed is not None:
+        raise missed
     return EXIT_OK
 
 
@@ -314,7 +322,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     from .options import Options, using
-    from .output import COMMITTED
+    from .output import COMMITTED, caused_by_interrupt
 
     args = build_parser().parse_args(argv)
     COMMITTED.clear()  # what this command commits (an interrupt's message lists it)
@@ -327,7 +335,7 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         return _interrupted()
     except SystemError as exc:  # Ctrl-C inside a CasADi call made from numpy or scipy
-        if not _from_interrupt(exc):
+        if not caused_by_interrupt(exc):
             raise
         return _interrupted()
 
@@ -351,17 +359,6 @@ def _relaxing(text) -> str:
         return text
     hints = "; ".join(f"{c}: {', '.join(RELAXED_BY[c])}" for c in named)
     return f"{text} (settings that relax it: {hints})"
-
-
-def _from_interrupt(exc: BaseException) -> bool:
-    """A KeyboardInterrupt is the cause or context of ``exc`` (or of those)."""
-    seen = set()
-    while exc is not None and id(exc) not in seen:
-        if isinstance(exc, KeyboardInterrupt):
-            return True
-        seen.add(id(exc))
-        exc = exc.__cause__ or exc.__context__
-    return False
 
 
 def _interrupted() -> int:

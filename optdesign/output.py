@@ -363,6 +363,19 @@ def _no_interrupts(target: Path):
         raise InterruptedAfterCommit(target)
 
 
+def caused_by_interrupt(exc: BaseException) -> bool:
+    """A KeyboardInterrupt is ``exc`` or its cause or context (or theirs): a
+    Ctrl-C inside a CasADi call made from numpy or scipy surfaces as a
+    SystemError "... returned a result with an exception set"."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
 def _plumbing(name: str) -> bool:
     """This module's own hidden entries (staging, old sets, locks)."""
     return name.startswith((STAGING, OLD, LOCK))

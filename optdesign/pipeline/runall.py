@@ -159,6 +159,10 @@ def _worker_task(path, results_root, stage_names, opts: options.Options):
         with options.using(opts):
             lines, exc = _one(path, results_root, steps_named(stage_names))
         return lines, exc, [str(p) for p in output.COMMITTED]
+    except SystemError as err:  # its cause would not survive the pickle back to the parent
+        if output.caused_by_interrupt(err):
+            raise KeyboardInterrupt from None
+        raise
     finally:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         output.COMMITTED.clear()

@@ -42,3 +42,22 @@ def test_a_failure_keeps_the_old_set_beside_the_record(tmp_path, monkeypatch):
     monkeypatch.setattr(pipeline, "yield_of", unreachable)
     assert main(["yield", str(f), "-o", str(target)]) == 3
     assert (target / "yield.json").read_text() == "old\n" and (target / "failure.json").exists()
+
+
+def test_a_missed_waveform_writes_the_cam_and_failure_json(tmp_path, capsys, monkeypatch):
+    import optdesign.report.stages as stages
+
+    class Outcome:
+        def check_waveform(self, name):
+            raise SolveFailed(f"{name}: the cam misses the prescribed waveform by 53.4 deg")
+
+    class Result:
+        outcome = Outcome()
+
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": TABLE2}))
+    monkeypatch.setattr(pipeline, "synthesise_cam", lambda *a, **k: Result())
+    monkeypatch.setattr(stages, "write_cam_result", lambda out, r: out.write_json("summary.json", {}) or "line")
+    assert main(["cam", str(f), "-o", str(tmp_path / "o")]) == 3
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["failure.json", "summary.json"]
+    assert "misses the prescribed waveform" in capsys.readouterr().err
