@@ -158,10 +158,10 @@ class OutputDir:
         except OSError as err:
             exc = err
         finally:
+            self._release()  # its lock file goes first: then the folders this run made are empty again
             if self.stage.exists():
                 shutil.rmtree(self.stage, ignore_errors=True)
                 self._unmake()
-            self._release()
         if isinstance(exc, OSError) and self._ours(exc.filename):
             raise self._write_error(exc) from None  # a full disk, say: one line, exit 2
         return False

@@ -41,9 +41,17 @@ class Strict(BaseModel):
         number field takes numbers only."""
         if isinstance(v, bool):
             raise ValueError("booleans are not numbers")
-        if isinstance(v, str) and _numeric(cls.model_fields[info.field_name].annotation):
+        if isinstance(v, str) and _numeric(cls.model_fields[info.field_name].annotation) and _parses(v):
             raise ValueError("must be a number, not text (remove the quotes)")
         return v
+
+
+def _parses(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _numeric(annotation) -> bool:
