@@ -1,5 +1,6 @@
 """run-all -j N (a process pool, the same bytes whatever N) and --stages."""
 
+import re
 import signal
 
 import pytest
@@ -56,6 +57,36 @@ def test_run_all_gives_the_same_bytes_with_one_or_two_workers(tmp_path, capsys):
     for jobs in ("1", "2"):
         assert main(["run-all", str(tmp_path / "problems"), "--results", str(tmp_path / f"r{jobs}"),
                      "-j", jobs, "--stages", "optimize"]) == 0
-        outs[jobs] = capsys.readouterr().out
+        text = capsys.readouterr().out.replace(str(tmp_path / f"r{jobs}"), "RESULTS")
+        outs[jobs] = re.sub(r"\(IPOPT [0-9.]+ s\)", "(IPOPT s)", text)  # the one clock in the line
     assert_same_outputs(tmp_path / "r1", tmp_path / "r2")
-    assert outs["1"] == outs["2"] and outs["1"].index("a:") < outs["1"].index("b:")
+    assert outs["1"] == outs["2"] and outs["1"].index("a:") < outs["1"].index("b:")  # in file order
+
+
+@pytest.mark.slow
+def test_ctrl_c_during_a_pool_run_gives_130_and_nothing_new(tmp_path):
+    import subprocess
+    import sys
+    import time
+
+    from tests.conftest import ROOT
+
+    small_problems(tmp_path / "problems")
+    results = tmp_path / "r"
+    p = subprocess.Popen([sys.executable, "-u", "-m", "optdesign", "-v", "run-all", str(tmp_path / "problems"),
+                          "--results", str(results), "-j", "2"], cwd=ROOT, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    try:
+        for line in p.stdout:
+            if "iter    objective" in line:
+                time.sleep(0.3)
+                p.send_signal(signal.SIGINT)  # the parent only, as `kill -INT`; a terminal signals all
+                break
+        p.stdout.read()
+        err = p.stderr.read()
+        assert p.wait(timeout=300) == 130, err
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert len(err.strip().splitlines()) == 1 and "interrupted" in err, err
+    assert not results.exists() or list(results.iterdir()) == [], sorted(results.rglob("*"))
