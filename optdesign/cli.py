@@ -186,10 +186,10 @@ def cmd_loads(args) -> int:
 
     problem = _load(args)
     if args.frequency is not None:
-        limits.FREQUENCY_HZ.check(args.frequency, "--frequency")
+        limits.LOADS_FREQUENCY.check(args.frequency, "--frequency")
     if args.voltage is not None:
-        limits.VOLTAGE.check(args.voltage, "--voltage")
-    sweep = (parse_values(args.sweep_frequency, "--sweep-frequency", limits.FREQUENCY_HZ)
+        limits.LOADS_VOLTAGE.check(args.voltage, "--voltage")
+    sweep = (parse_values(args.sweep_frequency, "--sweep-frequency", limits.LOADS_FREQUENCY)
              if args.sweep_frequency else None)
     folder = _folder(args, problem, "loads", design=args.design, roller=args.roller,
                      sweep="-sweep" if sweep is not None else "")

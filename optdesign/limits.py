@@ -59,7 +59,8 @@ YIELD_SAMPLES = Limit(100, 1_000_000)
 KEEP_SAMPLES = Limit(0, 1_000_000)  # yield --keep-samples: rows of samples.csv (and points of its scatter)
 
 # --- physical ranges (the loads model answers inside them in bounded time) ----
-FREQUENCY_HZ = Limit(1.0, 200.0, unit="Hz")  # loads.operating.frequency_hz, --frequency, --sweep-frequency
-VOLTAGE = Limit(0.01, 48.0, unit="V")  # loads.operating.voltage, --voltage
-STRING_STIFFNESS = Limit(0.01, 10_000.0, unit="N/mm")  # loads.string.stiffness
+# (the numbers the loads branch proposes in docs/notes-loads.md)
+LOADS_FREQUENCY = Limit(0.5, 100.0, unit="Hz")  # loads.operating.frequency_hz, --frequency, --sweep-frequency
+LOADS_VOLTAGE = Limit(0.05, 24.0, unit="V")  # loads.operating.voltage, --voltage
+STRING_STIFFNESS = Limit(0.1, 1000.0, unit="N/mm")  # loads.string.stiffness
 WAVEFORM_FLAP_DEG = Limit(-360.0, 360.0, unit="deg")  # flap_deg values of a --waveform file

@@ -16,13 +16,13 @@ from ..design import objectives
 from ..limits import (
     CAM_HARMONICS,
     CAM_NODES,
-    FREQUENCY_HZ,
+    LOADS_FREQUENCY,
     LOADS_NODES,
+    LOADS_VOLTAGE,
     MARCH_STEPS,
     SOLVER_NODES,
     SOLVER_STARTS,
     STRING_STIFFNESS,
-    VOLTAGE,
     YIELD_SAMPLES,
 )
 
@@ -247,9 +247,9 @@ class Operating(Strict):
     """The operating point: a set crank frequency or a set motor voltage."""
 
     drive: Literal["frequency", "voltage"] = Field("frequency", description="set crank frequency, or set motor voltage")
-    frequency_hz: float = Field(10.0, **FREQUENCY_HZ.bounds(),
+    frequency_hz: float = Field(10.0, **LOADS_FREQUENCY.bounds(),
                                 description="crank frequency (and the hysteresis' reference) [Hz]")
-    voltage: float = Field(2.0, **VOLTAGE.bounds(), description="motor voltage under a voltage drive [V]")
+    voltage: float = Field(2.0, **LOADS_VOLTAGE.bounds(), description="motor voltage under a voltage drive [V]")
     nodes: int = Field(360, **LOADS_NODES.bounds(), description="collocation nodes over one crank turn (even)")
 
 

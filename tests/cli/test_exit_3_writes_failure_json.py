@@ -18,7 +18,7 @@ def unreachable(*args, **kwargs):
 @pytest.mark.parametrize("args,stage,folder", [
     (["yield", "--design", "robust"], "yield_of", "yield-robust"),
     (["cam", "--design", "robust"], "synthesise_cam", "cam-robust"),
-    (["loads", "--voltage", "0.01"], "loads", "loads-baseline-circle"),
+    (["loads", "--voltage", "0.05"], "loads", "loads-baseline-circle"),
     (["animate", "--design", "robust"], "animate", "animation-robust-circle"),
 ])
 def test_a_failed_stage_writes_failure_json_and_exits_3(tmp_path, capsys, monkeypatch, args, stage, folder):

@@ -15,13 +15,13 @@ YE = str(PROBLEMS / "ye2023.yaml")
 
 
 @pytest.mark.parametrize("args,message", [
-    (["loads", YE, "--frequency", "nan"], "--frequency: must be a finite number between 1 and 200 Hz, got nan"),
+    (["loads", YE, "--frequency", "nan"], "--frequency: must be a finite number between 0.5 and 100 Hz, got nan"),
     (["loads", YE, "--frequency", "inf"], "--frequency: must be a finite number"),
-    (["loads", YE, "--frequency", "0.01"], "--frequency: must be between 1 and 200 Hz, got 0.01"),  # hung
+    (["loads", YE, "--frequency", "0.01"], "--frequency: must be between 0.5 and 100 Hz, got 0.01"),  # hung
     (["loads", YE, "--voltage", "nan"], "--voltage: must be a finite number"),
     (["loads", YE, "--voltage=-inf"], "--voltage: must be a finite number"),
-    (["loads", YE, "--voltage", "1e6"], "--voltage: must be between 0.01 and 48 V"),
-    (["loads", YE, "--sweep-frequency", "1e-9:1e-8:2"], "START: must be between 1 and 200 Hz"),  # ran 10 min
+    (["loads", YE, "--voltage", "1e6"], "--voltage: must be between 0.05 and 24 V"),
+    (["loads", YE, "--sweep-frequency", "1e-9:1e-8:2"], "START: must be between 0.5 and 100 Hz"),  # ran 10 min
     (["loads", YE, "--sweep-frequency", "10:nan:3"], "need finite START != STOP"),
     (["cam", YE, "--waveform-tolerance", "nan"], "--waveform-tolerance must be in (0, 180] deg"),
     (["yield", YE, "--samples", "10000000"], "--samples: must be between 100 and 1000000"),  # 10 GB
@@ -65,8 +65,8 @@ def test_every_command_refuses_a_field_beyond_its_limit_naming_the_file(tmp_path
 
 def test_the_schema_states_the_physical_limits_and_the_even_node_counts():
     defs = Problem.model_json_schema()["$defs"]
-    for section, field, limit in (("Operating", "frequency_hz", limits.FREQUENCY_HZ),
-                                  ("Operating", "voltage", limits.VOLTAGE),
+    for section, field, limit in (("Operating", "frequency_hz", limits.LOADS_FREQUENCY),
+                                  ("Operating", "voltage", limits.LOADS_VOLTAGE),
                                   ("StringLoad", "stiffness", limits.STRING_STIFFNESS),
                                   ("Operating", "nodes", limits.LOADS_NODES),
                                   ("Cam", "nodes", limits.CAM_NODES)):
@@ -79,8 +79,8 @@ def test_the_schema_states_the_physical_limits_and_the_even_node_counts():
 def test_a_float_limit_refuses_nan_and_infinities():
     for bad in (float("nan"), float("inf"), -float("inf")):
         with pytest.raises(Exception, match="finite"):
-            limits.FREQUENCY_HZ.check(bad, "f")
-    assert limits.FREQUENCY_HZ.check(10.0, "f") == 10.0
+            limits.LOADS_FREQUENCY.check(bad, "f")
+    assert limits.LOADS_FREQUENCY.check(10.0, "f") == 10.0
 
 
 def test_no_allowed_sample_count_needs_more_than_2_gb():
