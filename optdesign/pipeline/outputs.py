@@ -44,8 +44,8 @@ WRITES = {
 }
 # The subfolders of RESULTS/<name>/ that each belong to one command's run.
 UNITS = tuple(sorted({w.folder.split("{")[0] + "*" for w in WRITES.values() if w.folder}))
-# run-all writes optimize's files and its steps' subfolders (cam-<design>/, loads-<design>-<roller>/).
-WRITES["run-all"] = Writes("", (*WRITES["optimize"].files, "cam-*", "loads-*"))
+# run-all's row (optimize's files and its steps' subfolders: cam-<design>/, loads-<design>-<roller>/)
+# is the union of what its steps write: pipeline/runall.py adds it beside the step table.
 
 # What each command carries over from its old folder (the rest of the old set goes).
 KEEPS = {

@@ -29,7 +29,7 @@ from ..errors import SolveFailed, UserError
 from ..model import GeometryError
 from ..output import OutputDir, keep_matching
 from ..problem import Problem, load_problem
-from .outputs import FAILURE, MARKERS, UNITS, WRITES
+from .outputs import FAILURE, MARKERS, UNITS, WRITES, Writes
 from .stages import loads, optimize, synthesise_cam
 
 
@@ -86,11 +86,13 @@ STEPS = [
     Step("optimize", optimize_step, WRITES["optimize"].files),
     Step("cam", cam_step, ("cam-*",)),
     Step("loads", loads_step, ("loads-*",)),
-    # TODO(codesign, issue 13): the codesign branch adds its step here, one line:
-    # Step("codesign", codesign_step, ("codesign-*",)), and "codesign-*" to WRITES["run-all"].
+    # TODO(codesign, issue 13): the codesign branch adds its step here, one line, e.g.
+    # Step("codesign", codesign_step, ("codesign-*",)); its command's row goes into outputs.WRITES.
 ]
 RUN_ALL = STEPS  # the name before the split
 STAGE_NAMES = tuple(s.name for s in STEPS)
+# run-all's row of the ownership table: whatever its steps write.
+WRITES["run-all"] = Writes("", tuple(dict.fromkeys(w for s in STEPS for w in s.writes)))
 
 
 def steps_named(names) -> list[Step]:
