@@ -89,7 +89,7 @@ def test_bad_waveform_gets_one_line_exit_2_and_writes_nothing(tmp_path, capsys, 
         ({"cam.max_radius": 0.5, "cam.min_radius": 0.4}, "cam: envelope [0.4, 0.5] mm does not hold the roller"),
         ({"cam.max_radius": 0.6, "cam.min_radius": 0.6}, "envelope too small for any profile"),
         ({"cam.max_radius": 9.0}, "cam.max_radius: 9 mm reaches the bearing"),
-        ({"cam.nodes": 61}, "cam.nodes: Value error, nodes must be even"),
+        ({"cam.nodes": 61}, "cam.nodes: Input should be a multiple of 2"),  # the schema states it (multipleOf)
     ],
 )
 def test_envelope_too_small_gets_one_line_exit_2(tmp_path, capsys, changes, message):
