@@ -46,7 +46,7 @@ class Run:
 class Step:
     name: str
     run: Callable  # Run -> message line(s)
-    writes: tuple[str, ...]  # top-level names (patterns) it writes into the problem's folder
+    writes: tuple[str, ...] = ()  # top-level names (patterns) it writes into the problem's folder
 
 
 def optimize_step(run: Run) -> str:
@@ -101,10 +101,11 @@ def steps_named(names) -> list[Step]:
         return list(STEPS)
     if isinstance(names, str):
         names = [n.strip() for n in names.split(",")]
-    unknown = [n for n in names if n not in STAGE_NAMES]
+    known = [s.name for s in STEPS]
+    unknown = [n for n in names if n not in known]
     if unknown or not names:
         raise UserError(f"--stages {','.join(names)!s}: unknown stage {', '.join(unknown) or '(none given)'}; "
-                        f"use some of {','.join(STAGE_NAMES)}")
+                        f"use some of {','.join(known)}")
     return [s for s in STEPS if s.name in names]
 
 

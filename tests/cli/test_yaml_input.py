@@ -42,8 +42,8 @@ def test_deep_nesting_in_run_all_does_not_stop_later_problems(tmp_path, capsys, 
     (folder / "a.yaml").write_text("name: a\n" + DESIGN + "notes: " + "[" * 5000 + "]" * 5000 + "\n")
     (folder / "b.yaml").write_text("name: b\n" + DESIGN)
     ran = []
-    monkeypatch.setattr(pipeline, "RUN_ALL", [pipeline.Step("note", lambda run: ran.append(run.problem.name) or "")])
-    assert main(["run-all", str(folder), "--results", str(tmp_path / "results")]) == 2
+    monkeypatch.setattr(pipeline.runall, "STEPS", [pipeline.Step("note", lambda run: ran.append(run.problem.name) or "")])
+    assert main(["run-all", str(folder), "--results", str(tmp_path / "results"), "-j", "1"]) == 2  # in this process
     assert ran == ["b"]
     assert "nested too deeply" in capsys.readouterr().err
 
