@@ -107,7 +107,7 @@ def cmd_run_all(args) -> int:
     worst = EXIT_OK
     for _path, exc in pipeline.run_all(args.folder, args.results, jobs=args.jobs, stages=[s.name for s in steps]):
         if exc is not None:
-            print(f"optdesign: error: {_relaxing(exc)}", file=sys.stderr)
+            print(f"optdesign: error: {_relaxing(exc) if isinstance(exc, SolveFailed) else exc}", file=sys.stderr)
             worst = max(worst, getattr(exc, "exit_code", EXIT_USER))
     return worst
 
@@ -330,7 +330,8 @@ def main(argv=None) -> int:
         with using(Options(verbose=args.verbose, progress=True)):
             return args.run(args)
     except (UserError, SolveFailed, GeometryError) as exc:
-        print(f"optdesign: error: {_relaxing(_named(args, exc))}", file=sys.stderr)
+        text = _named(args, exc)
+        print(f"optdesign: error: {_relaxing(text) if isinstance(exc, SolveFailed) else text}", file=sys.stderr)
         return getattr(exc, "exit_code", EXIT_USER)
     except KeyboardInterrupt:
         return _interrupted()
