@@ -47,15 +47,15 @@ def yield_record(problem: Problem, study: YieldStudy) -> dict:
     }
 
 
-KEEP_SAMPLES = 100_000  # rows of samples.csv (and points of yield.pdf's scatter) unless told
+DEFAULT_KEEP_SAMPLES = 100_000  # rows of samples.csv (and points of yield.pdf's scatter) unless told
 
 
 def write_yield(out, problem: Problem, study: YieldStudy, keep: int | None = None) -> dict:
     """yield.json (every build counted), samples.csv and yield.pdf's scatter
-    (the first ``keep`` builds, default KEEP_SAMPLES: files a laptop opens)."""
+    (the first ``keep`` builds, default DEFAULT_KEEP_SAMPLES: files a laptop opens)."""
     rec = yield_record(problem, study)
     b = study.mc.builds
-    rows = min(b.P.shape[1], KEEP_SAMPLES if keep is None else keep)
+    rows = min(b.P.shape[1], DEFAULT_KEEP_SAMPLES if keep is None else keep)
     rec["samples_csv_rows"] = rows
     out.write_json("yield.json", rec)
     cols = {n: b.P[i] for i, n in enumerate(PARAMS)}
