@@ -23,10 +23,11 @@ of the same command stay.) The tables of who writes and keeps what are
 optdesign/pipeline/outputs.py.
 
 One run at a time per folder: from its checks to its commit a run holds
-``.lock-<name>`` beside its target (and a shared lock on its parent's, so a
-run into ``RESULTS/<name>/`` and one into a subfolder of it do not overlap
-either); a second run into a folder that is being written is refused before
-any work, never silently the later commit.
+``.lock-<name>`` beside its target (and a shared lock on its parent's when the
+parent is a results folder or being written, so a run into ``RESULTS/<name>/``
+and one into a subfolder of it do not overlap either); a second run into a
+folder that is being written is refused before any work, never silently the
+later commit.
 
 This module is the package's floor (layer 0): it imports only ``errors``.
 """
@@ -129,7 +130,7 @@ class OutputDir:
         parent = self.target.parent
         self._made = _make_parents(parent, self.target)
         try:
-            self._lock = FolderLock(self.target)
+            self._lock = FolderLock(self.target, self.ours or ())
             recover(parent)
             self.stage = parent / f"{STAGING}{os.getpid()}-{secrets.token_hex(4)}-{self.target.name}"
             self.stage.mkdir()
@@ -385,15 +386,19 @@ class FolderLock:
     """``.lock-<name>`` beside ``target``, held exclusively (and the parent's
     lock shared) until ``release``; a folder another run holds is refused."""
 
-    def __init__(self, target: Path):
+    def __init__(self, target: Path, ours=()):
         self.held: list[tuple[int, Path]] = []
         try:
             self._take(target, fcntl.LOCK_EX)
-            if target.parent.parent != target.parent:  # not at the root
+            parent = target.parent
+            # The parent too, when it is a results folder itself or a run holds it: not the results
+            # root's parent (the working folder would get a lock file).
+            if parent.parent != parent and ((parent.parent / f"{LOCK}{parent.name}").exists()
+                                            or any((parent / n).exists() for n in ours)):
                 try:
-                    self._take(target.parent, fcntl.LOCK_SH)
+                    self._take(parent, fcntl.LOCK_SH)
                 except PermissionError:
-                    pass  # a parent of a folder the user cannot write into: no run can write beside it
+                    pass  # a folder the user cannot write beside: no run can commit it
         except BaseException:
             self.release()
             raise

@@ -28,3 +28,14 @@ def test_a_run_into_a_subfolder_of_a_folder_being_written_is_refused(tmp_path, c
     with OutputDir(tmp_path / "r" / "p"):  # run-all on problem p
         assert main(["simulate", str(f), "--points", "64", "-o", str(tmp_path / "r" / "p" / "sub")]) == 2
         assert "another optdesign run is writing it" in capsys.readouterr().err
+
+
+def test_no_lock_file_is_left_in_the_working_folder(tmp_path, monkeypatch):
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": TABLE2}))
+    monkeypatch.chdir(tmp_path)
+    with OutputDir(tmp_path / "r" / "p"):  # a run in progress: the results root gets no lock beside it
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["p.yaml", "r"]
+    assert main(["simulate", "p.yaml", "--points", "64", "--results", "r"]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["p.yaml", "r"]
+    assert sorted(p.name for p in (tmp_path / "r").iterdir()) == ["p"]
