@@ -1,0 +1,92 @@
+"""run-all -j N (a process pool, the same bytes whatever N) and --stages."""
+
+import re
+import signal
+
+import pytest
+import yaml
+
+from optdesign import options
+from optdesign.cli import main
+from optdesign.pipeline import STAGE_NAMES, STEPS, steps_named
+from optdesign.pipeline import runall as run_all_module
+from tests.conftest import PROBLEMS, assert_same_outputs
+
+
+def test_an_unknown_stage_is_exit_2_with_one_line_before_any_work(tmp_path, capsys):
+    assert main(["run-all", str(PROBLEMS), "--results", str(tmp_path / "r"), "--stages", "optimize,cma"]) == 2
+    err = capsys.readouterr().err
+    assert "--stages optimize,cma: unknown stage cma" in err and len(err.strip().splitlines()) == 1, err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_steps_are_one_table_and_stages_keep_its_order():
+    assert [s.name for s in STEPS] == list(STAGE_NAMES)
+    assert [s.name for s in steps_named("loads,optimize")] == ["optimize", "loads"]
+    assert all(s.writes for s in STEPS)  # each says what it writes, so a partial pass keeps the rest
+
+
+def test_a_worker_runs_under_the_options_it_is_given(tmp_path, monkeypatch):
+    seen = []
+    monkeypatch.setattr(run_all_module, "run_problem",
+                        lambda path, root, steps: seen.append(options.current()) or ["line"])
+    try:
+        lines, exc, committed = run_all_module._worker_task("p.yaml", str(tmp_path), ["optimize"],
+                                                            options.Options(verbose=True, progress=False))
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    assert (lines, exc) == (["line"], None)
+    assert seen[0].verbose is True and seen[0].progress is False
+
+
+def small_problems(folder):
+    folder.mkdir()
+    data = yaml.safe_load((PROBLEMS / "ye2023.yaml").read_text())
+    data["solver"].update(starts=1, nodes=30)
+    data["tolerances"].update(samples=500)
+    for name, target in (("a", 150.0), ("b", 155.0)):
+        data.update(name=name, plots=[["r1", "r3"]])
+        data["stroke"]["target_deg"] = target
+        (folder / f"{name}.yaml").write_text(yaml.safe_dump(data))
+
+
+@pytest.mark.slow
+def test_run_all_gives_the_same_bytes_with_one_or_two_workers(tmp_path, capsys):
+    small_problems(tmp_path / "problems")
+    outs = {}
+    for jobs in ("1", "2"):
+        assert main(["run-all", str(tmp_path / "problems"), "--results", str(tmp_path / f"r{jobs}"),
+                     "-j", jobs, "--stages", "optimize"]) == 0
+        text = capsys.readouterr().out.replace(str(tmp_path / f"r{jobs}"), "RESULTS")
+        outs[jobs] = re.sub(r"\(IPOPT [0-9.]+ s\)", "(IPOPT s)", text)  # the one clock in the line
+    assert_same_outputs(tmp_path / "r1", tmp_path / "r2")
+    assert outs["1"] == outs["2"] and outs["1"].index("a:") < outs["1"].index("b:")  # in file order
+
+
+@pytest.mark.slow
+def test_ctrl_c_during_a_pool_run_gives_130_and_nothing_new(tmp_path):
+    import subprocess
+    import sys
+    import time
+
+    from tests.conftest import ROOT
+
+    small_problems(tmp_path / "problems")
+    results = tmp_path / "r"
+    p = subprocess.Popen([sys.executable, "-u", "-m", "optdesign", "-v", "run-all", str(tmp_path / "problems"),
+                          "--results", str(results), "-j", "2"], cwd=ROOT, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    try:
+        for line in p.stdout:
+            if "iter    objective" in line:
+                time.sleep(0.3)
+                p.send_signal(signal.SIGINT)  # the parent only, as `kill -INT`; a terminal signals all
+                break
+        p.stdout.read()
+        err = p.stderr.read()
+        assert p.wait(timeout=300) == 130, err
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert len(err.strip().splitlines()) == 1 and "interrupted" in err, err
+    assert not results.exists() or list(results.iterdir()) == [], sorted(results.rglob("*"))
