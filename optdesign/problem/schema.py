@@ -39,9 +39,10 @@ class Strict(BaseModel):
         """YAML reads yes/true as True, which pydantic would take for 1, and
         r0: "1.7" (a quoted number) as text, which pydantic would parse: a
         number field takes numbers only."""
-        if isinstance(v, bool):
+        numeric = _numeric(cls.model_fields[info.field_name].annotation)
+        if isinstance(v, bool) and numeric:
             raise ValueError("booleans are not numbers")
-        if isinstance(v, str) and _numeric(cls.model_fields[info.field_name].annotation) and _parses(v):
+        if isinstance(v, str) and numeric and _parses(v):
             raise ValueError("must be a number, not text (remove the quotes)")
         return v
 
@@ -253,13 +254,11 @@ class MotorBlock(Strict):
     regenerative: bool = Field(False, description=(
         "the supply sinks current (true); false: current >= 0, what the wing returns is heat"))
 
-    @field_validator("*", mode="before")
+    @field_validator("regenerative", mode="before")
     @classmethod
-    def _no_booleans(cls, v, info):
-        """Booleans only where a field is one (YAML's yes/true elsewhere is refused)."""
-        if isinstance(v, bool) and info.field_name != "regenerative":
-            raise ValueError("booleans are not numbers")
-        if info.field_name == "regenerative" and not isinstance(v, bool):
+    def _true_or_false(cls, v):
+        """YAML's true/false only (pydantic would also take 1, "yes" or "on")."""
+        if not isinstance(v, bool):
             raise ValueError("regenerative must be true or false")
         return v
 

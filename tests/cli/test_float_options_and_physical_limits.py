@@ -20,7 +20,7 @@ YE = str(PROBLEMS / "ye2023.yaml")
     (["loads", YE, "--frequency", "0.01"], "--frequency: must be between 0.5 and 100 Hz, got 0.01"),  # hung
     (["loads", YE, "--voltage", "nan"], "--voltage: must be a finite number"),
     (["loads", YE, "--voltage=-inf"], "--voltage: must be a finite number"),
-    (["loads", YE, "--voltage", "1e6"], "--voltage: must be between 0.05 and 24 V"),
+    (["loads", YE, "--voltage", "1e6"], "--voltage: must be between 0.001 and 24 V"),
     (["loads", YE, "--sweep-frequency", "1e-9:1e-8:2"], "START: must be between 0.5 and 100 Hz"),  # ran 10 min
     (["loads", YE, "--sweep-frequency", "10:nan:3"], "need finite START != STOP"),
     (["cam", YE, "--waveform-tolerance", "nan"], "--waveform-tolerance must be in (0, 180] deg"),

@@ -64,7 +64,7 @@ def test_a_motor_that_cannot_turn_the_crank_says_stall(ye2023):
 def test_a_frequency_or_voltage_beyond_the_limits_is_refused(ye2023, kw):
     """Issue 16: 0.01 Hz ran past 100 s, 1e-9 Hz past 10 minutes, nan crashed: UserError first."""
     drive = "frequency" if "frequency" in kw else "voltage"
-    with pytest.raises(UserError, match=r"must be between"):
+    with pytest.raises(UserError, match=r"must be (a finite number )?between"):
         load_model(ye2023, drive, **kw)
 
 
