@@ -14,6 +14,7 @@ import numpy as np
 from ..model.symbolic import theta_function, turning_guesses
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import Opti
+from ..solvers.collocation import stationary_extremes
 from .constraints import DEG, Quantities, constraints_for, eq14_stroke_deg, uses_fast_stroke
 from .objectives import objective as get_objective
 from .propagation import margin_function, sigma_of, sigmas
@@ -93,12 +94,8 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
         th = theta_function("left")
         a_max = variable(lambda s: turning_guesses("left", s["r1"], s["d"])[0], 1.0, np.pi / 2, 1.5 * np.pi)
         a_min = variable(lambda s: turning_guesses("left", s["r1"], s["d"])[1], 1.0, -np.pi / 2, np.pi / 2)
-        hi, lo = th(a_max, p), th(a_min, p)
-        opti.constrain("turning_point_max", hi[1], lower=0.0, upper=0.0)
-        opti.constrain("turning_point_min", lo[1], lower=0.0, upper=0.0)
-        opti.constrain("turning_point_max_is_max", hi[2], upper=0.0)
-        opti.constrain("turning_point_min_is_min", lo[2], lower=0.0)
-        stroke_deg = DEG * (hi[0] - lo[0])
+        hi, lo = stationary_extremes(opti, "turning_point", th, a_max, a_min, p)
+        stroke_deg = DEG * (hi - lo)
 
     q = Quantities(x["r0"], x["r1"], x["r3"], x["d"], L, stroke_deg)
     backoff, sigma, names = None, {}, ()

@@ -9,7 +9,8 @@ import numpy as np
 
 from ..model.kinematics import crank_grid
 from ..model.symbolic import pair_sum_function
-from .model import FIELDS, JET, MOTOR_FIELDS, as_vector, node_function
+from ..solvers.collocation import hermite_simpson_periodic, stationary_extremes
+from .model import FIELDS, JET, MOTOR_FIELDS, as_vector, jet_function, loads_node_function
 from .params import load_model
 from .periodic import warm_start
 from .rollers import CircleRoller
@@ -55,36 +56,20 @@ def peak_tension_term(t):
     # its extremes held at dS/dalpha = 0 (as the stroke's turning points are).
     S = pair_sum_function()
     ext = [t.variable(lambda s, i=i: start_of(s)[0][i], 1.0) for i in range(2)]
-    hi, lo = S(ext[0], t.p), S(ext[1], t.p)
-    t.constrain("assembly_max_of_S", hi[1], lower=0.0, upper=0.0)
-    t.constrain("assembly_min_of_S", lo[1], lower=0.0, upper=0.0)
-    t.constrain("assembly_max_is_max", hi[2], upper=0.0)
-    t.constrain("assembly_min_is_min", lo[2], lower=0.0)
-    offset = 0.5 * (hi[0] + lo[0]) + np.pi
+    hi, lo = stationary_extremes(t, "assembly", S, ext[0], ext[1], t.p)
+    offset = 0.5 * (hi + lo) + np.pi
     scales = [1.0, 2 * np.pi * m.frequency * 1.5]
     rows = [t.variable(lambda s, i=i: start_of(s)[1][i], scales[i], n=N) for i in range(2)]
     X = ca.horzcat(*rows).T
-    a, p, off = ca.MX.sym("a"), ca.MX.sym("p", 5), ca.MX.sym("off")
-    roller = _Symbolic(p, off)
-    jet = []
-    for side in ("left", "right"):
-        for f in roller.taut(a, side):
-            f = ca.MX(f) if not isinstance(f, ca.MX) else f
-            jet += [f, ca.jacobian(f, a)]
-    jet += [ca.MX(0.0), off]
-    jf = ca.Function("jet", [a, p, off], [ca.vertcat(*jet)]).map(N)
+    p, off = ca.MX.sym("p", 5), ca.MX.sym("off")
+    jf = jet_function(_Symbolic(p, off), (p, off)).map(N)
     jk = jf(alpha.reshape(1, -1), t.p, offset)
     jm = jf((alpha + 0.5 * h).reshape(1, -1), t.p, offset)
     assert jk.shape[0] == JET
     P = np.asarray(as_vector(m), float)
     assert P.size == len(FIELDS) + len(MOTOR_FIELDS)
-    f = node_function("frequency").map(N)
-    Fk, out = f(X, jk, P)
-    Xn, Fn = ca.horzcat(X[:, 1:], X[:, :1]), ca.horzcat(Fk[:, 1:], Fk[:, :1])
-    Xm = 0.5 * (X + Xn) + h / 8 * (Fk - Fn)
-    Fm = f(Xm, jm, P)[0]
-    gap = (Xn - X - h / 6 * (Fk + 4 * Fm + Fn)) / ca.repmat(ca.DM(scales) * h, 1, N)
-    t.constrain("loads_collocation", ca.vec(gap), lower=0.0, upper=0.0)
+    gap, (_, out) = hermite_simpson_periodic(loads_node_function("frequency").map(N), X, (jk, P), (jm, P), h)
+    t.constrain("loads_collocation", ca.vec(gap / ca.repmat(ca.DM(scales) * h, 1, N)), lower=0.0, upper=0.0)
     z = t.variable(lambda s: 5.0, 1.0, lower=0.0)
     t.constrain("peak_tension_epigraph", ca.vec(z - out[:2, :]), lower=0.0)
     return z, z

@@ -30,6 +30,7 @@ from functools import cache
 import casadi as ca
 
 from ..geometry import backend as B
+from ..solvers.collocation import angle_jet
 from .rollers import Roller
 
 SIDES = ("left", "right")
@@ -197,22 +198,20 @@ class JetRoller(Roller):
         return j[0] + j[1] * eps, j[2] + j[3] * eps, j[4] + j[5] * eps
 
 
-def jets(roller, alpha) -> ca.DM | ca.MX:
-    """JET x len(alpha): the roller's jet at each crank angle (numbers, or
-    CasADi when the roller's design is symbolic)."""
-    a = ca.MX.sym("a")
-    rows = []
-    for side in SIDES:
-        for f in roller.taut(a, side):
-            f = ca.MX(f) if not isinstance(f, ca.MX) else f
-            rows += [f, ca.jacobian(f, a)]
-    rows += [ca.MX(roller.theta0["left"]), ca.MX(roller.theta0["right"])]
-    fn = ca.Function("jet", [a], [ca.vertcat(*rows)])
-    return fn.map(len(alpha))(ca.DM(alpha).T)
+def jet_function(roller, inputs=()) -> ca.Function:
+    """(a, *inputs) -> the roller's JET rows at crank angle a; ``inputs``: the
+    CasADi symbols a symbolic roller's design is written in."""
+    return angle_jet(lambda a: [f for side in SIDES for f in roller.taut(a, side)],
+                     (roller.theta0["left"], roller.theta0["right"]), inputs)
+
+
+def jets(roller, alpha) -> ca.DM:
+    """JET x len(alpha): the roller's jet at each crank angle."""
+    return jet_function(roller).map(len(alpha))(ca.DM(alpha).T)
 
 
 @cache
-def node_function(drive: str) -> ca.Function:
+def loads_node_function(drive: str) -> ca.Function:
     """(x, jet, P) -> (dx/dalpha, outputs) at one node: the collocation's piece."""
     x = ca.SX.sym("x", len(STATE_NAMES[drive]))
     jet = ca.SX.sym("jet", JET)

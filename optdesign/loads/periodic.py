@@ -17,9 +17,9 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..model.kinematics import crank_grid
-from .model import FIELDS, JET, MOTOR_FIELDS, OUTPUTS, STATE_NAMES, LoadModel, as_vector, jets, node_function, ode_function
-
-EXPAND = True  # the node function is small: an SX Hessian is the fast one
+from ..solvers import Header, ParametricNLP
+from ..solvers.collocation import hermite_simpson_periodic
+from .model import FIELDS, JET, MOTOR_FIELDS, OUTPUTS, STATE_NAMES, LoadModel, as_vector, jets, loads_node_function, ode_function
 
 
 def kinematic_beta(roller, alpha) -> np.ndarray:
@@ -58,59 +58,51 @@ def warm_start(roller, m: LoadModel, alpha) -> np.ndarray:
 
 
 @dataclass
-class Periodic:
-    alpha: np.ndarray  # nodes [rad]
-    x: np.ndarray  # states at the nodes (n x N)
-    out: np.ndarray  # OUTPUTS at the nodes (7 x N)
-    success: bool
-    exit_status: str
-    iterations: int
-    time_s: float
-    drive: str
+class PeriodicState(Header):
+    """The collocation's periodic state, under its solve's header."""
+
+    alpha: np.ndarray = None  # nodes [rad]
+    x: np.ndarray = None  # states at the nodes (n x N)
+    out: np.ndarray = None  # OUTPUTS at the nodes (len(OUTPUTS) x N)
+    drive: str = "frequency"
 
     def series(self, name):
         return self.out[OUTPUTS.index(name)]
 
 
 # A square system: with a zero objective the Lagrangian's Hessian plays no part
-# in the Newton step, so none is built (building it cost 5 s at 360 nodes).
-IPOPT = {"ipopt.tol": 1e-10, "ipopt.sb": "yes", "ipopt.max_iter": 200, "print_time": False,
-         "ipopt.hessian_approximation": "limited-memory"}
+# in the Newton step, so none is built (building it cost 5 s at 360 nodes); the
+# MX graph over a mapped node function is not expanded (inlined SX: 3-5 s).
+SOLVE = {"max_iter": 200, "tol": 1e-10, "expand": False, "hessian_approximation": "limited-memory"}
 
 
 @lru_cache(maxsize=8)
-def _transcription(drive: str, N: int, verbose: bool = False):
-    """The NLP for one drive and node count, built once: jets, state scales and
-    the model's numbers are parameters, so sweeps and other designs only set
-    values. Unknowns: the scaled states at the nodes. The MX graph over a
-    mapped node function builds in 0.1 s (inlined SX: 3-5 s at 360 nodes)."""
+def _transcription(drive: str, N: int) -> ParametricNLP:
+    """The NLP for one drive and node count, built once (0.1 s): jets, state
+    scales and the model's numbers are parameters, so sweeps and other designs
+    only set values. Unknowns: the scaled states at the nodes. It is a
+    ``solvers.ParametricNLP`` rather than an Opti: Opti's scales are fixed
+    numbers, here they are parameters, and a sweep re-solves it hundreds of
+    times with only new values."""
     n = len(STATE_NAMES[drive])
     h = 2 * np.pi / N
-    f = node_function(drive)
     xs = ca.MX.sym("x", n, N)
     scale = ca.MX.sym("scale", n)
     jet_k, jet_m = ca.MX.sym("jet_k", JET, N), ca.MX.sym("jet_m", JET, N)
     P = ca.MX.sym("P", len(FIELDS) + len(MOTOR_FIELDS))
     X = xs * ca.repmat(scale, 1, N)
-    Xn = ca.horzcat(X[:, 1:], X[:, :1])  # node k + 1; node N is node 0
-    Fk = f.map(N)(X, jet_k, P)[0]
-    Fn = ca.horzcat(Fk[:, 1:], Fk[:, :1])
-    Xm = 0.5 * (X + Xn) + h / 8 * (Fk - Fn)
-    Fm = f.map(N)(Xm, jet_m, P)[0]
-    gap = (Xn - X - h / 6 * (Fk + 4 * Fm + Fn)) / ca.repmat(scale * h, 1, N)  # Hermite-Simpson
-    opts = dict(IPOPT, **{"ipopt.print_level": 5 if verbose else 0})
-    nlp = {"x": ca.vec(xs), "p": ca.vertcat(scale, ca.vec(jet_k), ca.vec(jet_m), P), "g": ca.vec(gap)}
-    return ca.nlpsol("loads_periodic", "ipopt", nlp, opts)
+    gap, _ = hermite_simpson_periodic(loads_node_function(drive).map(N), X, (jet_k, P), (jet_m, P), h)
+    p = ca.vertcat(scale, ca.vec(jet_k), ca.vec(jet_m), P)
+    return ParametricNLP("loads_periodic", ca.vec(xs), p, ca.vec(gap / ca.repmat(scale * h, 1, N)), **SOLVE)
 
 
-def collocation(roller, m: LoadModel, nodes: int = 360, x0=None, verbose=False) -> Periodic:
+def collocation(roller, m: LoadModel, nodes: int = 360, x0=None, verbose=False) -> PeriodicState:
     """The periodic state: every collocation gap closed (a square system; IPOPT
     with a zero objective). The voltage drive keeps omega above 5 % of its start."""
     N = nodes
     alpha = crank_grid(N)
     X0 = warm_start(roller, m, alpha) if x0 is None else np.asarray(x0, float)
     n = X0.shape[0]
-    solver = _transcription(m.drive, N, bool(verbose))
     sc = np.array([max(float(np.max(np.abs(X0[i]))), 1e-3) for i in range(n)])
     jk = np.asarray(jets(roller, alpha))
     jm = np.asarray(jets(roller, alpha + np.pi / N))
@@ -118,19 +110,17 @@ def collocation(roller, m: LoadModel, nodes: int = 360, x0=None, verbose=False) 
     lbx = np.full((n, N), -np.inf)
     if m.drive == "voltage":
         lbx[2] = 0.05 * X0[2].min() / sc[2]
-    t0 = time.perf_counter()
-    r = solver(x0=(X0 / sc[:, None]).ravel(order="F"), p=np.concatenate([sc, jk.ravel(order="F"), jm.ravel(order="F"), Pv]),
-               lbg=0.0, ubg=0.0, lbx=lbx.ravel(order="F"))
-    elapsed = time.perf_counter() - t0
-    st = solver.stats()
-    Xv = np.asarray(r["x"], float).reshape(n, N, order="F") * sc[:, None]
-    out = np.asarray(node_function(m.drive).map(N)(Xv, jk, Pv)[1], float)
-    return Periodic(alpha, Xv, out, bool(st["success"]), str(st["return_status"]), int(st["iter_count"]),
-                    elapsed, m.drive)
+    sol = _transcription(m.drive, N).solve(
+        x0=(X0 / sc[:, None]).ravel(order="F"), p=np.concatenate([sc, jk.ravel(order="F"), jm.ravel(order="F"), Pv]),
+        lbx=lbx.ravel(order="F"), verbose=verbose)
+    Xv = sol.x.reshape(n, N, order="F") * sc[:, None]
+    out = np.asarray(loads_node_function(m.drive).map(N)(Xv, jk, Pv)[1], float)
+    return PeriodicState(success=sol.success, exit_status=sol.exit_status, iterations=sol.iterations,
+                         time_s=sol.time_s, alpha=alpha, x=Xv, out=out, drive=m.drive)
 
 
 @dataclass
-class Judged:
+class LoadsJudgement:
     alpha: np.ndarray
     x: np.ndarray  # the last turn's states at the nodes
     out: np.ndarray
@@ -171,7 +161,7 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     return res, f
 
 
-def judge(roller, m: LoadModel, p: Periodic, turns: int = 4) -> Judged:
+def judge(roller, m: LoadModel, p: PeriodicState, turns: int = 4) -> LoadsJudgement:
     """Integrate from the NLP's state at alpha = 0 and compare the last turn."""
     res, f = integrate(roller, m, p.x[:, 0], turns, p.alpha, rtol=1e-8)
     n = p.x.shape[0]
@@ -182,7 +172,7 @@ def judge(roller, m: LoadModel, p: Periodic, turns: int = 4) -> Judged:
     e = lambda y: float(np.asarray(f(2 * np.pi * turns, y[:n])[1]).ravel()[5])  # noqa: E731
     T_nlp = p.out[:2]
     peak = float(np.max(T_nlp))
-    return Judged(
+    return LoadsJudgement(
         alpha=p.alpha, x=x, out=out, time=res.y[n + 2] - start[n + 2],
         beta_error_deg=float(np.degrees(np.max(np.abs(x[0] - p.x[0])))),
         tension_error=float(np.max(np.abs(out[:2] - T_nlp)) / peak) if peak > 0 else 0.0,
@@ -219,7 +209,7 @@ def quasi_static(roller, m: LoadModel, alpha, iters: int = 30):
     return beta, np.asarray(T), np.asarray(tau).ravel()
 
 
-def robust_collocation(roller, m: LoadModel, nodes: int = 360, x0=None, verbose=False, turns: int = 4) -> Periodic:
+def robust_collocation(roller, m: LoadModel, nodes: int = 360, x0=None, verbose=False, turns: int = 4) -> PeriodicState:
     """collocation from x0 (or the kinematic start); if IPOPT fails, from the
     ODE's own state after ``turns`` turns from that start (the attracting
     orbit, when damping makes one)."""

@@ -11,7 +11,7 @@ from ..model import Design
 from ..problem.schema import Problem
 from .model import LoadModel
 from .params import load_model
-from .periodic import Judged, Periodic, judge, kinematic_beta, robust_collocation
+from .periodic import LoadsJudgement, PeriodicState, judge, kinematic_beta, robust_collocation
 from .rollers import CamRoller, CircleRoller
 
 ROLLERS = ("circle", "cam")
@@ -45,8 +45,8 @@ class LoadsResult:
     which: str
     roller: object
     model: LoadModel
-    periodic: Periodic
-    judged: Judged
+    periodic: PeriodicState
+    judged: LoadsJudgement
 
     @property
     def title(self) -> str:

@@ -1,6 +1,13 @@
-"""Solver plumbing shared by the design search and the cam synthesis."""
+"""The one solver path: every NLP of the package is solved here, with one set
+of IPOPT options (``ipopt_options``), one result header (``Header``) and one
+Ctrl-C guard (``interrupts_raised``); the design search and the cam on
+``Opti``, the loads collocation on ``ParametricNLP``; the collocation pieces
+they share in ``collocation``."""
 
+from .ipopt import Header, interrupts_raised, ipopt_options
 from .opti import Opti, OptiSolution, Violation, what_broke
+from .parametric import ParametricNLP, ParametricSolution
 from .result import SolveResult
 
-__all__ = ["Opti", "OptiSolution", "SolveResult", "Violation", "what_broke"]
+__all__ = ["Header", "Opti", "OptiSolution", "ParametricNLP", "ParametricSolution", "SolveResult",
+           "Violation", "interrupts_raised", "ipopt_options", "what_broke"]

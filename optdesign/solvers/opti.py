@@ -2,15 +2,13 @@
 constraints carry names, so a failed solve can say what broke and by how much
 (after AeroSandbox's optimization/opti.py)."""
 
-import signal
-import sys
-import threading
 import time
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
+
+from .ipopt import Header, interrupts_raised, ipopt_options
 
 
 @dataclass
@@ -23,12 +21,8 @@ class Named:
 
 
 @dataclass
-class OptiSolution:
-    success: bool
-    exit_status: str
-    iterations: int
-    time_s: float
-    value: object  # callable: expression -> float or array at the final iterate
+class OptiSolution(Header):
+    value: object = None  # callable: expression -> float or array at the final iterate
     stats: dict = field(repr=False, default_factory=dict)
     violations: list = field(default_factory=list)  # failed solves: Violation, worst first
 
@@ -91,37 +85,24 @@ class Opti(ca.Opti):
         else:
             super().subject_to(self.bounded(lower / scale, expr / scale, upper / scale))
 
-    def run(self, verbose=False, max_iter=300, tol=1e-10, expand=True, **ipopt) -> OptiSolution:
-        opts = {"print_time": False, "ipopt.max_iter": max_iter, "ipopt.sb": "yes", "ipopt.tol": tol}
-        opts["ipopt.bound_relax_factor"] = 0.0  # optima sit on bounds, not 1e-8 past them
-        opts["ipopt.print_level"] = 5 if verbose else 0
-        opts["show_eval_warnings"] = bool(verbose)  # NaN trial points are IPOPT's business
-        opts["expand"] = expand  # MX graph -> SX: cheaper Hessians for small graphs
-        opts.update({f"ipopt.{k}": v for k, v in ipopt.items()})
+    def run(self, verbose=None, max_iter=300, tol=1e-10, expand=True, **ipopt) -> OptiSolution:
+        """Solve from the current initial values, with ``ipopt_options`` (IPOPT's
+        log as the current run options say, or when ``verbose``)."""
+        opts = ipopt_options(max_iter=max_iter, tol=tol, expand=expand, verbose=verbose, **ipopt)
         if self._configured != opts:  # re-solves from new starts reuse the solver
             self.solver("ipopt", opts)
             self._configured = opts
         t0 = time.perf_counter()
-        with _interrupts_noted() as interrupted:
+        with interrupts_raised():
             try:
                 sol = self.solve()
                 value = sol.value
             except RuntimeError:
                 value = self.debug.value
-        if interrupted:  # CasADi stops IPOPT but returns a status: raise it again
-            raise KeyboardInterrupt
-        elapsed = time.perf_counter() - t0
         stats = self.stats()
-        success = bool(stats.get("success", False))
-        return OptiSolution(
-            success=success,
-            exit_status=str(stats.get("return_status", "unknown")),
-            iterations=int(stats.get("iter_count", 0)),
-            time_s=elapsed,
-            value=value,
-            stats=stats,
-            violations=[] if success else self.violations(value),
-        )
+        header = Header.of(stats, time.perf_counter() - t0)
+        violations = [] if header["success"] else self.violations(value)
+        return OptiSolution(**header, value=value, stats=stats, violations=violations)
 
     def violations(self, value, tol: float = 1e-6) -> list:
         """The named constraints broken at the iterate ``value`` gives, worst
@@ -138,44 +119,3 @@ class Opti(ca.Opti):
             if amount[i] > tol * c.scale:
                 out.append(Violation(c.name, float(amount[i]), i if g.size > 1 else None))
         return sorted(out, key=lambda v: -v.amount)
-
-
-@contextmanager
-def _interrupts_noted():
-    """Note SIGINT during a solve. CasADi's IPOPT interface catches the
-    KeyboardInterrupt, stops IPOPT and returns 'NonIpopt_Exception_Thrown' as
-    if the solver had failed, so the caller re-raises when the list is set."""
-    noted = []
-    if threading.current_thread() is not threading.main_thread():
-        yield noted
-        return
-    previous = signal.getsignal(signal.SIGINT)
-
-    def note(signum, frame):
-        noted.append(signum)
-        if callable(previous):
-            previous(signum, frame)  # the default raises KeyboardInterrupt, which stops IPOPT
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGINT, note)
-    stderr, sys.stderr = sys.stderr, _QuietOnInterrupt(sys.stderr, noted)
-    try:
-        yield noted
-    finally:
-        signal.signal(signal.SIGINT, previous)
-        sys.stderr = stderr
-
-
-class _QuietOnInterrupt:
-    """sys.stderr without CasADi's warnings once interrupted (the CLI says it in one line)."""
-
-    def __init__(self, stream, noted):
-        self.stream, self.noted = stream, noted
-
-    def write(self, text):
-        if self.noted:  # it writes its warning in pieces
-            return len(text)
-        return self.stream.write(text)
-
-    def __getattr__(self, name):
-        return getattr(self.stream, name)

@@ -2,14 +2,15 @@
 
 from dataclasses import dataclass, field
 
+from .ipopt import Header
+
 
 @dataclass
-class SolveResult:
-    success: bool  # the solver converged AND the exact model meets every constraint
-    exit_status: str  # the solver's own word (IPOPT return_status)
-    iterations: int
-    time_s: float
-    objective: dict  # {name, value, unit}
+class SolveResult(Header):
+    """A search's outcome. Its header sums the solves; ``success`` here means the
+    solver converged AND the exact model meets every constraint."""
+
+    objective: dict = field(default_factory=dict)  # {name, value, unit}
     design: object = None  # Design, or None when nothing usable came back
     constraints: list = field(default_factory=list)  # rows of design.constraints.evaluate
     starts: int = 1

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from optdesign.loads.model import FIELDS, JET, MOTOR_FIELDS, as_vector, jets, node_function
+from optdesign.loads.model import FIELDS, JET, MOTOR_FIELDS, as_vector, jets, loads_node_function
 from optdesign.loads.periodic import collocation, integrate, judge
 
 
@@ -62,7 +62,7 @@ def test_nlp_derivatives_match_finite_differences(circle, model):
     """The node function's CasADi Jacobian (what IPOPT gets) against central differences."""
     rng = np.random.default_rng(1)
     for drive, x in (("frequency", [0.3, 40.0]), ("voltage", [0.3, 40.0, 60.0])):
-        f = node_function(drive)
+        f = loads_node_function(drive)
         jet = np.asarray(jets(circle, np.array([1.1])))[:, 0]
         P = np.asarray(as_vector(model.with_(drive=drive)), float)
         xs, js, Ps = ca.SX.sym("x", len(x)), ca.SX.sym("j", JET), ca.SX.sym("P", len(FIELDS) + len(MOTOR_FIELDS))

@@ -1,0 +1,50 @@
+"""A parametric NLP built once and re-solved with new parameter values: the
+path for a problem that is solved many times with the same structure (the
+loads stage's periodic collocation over sweeps and designs), where Opti's
+per-solve bookkeeping and its fixed variable scales do not fit.
+
+It is the same solver path as ``Opti.run``: options from ``ipopt_options``,
+the ``Header`` of every solve, the ``interrupts_raised`` guard."""
+
+import time
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from .ipopt import Header, interrupts_raised, ipopt_options
+
+
+@dataclass
+class ParametricSolution(Header):
+    x: np.ndarray = None  # the unknowns at the final iterate
+    stats: dict = None
+
+
+class ParametricNLP:
+    """min f(x, p) s.t. lbg <= g(x, p) <= ubg, lbx <= x <= ubx, with p set per solve.
+
+    ``solve_keywords`` are this problem's own ``ipopt_options`` keywords
+    (max_iter, tol, expand and IPOPT options); the solver is rebuilt only when
+    the options differ (verbose or a time limit set between solves)."""
+
+    def __init__(self, name: str, x, p, g, f=0, **solve_keywords):
+        self.name = name
+        self.nlp = {"x": x, "p": p, "g": g, "f": f}
+        self.keywords = solve_keywords
+        self._solver, self._opts = None, None
+
+    def solver(self, verbose=False):
+        opts = ipopt_options(**self.keywords, verbose=verbose)
+        if opts != self._opts:
+            self._solver, self._opts = ca.nlpsol(self.name, "ipopt", self.nlp, opts), opts
+        return self._solver
+
+    def solve(self, x0, p, lbg=0.0, ubg=0.0, lbx=-np.inf, ubx=np.inf, verbose=False) -> ParametricSolution:
+        solver = self.solver(verbose)
+        t0 = time.perf_counter()
+        with interrupts_raised():
+            r = solver(x0=x0, p=p, lbg=lbg, ubg=ubg, lbx=lbx, ubx=ubx)
+        stats = solver.stats()
+        return ParametricSolution(**Header.of(stats, time.perf_counter() - t0),
+                                  x=np.asarray(r["x"], float).ravel(), stats=stats)
