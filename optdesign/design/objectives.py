@@ -114,6 +114,12 @@ def _min_peak_tension_term(t):
     return peak_tension_term(t)
 
 
+def _min_rms_current_term(t):
+    from ..loads.design_term import rms_current_term
+
+    return rms_current_term(t)
+
+
 # --- exact values ------------------------------------------------------------
 
 
@@ -129,14 +135,35 @@ def _stroke_deg(j: Judged) -> float:
     return float(np.degrees(j.kinematics.stroke_left))
 
 
-def _peak_tension(j: Judged) -> float:
-    """The loads stage's judged peak tension (solve_ivp from the periodic state)."""
+_LOADS_JUDGED: dict = {}  # (problem, design) -> the loads stage's summary; a search's starts share optima
+
+
+def _loads_summary(j: Judged) -> dict:
+    """The loads stage's summary of the circle at the problem's frequency: the
+    periodic solve at the stage's nodes, judged by solve_ivp. Starts that
+    converge to the same optimum (to 1e-9 mm) are judged once."""
     from ..loads.params import load_model
     from ..loads.rollers import CircleRoller
     from ..loads.run import solve_loads
 
-    r = solve_loads(j.problem, CircleRoller(j.design), load_model(j.problem, "frequency"))
-    return r.summary()["tension_peak_N"]
+    key = (id(j.problem), tuple(round(float(v), 9) for v in j.design.as_dict().values()))
+    hit = _LOADS_JUDGED.get(key)
+    if hit is None or hit[0] is not j.problem:
+        r = solve_loads(j.problem, CircleRoller(j.design), load_model(j.problem, "frequency"))
+        if len(_LOADS_JUDGED) > 64:
+            _LOADS_JUDGED.clear()
+        hit = _LOADS_JUDGED[key] = (j.problem, r.summary())
+    return hit[1]
+
+
+def _peak_tension(j: Judged) -> float:
+    """The loads stage's judged peak tension (solve_ivp from the periodic state)."""
+    return _loads_summary(j)["tension_peak_N"]
+
+
+def _rms_current(j: Judged) -> float:
+    """The loads stage's judged RMS motor current."""
+    return _loads_summary(j)["current_rms_mA"]
 
 
 def _centre(problem, result):
@@ -166,6 +193,9 @@ _ROWS = (
     Objective("min_peak_tension", "N", "min",
               "smallest peak string tension of the circle at loads.operating's frequency (loads model in the NLP)",
               _peak_tension, _min_peak_tension_term),
+    Objective("min_rms_current", "mA", "min",
+              "smallest RMS motor current of the circle at loads.operating's frequency (loads model in the NLP)",
+              _rms_current, _min_rms_current_term),
     Objective("max_tolerance", "mm", "max", "largest manufacturing tolerance t",
               lambda j: j.tolerance.t_mm, searched_as="max_margin", refine=_centre,
               stages=("optimize", "cam")),

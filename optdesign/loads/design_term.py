@@ -1,8 +1,18 @@
-"""The loads objective inside the design NLP: the periodic collocation of
+"""The loads objectives inside the design NLP: the periodic collocation of
 loads/periodic.py written on the design's own CasADi variables, for the
 circle at a set frequency (loads.operating.frequency_hz). Unknowns added to
-the design search: the states at DESIGN_NODES crank nodes, the right roller's
-assembly offset (a design choice here) and the peak tension's epigraph."""
+the design search: the states at DESIGN_NODES crank nodes, the crank angles
+of the extremes of S that fix the right roller's assembly offset, and (peak
+tension) the epigraph of the peak.
+
+What makes it solvable in seconds (issue 14, item 6; it took 188 s with 2 of
+8 starts converging): each start begins ON a periodic state (the loads
+stage's own collocation at the start design) with the epigraph at that
+state's peak, and IPOPT's barrier starts small (mu_init), so the iterates
+stay near that state instead of wandering through the string-wing resonance
+in the first iterations; 40 nodes instead of 120 (the Hessian of the
+expanded graph is most of the cost per iteration); every optimum is judged at
+the loads stage's 360 nodes and by solve_ivp (design/objectives.py)."""
 
 import casadi as ca
 import numpy as np
@@ -10,12 +20,13 @@ import numpy as np
 from ..model.kinematics import crank_grid
 from ..model.symbolic import pair_sum_function
 from ..solvers.collocation import hermite_simpson_periodic, stationary_extremes
-from .model import FIELDS, JET, MOTOR_FIELDS, as_vector, jet_function, loads_node_function
+from .model import FIELDS, JET, MOTOR_FIELDS, OUTPUTS, as_vector, jet_function, jets, loads_node_function
 from .params import load_model
-from .periodic import warm_start
+from .periodic import collocation, warm_start
 from .rollers import CircleRoller
 
-DESIGN_NODES = 120  # fewer than the loads stage's 360: the judge re-solves the optimum at 360
+DESIGN_NODES = 40  # the loads stage's 360 judge each optimum; 40 moves the ye2023 optimum by < 0.01 mm
+IPOPT = {"mu_init": 1e-3}  # a start on a periodic state: a small barrier keeps the iterates near it
 
 
 class _Symbolic(CircleRoller):
@@ -26,19 +37,27 @@ class _Symbolic(CircleRoller):
         self.p, self.theta0 = p, {"left": 0.0, "right": offset}
 
 
-def _start(problem, start, L, m, alpha):
+def _start(start, L, m, alpha):
     """Warm start at a start design (numbers: a start need not close): the
-    crank angles of the extremes of S, and the kinematic solution at the best
-    assembly."""
+    crank angles of the extremes of S, the periodic state at the best assembly
+    (the loads stage's own collocation at these nodes; the kinematic solution
+    when it fails) and its outputs."""
     p = [start["r0"], start["r1"], start["r3"], start["d"], L]
     fine = np.linspace(0.0, np.pi, 360, endpoint=False)
     S = np.asarray(pair_sum_function().map(fine.size)(fine.reshape(1, -1), p)[0]).ravel()
     a_hi, a_lo = fine[int(np.argmax(S))], fine[int(np.argmin(S))]
-    offset = 0.5 * (S.max() + S.min()) + np.pi
-    return (a_hi, a_lo), warm_start(_Symbolic(p, offset), m, alpha)
+    roller = _Symbolic(p, 0.5 * (S.max() + S.min()) + np.pi)
+    state = collocation(roller, m, alpha.size, x0=warm_start(roller, m, alpha))
+    if state.success:
+        return (a_hi, a_lo), state.x, state.out
+    X0 = warm_start(roller, m, alpha)
+    out = np.asarray(loads_node_function(m.drive).map(alpha.size)(X0, jets(roller, alpha), as_vector(m))[1])
+    return (a_hi, a_lo), X0, out
 
 
-def peak_tension_term(t):
+def _periodic_outputs(t):
+    """The periodic state on the design's variables: (OUTPUTS at the nodes as
+    CasADi, start -> the start's OUTPUTS as numbers)."""
     m = load_model(t.problem, "frequency")
     N = DESIGN_NODES
     alpha = crank_grid(N)
@@ -48,15 +67,15 @@ def peak_tension_term(t):
     def start_of(s):
         key = tuple(sorted(s.items()))
         if key not in cache:
-            cache[key] = _start(t.problem, s, t.L, m, alpha)
+            cache[key] = _start(s, t.L, m, alpha)
         return cache[key]
 
+    t.opti.prefer(**IPOPT)
     # The kinematic best assembly, as the loads stage and its judge use it:
     # theta_right0 = (max S + min S) / 2 + pi, S = theta_L(a) + theta_L(a - pi),
     # its extremes held at dS/dalpha = 0 (as the stroke's turning points are).
-    S = pair_sum_function()
     ext = [t.variable(lambda s, i=i: start_of(s)[0][i], 1.0) for i in range(2)]
-    hi, lo = stationary_extremes(t, "assembly", S, ext[0], ext[1], t.p)
+    hi, lo = stationary_extremes(t, "assembly", pair_sum_function(), ext[0], ext[1], t.p)
     offset = 0.5 * (hi + lo) + np.pi
     scales = [1.0, 2 * np.pi * m.frequency * 1.5]
     rows = [t.variable(lambda s, i=i: start_of(s)[1][i], scales[i], n=N) for i in range(2)]
@@ -70,6 +89,21 @@ def peak_tension_term(t):
     assert P.size == len(FIELDS) + len(MOTOR_FIELDS)
     gap, (_, out) = hermite_simpson_periodic(loads_node_function("frequency").map(N), X, (jk, P), (jm, P), h)
     t.constrain("loads_collocation", ca.vec(gap / ca.repmat(ca.DM(scales) * h, 1, N)), lower=0.0, upper=0.0)
-    z = t.variable(lambda s: 5.0, 1.0, lower=0.0)
-    t.constrain("peak_tension_epigraph", ca.vec(z - out[:2, :]), lower=0.0)
+    return out, lambda s: start_of(s)[2]
+
+
+def peak_tension_term(t):
+    """Peak tension of either loop [N], by its epigraph z >= T at every node."""
+    out, start_out = _periodic_outputs(t)
+    tensions = [OUTPUTS.index("T_left"), OUTPUTS.index("T_right")]
+    z = t.variable(lambda s: 1.02 * float(np.max(start_out(s)[tensions])), 1.0, lower=0.0)
+    t.constrain("peak_tension_epigraph", ca.vec(z - out[tensions, :]), lower=0.0)
     return z, z
+
+
+def rms_current_term(t):
+    """RMS motor current [mA] over a turn (constant crank speed: the nodes' RMS)."""
+    out, _ = _periodic_outputs(t)
+    i = out[OUTPUTS.index("current"), :]
+    value = 1e3 * ca.sqrt(ca.sumsqr(i) / DESIGN_NODES)
+    return value, value / 100.0

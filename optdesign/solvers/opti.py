@@ -53,6 +53,7 @@ class Opti(ca.Opti):
         self.named: list[Named] = []
         self._scaled: list[tuple] = []  # (x, xs, scale) of every variable
         self._configured = None
+        self.preferred: dict = {}  # this problem's own IPOPT options (see prefer)
 
     def variable(self, init, scale=None, lower=None, upper=None, n=1):
         """Variable x = scale * x_s; IPOPT sees x_s, of order one."""
@@ -85,10 +86,16 @@ class Opti(ca.Opti):
         else:
             super().subject_to(self.bounded(lower / scale, expr / scale, upper / scale))
 
+    def prefer(self, **ipopt) -> None:
+        """IPOPT options this problem wants on every run (a part of the NLP that
+        knows its own difficulty sets them; a run's own keywords win)."""
+        self.preferred.update(ipopt)
+
     def run(self, verbose=None, max_iter=300, tol=1e-10, expand=True, **ipopt) -> OptiSolution:
         """Solve from the current initial values, with ``ipopt_options`` (IPOPT's
         log as the current run options say, or when ``verbose``)."""
-        opts = ipopt_options(max_iter=max_iter, tol=tol, expand=expand, verbose=verbose, **ipopt)
+        opts = ipopt_options(max_iter=max_iter, tol=tol, expand=expand, verbose=verbose,
+                             **{**self.preferred, **ipopt})
         if self._configured != opts:  # re-solves from new starts reuse the solver
             self.solver("ipopt", opts)
             self._configured = opts
