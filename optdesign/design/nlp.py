@@ -33,8 +33,11 @@ class DesignNLP:
     starters: list = field(default_factory=list)  # (variable, start -> initial value)
     backoff: object = None  # Opti parameter: k of each backed-off constraint (None: nominal)
     backed_off: tuple = ()  # their names, in the order of backoff
+    start_near: object = None  # start -> the start the NLP begins from (None: the start itself)
 
     def start_from(self, start: dict) -> None:
+        if self.start_near is not None:
+            start = self.start_near(start)
         for var, guess in self.starters:
             self.opti.start_at(var, guess(start))
 
@@ -55,6 +58,23 @@ class Terms:
     L: float
     opti: Opti
     variable: object  # (guess: start -> value, scale, lower=None, upper=None) -> expression
+    start_near: object = None  # a term that needs a feasible start sets it, e.g. to feasible_near
+    _projection: object = None
+
+    def feasible_near(self, start: dict) -> dict:
+        """The design nearest ``start`` (scaled by the bounds) that meets every
+        constraint; ``start`` itself when none is found."""
+        if self._projection is None:
+            nlp = build(self.problem, "min_width", self.L)
+            target = nlp.opti.parameter(len(VARIABLES))
+            scale = [max(getattr(self.problem.bounds, n).upper / 2, 1.0) for n in VARIABLES]
+            nlp.opti.minimize(sum(((nlp.x[n] - target[i]) / scale[i]) ** 2 for i, n in enumerate(VARIABLES)))
+            self._projection = nlp, target
+        nlp, target = self._projection
+        nlp.start_from(start)
+        nlp.opti.set_value(target, [start[n] for n in VARIABLES])
+        sol = nlp.opti.run(max_iter=self.problem.solver.max_iter)
+        return {n: float(sol.value(nlp.x[n])) for n in VARIABLES} if sol.success else start
 
     def p_at(self, start: dict) -> list:
         """p at a start (numbers), for initial guesses."""
@@ -126,7 +146,9 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
         opti.minimize(penalty)
         return nlp
     row = get_objective(objective, "search")
-    value, minimise = row.term(Terms(problem, x, p, stroke_deg, sizing, L, opti, variable))
+    terms = Terms(problem, x, p, stroke_deg, sizing, L, opti, variable)
+    value, minimise = row.term(terms)
     opti.minimize(minimise)
     nlp.objective = value
+    nlp.start_near = terms.start_near
     return nlp

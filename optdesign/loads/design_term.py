@@ -71,6 +71,7 @@ def _periodic_outputs(t):
         return cache[key]
 
     t.opti.prefer(**IPOPT)
+    t.start_near = t.feasible_near  # begin at a design that meets the design constraints
     # The kinematic best assembly, as the loads stage and its judge use it:
     # theta_right0 = (max S + min S) / 2 + pi, S = theta_L(a) + theta_L(a - pi),
     # its extremes held at dS/dalpha = 0 (as the stroke's turning points are).
