@@ -141,12 +141,13 @@ _LOADS_JUDGED: dict = {}  # (problem, design) -> the loads stage's summary; a se
 def _loads_summary(j: Judged) -> dict:
     """The loads stage's summary of the circle at the problem's frequency: the
     periodic solve at the stage's nodes, judged by solve_ivp. Starts that
-    converge to the same optimum (to 1e-9 mm) are judged once."""
+    converge to the same optimum (to 1e-6 mm, far below any effect on the
+    loads; IPOPT's optima from different starts differ by ~1e-8) are judged once."""
     from ..loads.params import load_model
     from ..loads.rollers import CircleRoller
     from ..loads.run import solve_loads
 
-    key = (id(j.problem), tuple(round(float(v), 9) for v in j.design.as_dict().values()))
+    key = (id(j.problem), tuple(round(float(v), 6) for v in j.design.as_dict().values()))
     hit = _LOADS_JUDGED.get(key)
     if hit is None or hit[0] is not j.problem:
         r = solve_loads(j.problem, CircleRoller(j.design), load_model(j.problem, "frequency"))
