@@ -6,8 +6,9 @@ of the extremes of S that fix the right roller's assembly offset, and (peak
 tension) the epigraph of the peak.
 
 What makes it solvable in seconds (issue 14, item 6; it took 188 s with 2 of
-8 starts converging): each start begins ON a periodic state (the loads
-stage's own collocation at the start design) with the epigraph at that
+8 starts converging): each start is first moved to the nearest design that
+meets the design constraints (Terms.feasible_near), and begins ON a periodic
+state there (the loads stage's own collocation) with the epigraph at that
 state's peak, and IPOPT's barrier starts small (mu_init), so the iterates
 stay near that state instead of wandering through the string-wing resonance
 in the first iterations; 40 nodes instead of 120 (the Hessian of the
@@ -25,7 +26,7 @@ from .params import load_model
 from .periodic import collocation, warm_start
 from .rollers import CircleRoller
 
-DESIGN_NODES = 40  # the loads stage's 360 judge each optimum; 40 moves the ye2023 optimum by < 0.01 mm
+DESIGN_NODES = 40  # the loads stage's 360 judge each optimum; ye2023's optimum within 0.005 mm of 120 nodes'
 IPOPT = {"mu_init": 1e-3}  # a start on a periodic state: a small barrier keeps the iterates near it
 
 
