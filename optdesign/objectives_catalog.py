@@ -38,6 +38,8 @@ CATALOG = (
     ObjectiveInfo("max_stroke", "deg", "max", "largest stroke (the target is a minimum)", stroke_is_minimum=True),
     ObjectiveInfo("min_peak_tension", "N", "min",
                   "smallest peak string tension of the circle at loads.operating's frequency (loads model in the NLP)"),
+    ObjectiveInfo("min_rms_current", "mA", "min",
+                  "smallest RMS motor current of the circle at loads.operating's frequency (loads model in the NLP)"),
     ObjectiveInfo("max_tolerance", "mm", "max", "largest manufacturing tolerance t", searched_as="max_margin",
                   stages=("optimize", "cam")),
 )

@@ -15,6 +15,7 @@ import numpy as np
 from ..model.symbolic import theta_function, turning_guesses
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import Opti
+from ..solvers.collocation import stationary_extremes
 from .constraints import DEG, constraints_for, quantities
 from .margins import margin_function
 from .objectives import objective as get_objective
@@ -30,8 +31,11 @@ class DesignNLP:
     starters: list = field(default_factory=list)  # (variable, start -> initial value)
     backoff: ca.MX | None = None  # Opti parameter: k of each backed-off constraint (None: nominal)
     backed_off: tuple = ()  # their names, in the order of backoff
+    start_near: Callable | None = None  # start -> the start the NLP begins from (None: the start itself)
 
     def start_from(self, start: dict) -> None:
+        if self.start_near is not None:
+            start = self.start_near(start)
         for var, guess in self.starters:
             self.opti.start_at(var, guess(start))
 
@@ -52,6 +56,23 @@ class Terms:
     L: float
     opti: Opti
     variable: Callable  # (guess: start -> value, scale, lower=None, upper=None) -> expression
+    start_near: Callable | None = None  # a term that needs a feasible start sets it, e.g. to feasible_near
+    _projection: tuple | None = None
+
+    def feasible_near(self, start: dict) -> dict:
+        """The design nearest ``start`` (scaled by the bounds) that meets every
+        constraint; ``start`` itself when none is found."""
+        if self._projection is None:
+            nlp = build(self.problem, "min_width", self.L)
+            target = nlp.opti.parameter(len(VARIABLES))
+            scale = [max(getattr(self.problem.bounds, n).upper / 2, 1.0) for n in VARIABLES]
+            nlp.opti.minimize(sum(((nlp.x[n] - target[i]) / scale[i]) ** 2 for i, n in enumerate(VARIABLES)))
+            self._projection = nlp, target
+        nlp, target = self._projection
+        nlp.start_from(start)
+        nlp.opti.set_value(target, [start[n] for n in VARIABLES])
+        sol = nlp.opti.run(max_iter=self.problem.solver.max_iter)
+        return {n: float(sol.value(nlp.x[n])) for n in VARIABLES} if sol.success else start
 
     def p_at(self, start: dict) -> list:
         """p at a start (numbers), for initial guesses."""
@@ -91,13 +112,9 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
         th = theta_function("left")
         a_max = variable(lambda s: turning_guesses("left", s["r1"], s["d"])[0], 1.0, np.pi / 2, 1.5 * np.pi)
         a_min = variable(lambda s: turning_guesses("left", s["r1"], s["d"])[1], 1.0, -np.pi / 2, np.pi / 2)
-        hi, lo = th(a_max, p), th(a_min, p)
-        opti.constrain("turning_point_max", hi[1], lower=0.0, upper=0.0)
-        opti.constrain("turning_point_min", lo[1], lower=0.0, upper=0.0)
-        opti.constrain("turning_point_max_is_max", hi[2], upper=0.0)
-        opti.constrain("turning_point_min_is_min", lo[2], lower=0.0)
+        hi, lo = stationary_extremes(opti, "turning_point", th, a_max, a_min, p)
         turning[:] = a_max, a_min
-        return DEG * (hi[0] - lo[0])
+        return DEG * (hi - lo)
 
     q = quantities(problem, {**x, "L": L}, exact_stroke)
     stroke_deg = q.stroke_deg
@@ -127,6 +144,8 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
         opti.minimize(penalty)
         return nlp
     row = get_objective(objective, "search")
-    _, minimise = row.term(Terms(problem, x, p, stroke_deg, sizing, L, opti, variable))
+    terms = Terms(problem, x, p, stroke_deg, sizing, L, opti, variable)
+    _, minimise = row.term(terms)
     opti.minimize(minimise)
+    nlp.start_near = terms.start_near
     return nlp

@@ -25,7 +25,7 @@ from functools import cached_property
 import numpy as np
 
 from .. import objectives_catalog as catalog
-from ..loads.design_term import peak_tension_term
+from ..loads.design_term import peak_tension_term, rms_current_term
 from ..loads.params import load_model
 from ..loads.rollers import CircleRoller
 from ..loads.run import solve_loads
@@ -117,10 +117,32 @@ def _stroke_deg(j: JudgedDesign) -> float:
     return float(np.degrees(j.kinematics.stroke_left))
 
 
+_LOADS_JUDGED: dict = {}  # (problem, design) -> the loads stage's summary; a search's starts share optima
+
+
+def _loads_summary(j: JudgedDesign) -> dict:
+    """The loads stage's summary of the circle at the problem's frequency: the
+    periodic solve at the stage's nodes, judged by solve_ivp. Starts that
+    converge to the same optimum (to 1e-6 mm, far below any effect on the
+    loads; IPOPT's optima from different starts differ by ~1e-8) are judged once."""
+    key = (id(j.problem), tuple(round(float(v), 6) for v in j.design.as_dict().values()))
+    hit = _LOADS_JUDGED.get(key)
+    if hit is None or hit[0] is not j.problem:
+        r = solve_loads(j.problem, CircleRoller(j.design), load_model(j.problem, "frequency"))
+        if len(_LOADS_JUDGED) > 64:
+            _LOADS_JUDGED.clear()
+        hit = _LOADS_JUDGED[key] = (j.problem, r.summary())
+    return hit[1]
+
+
 def _peak_tension(j: JudgedDesign) -> float:
     """The loads stage's judged peak tension (solve_ivp from the periodic state)."""
-    r = solve_loads(j.problem, CircleRoller(j.design), load_model(j.problem, "frequency"))
-    return r.summary()["tension_peak_N"]
+    return _loads_summary(j)["tension_peak_N"]
+
+
+def _rms_current(j: JudgedDesign) -> float:
+    """The loads stage's judged RMS motor current."""
+    return _loads_summary(j)["current_rms_mA"]
 
 
 def _centre(problem: Problem, result: SolveResult) -> SolveResult:
@@ -141,6 +163,7 @@ _BEHAVIOUR = {
     "min_width": {"exact": lambda j: 2 * (j.design.r0 + j.design.r3), "term": _min_width_term},
     "max_stroke": {"exact": _stroke_deg, "term": _max_stroke_term},
     "min_peak_tension": {"exact": _peak_tension, "term": peak_tension_term},
+    "min_rms_current": {"exact": _rms_current, "term": rms_current_term},
     "max_tolerance": {"exact": lambda j: j.tolerance.t_mm, "refine": _centre},
 }
 OBJECTIVES = {

@@ -59,6 +59,7 @@ import casadi as ca
 import numpy as np
 
 from ..geometry import backend as B
+from ..solvers.collocation import angle_jet
 from .rollers import Roller
 
 SIDES = ("left", "right")
@@ -298,15 +299,14 @@ class JetRoller(Roller):
         return self._side(eps, side, 3, 2)
 
 
-def jet_rows(roller, a) -> list:
-    """The JET expressions of ``roller`` at the (MX or SX) crank angle ``a``."""
-    kind = type(a)
-    rows = []
-    for side in SIDES:
-        for f in (*roller.taut(a, side), *roller.pulls(a, side)):
-            f = kind(f) if not isinstance(f, kind) else f
-            rows += [f, ca.jacobian(f, a)]
-    return rows + [kind(roller.theta0["left"]), kind(roller.theta0["right"]), kind(roller.r3)]
+def jet_function(roller, inputs=(), kind=ca.MX) -> ca.Function:
+    """(a, *inputs) -> the roller's JET rows at crank angle a (each side's taut
+    angle, contact angle and free length, then its two pulls on the bearing, each
+    with its derivative in a; then both theta0 and r3). ``inputs``: the CasADi
+    symbols a symbolic roller's design is written in; ``kind``: SX for a graph
+    the judge's ODE inlines."""
+    return angle_jet(lambda a: [f for side in SIDES for f in (*roller.taut(a, side), *roller.pulls(a, side))],
+                     (roller.theta0["left"], roller.theta0["right"], roller.r3), inputs, kind=kind)
 
 
 def jets(roller, alpha) -> ca.DM | ca.MX:
@@ -314,17 +314,14 @@ def jets(roller, alpha) -> ca.DM | ca.MX:
     CasADi when the roller's design is symbolic)."""
     if hasattr(roller, "jet_values"):
         return ca.DM(roller.jet_values(np.asarray(alpha, float)))
-    a = ca.MX.sym("a")
-    fn = ca.Function("jet", [a], [ca.vertcat(*jet_rows(roller, a))])
-    return fn.map(len(alpha))(ca.DM(alpha).T)
+    return jet_function(roller).map(len(alpha))(ca.DM(alpha).T)
 
 
-def jet_function(roller):
+def numeric_jet(roller):
     """alpha (numbers) -> the JET x n jet as numpy: what the judge evaluates at every step."""
     if hasattr(roller, "jet_values"):
         return roller.jet_values
-    a = ca.MX.sym("a")
-    fn = ca.Function("jet", [a], [ca.vertcat(*jet_rows(roller, a))]).expand()
+    fn = jet_function(roller).expand()
     maps = {}
 
     def values(alpha):
@@ -339,7 +336,7 @@ def jet_function(roller):
 
 
 @cache
-def node_function(drive: str) -> ca.Function:
+def loads_node_function(drive: str) -> ca.Function:
     """(x, jet, P) -> (dx/dalpha, outputs) at one node: the collocation's piece,
     and the judge's right-hand side (fed the exact jet at each angle).
 

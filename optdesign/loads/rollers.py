@@ -43,23 +43,23 @@ DTHETA = 0.01  # rad, the central difference of the cam's length residual
 
 
 @dataclass(frozen=True)
-class Periodic:
+class FourierSeries:
     """f(alpha) = c0 + sum_k ck cos k alpha + sk sin k alpha (numbers or CasADi)."""
 
     c: np.ndarray  # c0..cM
     s: np.ndarray  # s0 (unused)..sM
 
     @classmethod
-    def fit(cls, values: np.ndarray, harmonics: int) -> "Periodic":
+    def fit(cls, values: np.ndarray, harmonics: int) -> "FourierSeries":
         n = values.size
         F = np.fft.rfft(values) / n
         m = min(harmonics, n // 2 - 1)
         return cls(np.concatenate([[F[0].real], 2 * F[1 : m + 1].real]),
                    np.concatenate([[0.0], -2 * F[1 : m + 1].imag]))
 
-    def derivative(self) -> "Periodic":
+    def derivative(self) -> "FourierSeries":
         k = np.arange(self.c.size)
-        return Periodic(np.concatenate([[0.0], (k * self.s)[1:]]), -k * self.c)
+        return FourierSeries(np.concatenate([[0.0], (k * self.s)[1:]]), -k * self.c)
 
     def values(self, alpha) -> np.ndarray:
         """Numbers at the crank angles ``alpha`` (numpy, fast)."""
@@ -168,7 +168,7 @@ class CamRoller(Roller):
             lm = self.exact_stretch(alpha, th - DTHETA, side, x)
             a = (lp - lm) / (2 * DTHETA)
             b = (lp + lm) / DTHETA**2  # the taut length residual is 0
-            self.series[side] = tuple(Periodic.fit(v, FIT_HARMONICS) for v in (th, a, b, *pull_of(x[1], x[2])))
+            self.series[side] = tuple(FourierSeries.fit(v, FIT_HARMONICS) for v in (th, a, b, *pull_of(x[1], x[2])))
         self._arm = float(np.mean(self.series["left"][1].c[0]))
 
     def taut(self, alpha, side):

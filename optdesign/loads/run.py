@@ -16,7 +16,7 @@ from ..model import Design
 from ..problem.schema import Problem
 from .model import LOSSES, LoadModel
 from .params import load_model
-from .periodic import Judged, Periodic, judge, kinematic_beta, quasi_static, robust_collocation
+from .periodic import LoadsJudgement, PeriodicState, judge, kinematic_beta, quasi_static, robust_collocation
 from .rollers import CamRoller, CircleRoller
 
 ROLLERS = ("circle", "cam")
@@ -54,8 +54,8 @@ class LoadsResult:
     which: str
     roller: object
     model: LoadModel
-    periodic: Periodic
-    judged: Judged
+    periodic: PeriodicState
+    judged: LoadsJudgement
 
     @property
     def title(self) -> str:
@@ -86,7 +86,7 @@ def resonance_warning(s: dict) -> str:
             f"{s['mode_frequency_hz']:.3g} Hz: tensions are amplified (peak {s['tension_peak_N']:.3g} N)")
 
 
-def energy_split(j: Judged) -> dict:
+def energy_split(j: LoadsJudgement) -> dict:
     """Energy per turn [mJ]: the crank's work, each loss, the stored energy's
     change and the balance residual work - losses - change (relative to the work)."""
     losses = {name: j.losses[name] for name in LOSSES}
@@ -185,7 +185,7 @@ def check_stall(problem: Problem, roller, m: LoadModel, failed: bool = False):
                               f"stall torque {stall:.3g} N mm at the crank, below the peak {need:.3g} N mm it needs")
 
 
-def check_judge(problem: Problem, j: Judged):
+def check_judge(problem: Problem, j: LoadsJudgement):
     """SolveFailed when the judge disagrees with the NLP beyond the stated limits."""
     if j.beta_error_deg > JUDGE_BETA_DEG:
         raise SolveFailed(f"{problem.name}: the loads judge (solve_ivp) differs from the periodic NLP by "

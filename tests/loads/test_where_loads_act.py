@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from optdesign.loads.model import OUTPUTS, as_vector, jets, mechanics, node_function
+from optdesign.loads.model import OUTPUTS, as_vector, jets, loads_node_function, mechanics
 from optdesign.loads.periodic import collocation, judge, kinematic_beta
 from optdesign.loads.rollers import CircleRoller
 from optdesign.loads.run import resonance
@@ -104,7 +104,7 @@ def test_regenerative_with_symmetric_gear_is_issue_8s_motor(circle, model, drive
     are the old symmetric model's at any state, negative currents included."""
     m = model.with_(drive=drive).with_motor(regen=1.0, eta_b=1.0 / model.motor.eta)
     x, a = states(drive)
-    dx, out = (np.asarray(v) for v in node_function(drive).map(a.size)(x, jets(circle, a), as_vector(m)))
+    dx, out = (np.asarray(v) for v in loads_node_function(drive).map(a.size)(x, jets(circle, a), as_vector(m)))
     tau, cur = out[OUTPUTS.index("tau_crank")], out[OUTPUTS.index("current")]
     omega = 2 * np.pi * m.frequency if drive == "frequency" else x[2]
     if drive == "frequency":
@@ -124,7 +124,7 @@ def test_a_supply_that_sinks_no_current(circle, model, drive):
     runs = {}
     for regen in (0.0, 1.0):
         m = model.with_(drive=drive).with_motor(regen=regen)
-        runs[regen] = np.asarray(node_function(drive).map(a.size)(x, jets(circle, a), as_vector(m))[1])
+        runs[regen] = np.asarray(loads_node_function(drive).map(a.size)(x, jets(circle, a), as_vector(m))[1])
     i0, i1 = runs[0.0][OUTPUTS.index("current")], runs[1.0][OUTPUTS.index("current")]
     assert i0.min() >= 0 and i1.min() < 0
     well = i1 > 0.01
