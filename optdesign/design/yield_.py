@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model import PARAMS, Design
-from ..model.batch import stroke_and_peak
+from ..model.batch import pair_figures
 from ..model.dimensions import closes_mask
 from ..problem.schema import Problem
 from .constraints import Quantities, margins_on
@@ -21,19 +21,51 @@ from .propagation import judged
 MC_POINTS = 180  # crank grid that locates the extremes; values are exact (see batch._vertex)
 CHUNK = 1 << 16  # builds x crank angles per chunk: 0.5 MB working arrays stay in cache
 Z95 = 1.959963984540054
-PERCENTILES = (1, 50, 99)
+PERCENTILES = (1, 50, 95, 99)
+
+
+PART_ERRORS = ("r0", "r3", "r1_left", "d_left", "L_left", "r1_right", "d_right", "L_right")  # independent parts
+
+
+def draw_parts(design: Design, problem: Problem, n: int, seed: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(left, right): two (5, n) arrays [r0, r1, r3, d, L] of n builds. Under
+    ``parts: shared`` one error per dimension serves both sides (today's
+    draw, bit for bit, and right is left); under ``independent`` the bearing
+    (r0, r3) is one part and each roller (r1, d) and string (L) its own, drawn
+    as the columns PART_ERRORS."""
+    tol = problem.tolerances
+    rng = np.random.default_rng(tol.seed if seed is None else seed)
+    x0 = np.asarray(design.as_vector(), dtype=float)[:, None]
+    t = np.array([getattr(tol, k) for k in PARAMS], dtype=float)
+    if tol.parts == "shared":
+        P = x0 + _errors(rng, tol.distribution, t, n).T
+        return P, P
+    t8 = np.array([t[0], t[2], t[1], t[3], t[4], t[1], t[3], t[4]])
+    e = _errors(rng, tol.distribution, t8, n).T
+    left = x0 + np.vstack([e[0], e[2], e[1], e[3], e[4]])
+    right = x0 + np.vstack([e[0], e[5], e[1], e[6], e[7]])
+    return left, right
+
+
+def _errors(rng, distribution, t, n):
+    if distribution == "uniform":
+        return rng.uniform(-1.0, 1.0, size=(n, t.size)) * t
+    return rng.standard_normal(size=(n, t.size)) * (t / 3.0)
 
 
 def draw(design: Design, problem: Problem, n: int, seed: int | None = None) -> np.ndarray:
-    """(5, n) builds [r0, r1, r3, d, L]: the design plus independent errors."""
-    tol = problem.tolerances
-    rng = np.random.default_rng(tol.seed if seed is None else seed)
-    t = np.array([getattr(tol, k) for k in PARAMS], dtype=float)
-    if tol.distribution == "uniform":
-        e = rng.uniform(-1.0, 1.0, size=(n, len(PARAMS))) * t
-    else:
-        e = rng.standard_normal(size=(n, len(PARAMS))) * (t / 3.0)
-    return np.asarray(design.as_vector(), dtype=float)[:, None] + e.T
+    """(5, n) left-side builds [r0, r1, r3, d, L] (draw_parts' left)."""
+    return draw_parts(design, problem, n, seed)[0]
+
+
+def part_errors(PL: np.ndarray, PR: np.ndarray, design: Design) -> dict:
+    """Each part's error per build [mm], by PART_ERRORS name (r0, r3 once)."""
+    x0 = dict(zip(PARAMS, design.as_vector()))
+    out = {"r0": PL[0] - x0["r0"], "r3": PL[2] - x0["r3"]}
+    for side, P in (("left", PL), ("right", PR)):
+        for i, n in ((1, "r1"), (3, "d"), (4, "L")):
+            out[f"{n}_{side}"] = P[i] - x0[n]
+    return out
 
 
 def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float]:
@@ -49,13 +81,17 @@ def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float]:
 
 @dataclass
 class Builds:
-    """Per-build figures: NaN where the build does not close."""
+    """Per-build figures: NaN where the build does not close. ``P`` is the
+    left side's part (and the bearing), ``PR`` the right side's; stroke_deg
+    is the left wing's, stroke_right_deg the right wing's."""
 
-    P: np.ndarray  # (5, n) dimensions
-    closes: np.ndarray  # bool (n,)
+    P: np.ndarray  # (5, n) dimensions, left roller
+    closes: np.ndarray  # bool (n,): both loops close
     stroke_deg: np.ndarray
     peak_um: np.ndarray
-    margins: dict  # constraint name -> margin (n,), >= 0 met
+    margins: dict  # constraint name -> margin (n,), >= 0 met: the worse of the two sides
+    PR: np.ndarray | None = None  # (5, n) right roller (None: = P)
+    stroke_right_deg: np.ndarray | None = None
 
     @property
     def passed(self) -> np.ndarray:
@@ -65,21 +101,40 @@ class Builds:
         return ok
 
 
-def judge_builds(problem: Problem, P: np.ndarray, objective=None, points=MC_POINTS, progress=iter) -> Builds:
-    """Stroke, peak stuck/slack and every judged margin of each build
-    (always the exact stroke, also when the search used Eq. 14)."""
+def judge_builds(problem: Problem, P: np.ndarray, objective=None, points=MC_POINTS, progress=iter,
+                 PR: np.ndarray | None = None, centre: float | None = None) -> Builds:
+    """Both wings' strokes, the peak stuck/slack and every judged margin of
+    each build (always the exact stroke, also when the search used Eq. 14).
+    The left roller from P, the right from PR (default P: twins); each sizing
+    rule on both sides (a build passes when both do). ``centre``: the pair
+    sum S of a fixed assembly (tolerances.assembly = fixed); None: adjusted."""
     P = np.asarray(P, dtype=float)
+    PR = P if PR is None else np.asarray(PR, dtype=float)
     n = P.shape[1]
-    closes = closes_mask(P)
-    stroke, peak = np.full(n, np.nan), np.full(n, np.nan)
+    closes = closes_mask(P) & closes_mask(PR)
+    stroke, stroke_r, peak = np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan)
     idx = np.flatnonzero(closes)
     step = max(1, CHUNK // points)
     for i in progress(range(0, idx.size, step)):
         j = idx[i : i + step]
-        s, k = stroke_and_peak(P[:, j], points)
-        stroke[j], peak[j] = np.degrees(s), 1e3 * k
-    margins = margins_on(judged(problem, objective), Quantities(*P, stroke_deg=stroke), closes)
-    return Builds(P, closes, stroke, peak, margins)
+        f = pair_figures(P[:, j], PR[:, j], points)
+        stroke[j], stroke_r[j], peak[j] = np.degrees(f.stroke_left), np.degrees(f.stroke_right), 1e3 * f.peak(centre)
+    cons = judged(problem, objective)
+    margins = margins_on(cons, Quantities(*P, stroke_deg=stroke), closes)
+    if PR is not P:
+        right = margins_on(cons, Quantities(*PR, stroke_deg=stroke_r), closes)
+        margins = {k: np.fmin(v, right[k]) if k in right else v for k, v in margins.items()}
+    return Builds(P, closes, stroke, peak, margins, PR, stroke_r)
+
+
+def assembly_centre(problem: Problem, design: Design, points=MC_POINTS) -> float | None:
+    """The pair sum S at which a fixed assembly holds the strings: the nominal
+    build's best one (None under tolerances.assembly = adjusted)."""
+    if problem.tolerances.assembly == "adjusted":
+        return None
+    x = np.asarray(design.as_vector(), dtype=float)[:, None]
+    f = pair_figures(x, x, points)
+    return float(0.5 * (f.s_hi[0] + f.s_lo[0]))
 
 
 @dataclass
@@ -113,6 +168,8 @@ class YieldResult:
     def percentiles(self) -> dict:
         b = self.builds
         figures = {"stroke_deg": b.stroke_deg, "stuck_slack_peak_um": b.peak_um}
+        if b.stroke_right_deg is not None and b.PR is not b.P:
+            figures["stroke_right_deg"] = b.stroke_right_deg
         if "wingtip_clearance" in b.margins:
             figures["wingtip_clearance_margin_deg"] = b.margins["wingtip_clearance"]
         out = {}
@@ -132,7 +189,9 @@ def monte_carlo(problem: Problem, design: Design, samples: int | None = None, se
                 objective=None, points=MC_POINTS, progress=iter) -> YieldResult:
     """Yield of ``design`` under the problem's tolerances."""
     n = samples or problem.tolerances.samples
-    builds = judge_builds(problem, draw(design, problem, n, seed), objective, points, progress)
+    PL, PR = draw_parts(design, problem, n, seed)
+    builds = judge_builds(problem, PL, objective, points, progress, PR=PR,
+                          centre=assembly_centre(problem, design, points))
     return YieldResult(design, builds, n, int(builds.passed.sum()))
 
 

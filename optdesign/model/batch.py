@@ -4,6 +4,8 @@
 figure is the exact model's: grid extremes refined by Newton, as simulate does.
 """
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .closure import drive_loop
@@ -72,3 +74,43 @@ def stroke_and_peak(P, points: int = 720):
     stroke = th(_vertex(theta, alpha, np.argmax)) - th(_vertex(theta, alpha, np.argmin))
     peak = P[1] * (S(_vertex(pair, alpha, np.argmax)) - S(_vertex(pair, alpha, np.argmin)))
     return stroke, peak
+
+
+@dataclass
+class PairFigures:
+    """Per build: each wing's stroke [rad], the pair sum's refined extremes
+    S_hi, S_lo [rad] and the mean lever arm [mm] (model notes, section 8)."""
+
+    stroke_left: np.ndarray
+    stroke_right: np.ndarray
+    s_hi: np.ndarray
+    s_lo: np.ndarray
+    arm: np.ndarray
+
+    def peak(self, centre=None) -> np.ndarray:
+        """Peak stuck/slack [mm]. centre None: the best assembly per build (a
+        tensioner re-centres the mismatch), arm (S_hi - S_lo); a centre: the
+        assembly fixed at that S, 2 arm max(S_hi - c, c - S_lo)."""
+        if centre is None:
+            return self.arm * (self.s_hi - self.s_lo)
+        return 2.0 * self.arm * np.maximum(self.s_hi - centre, centre - self.s_lo)
+
+
+def pair_figures(PL, PR, points: int = 720) -> PairFigures:
+    """Both wings of every build from ONE theta grid per side: the left roller
+    from the columns of PL, the right from PR's (theta_R(a; pR) = theta_L(a - pi; pR)).
+    S(a) = theta_L(a; pL) + theta_L(a - pi; pR) over the whole turn (with
+    different parts it is not pi-periodic); extremes by _vertex, values exact."""
+    if points % 2:
+        raise ValueError(f"points must be even, got {points}")
+    PL, PR = np.asarray(PL, dtype=float), np.asarray(PR, dtype=float)
+    alpha = crank_grid(points)
+    half = points // 2
+    grid = lambda P: drive_loop(alpha[None, :], "left", *[x[:, None] for x in P]).theta  # noqa: E731
+    th_l, th_r = grid(PL), grid(PR)
+    pair = th_l + np.roll(th_r, half, axis=1)  # theta_R grid at a - pi
+    th = lambda a, P: drive_loop(a, "left", *P).theta  # noqa: E731
+    S = lambda a: th(a, PL) + th(a - np.pi, PR)  # noqa: E731
+    stroke = lambda t, P: th(_vertex(t, alpha, np.argmax), P) - th(_vertex(t, alpha, np.argmin), P)  # noqa: E731
+    return PairFigures(stroke(th_l, PL), stroke(th_r, PR), S(_vertex(pair, alpha, np.argmax)),
+                       S(_vertex(pair, alpha, np.argmin)), 0.5 * (PL[1] + PR[1]))

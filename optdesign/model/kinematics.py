@@ -23,7 +23,7 @@ import numpy as np
 
 from .closure import drive_loop
 from .dimensions import Design, check_valid_stroke
-from .symbolic import pair_sum_function, theta_function
+from .symbolic import pair_sum_function, pair_sum_parts_function, theta_function
 
 
 def crank_grid(points: int) -> np.ndarray:
@@ -107,18 +107,29 @@ class Kinematics:
         }
 
 
-def simulate(design: Design, points: int = 3600) -> Kinematics:
+def simulate(design: Design, points: int = 3600, right: Design | None = None) -> Kinematics:
+    """Both rollers over a turn. ``right``: the right roller's own part
+    (its r1, d, L; the bearing's r0, r3 are ``design``'s, one part for both):
+    the asymmetric closure of model notes section 8. None: twins."""
     alpha = crank_grid(points)
     params = design.as_dict()
+    twins = right is None or right == design
+    rparams = params if twins else {**right.as_dict(), "r0": design.r0, "r3": design.r3}
     th_l = drive_loop(alpha, "left", **params).theta
-    th_r = drive_loop(alpha, "right", **params).theta
-    s_hi, s_lo, a_hi, a_lo = pair_sum_extremes(design, alpha, th_l + th_r - np.pi)
+    th_r = drive_loop(alpha, "right", **rparams).theta
+    if twins:
+        s_hi, s_lo, a_hi, a_lo = pair_sum_extremes(design, alpha, th_l + th_r - np.pi)
+        arm = design.r1
+    else:
+        s_hi, s_lo, a_hi, a_lo = pair_sum_extremes(design, alpha, th_l + th_r - np.pi, Design(**rparams))
+        arm = 0.5 * (design.r1 + rparams["r1"])
     th_l0 = midrange(th_l)
     th_r0 = 0.5 * (s_hi + s_lo) + np.pi - th_l0  # best assembly: centred mismatch
     flap_l = -(th_l - th_l0)
     flap_r = th_r - th_r0
     mismatch = flap_l - flap_r
-    left, right = turning_points("left", design, alpha, th_l), turning_points("right", design, alpha, th_r)
+    rdesign = design if twins else Design(**rparams)
+    left, right = turning_points("left", design, alpha, th_l), turning_points("right", rdesign, alpha, th_r)
     check_valid_stroke(design, max(left.stroke, right.stroke))
     return Kinematics(
         design=design,
@@ -128,18 +139,24 @@ def simulate(design: Design, points: int = 3600) -> Kinematics:
         flap_left=flap_l,
         flap_right=flap_r,
         mismatch=mismatch,
-        stuck_slack=2.0 * design.r1 * mismatch,
+        stuck_slack=2.0 * arm * mismatch,
         left=left,
         right=right,
         pair_sum_extremes=(a_hi, a_lo),
-        stuck_slack_peak=design.r1 * (s_hi - s_lo),
+        stuck_slack_peak=arm * (s_hi - s_lo),
     )
 
 
-def pair_sum_extremes(design: Design, alpha: np.ndarray, pair_sum: np.ndarray):
-    """Refined max and min of S = theta_L(a) + theta_L(a - pi) (pi-periodic)."""
-    fn = pair_sum_function()
+def pair_sum_extremes(design: Design, alpha: np.ndarray, pair_sum: np.ndarray, right: Design | None = None):
+    """Refined max and min of S = theta_L(a) + theta_L(a - pi): pi-periodic for
+    twins; with a ``right`` part of its own, 2 pi-periodic (theta_L(a - pi; right))."""
     p = design.as_vector()
+    if right is None:
+        fn, period = pair_sum_function(), np.pi
+    else:
+        two = pair_sum_parts_function()
+        fn, period = (lambda a, _p: two(a, p, right.as_vector())), 2.0 * np.pi
+        fn.map = lambda n: (lambda a, _p: two.map(n)(a, p, right.as_vector()))
     a_hi = float(newton_stationary(fn, alpha[int(np.argmax(pair_sum))], p))
     a_lo = float(newton_stationary(fn, alpha[int(np.argmin(pair_sum))], p))
-    return float(fn(a_hi, p)[0]), float(fn(a_lo, p)[0]), a_hi % np.pi, a_lo % np.pi
+    return float(fn(a_hi, p)[0]), float(fn(a_lo, p)[0]), a_hi % period, a_lo % period

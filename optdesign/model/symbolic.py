@@ -44,6 +44,33 @@ def pair_sum_function() -> ca.Function:
     )
 
 
+@cache
+def pair_sum_parts_function() -> ca.Function:
+    """(alpha, pL, pR) -> S = theta_L(alpha; pL) + theta_L(alpha - pi; pR), with
+    alpha-derivatives: each roller from its own part's dimensions (model notes,
+    section 8: theta_R(alpha; pR) = theta_L(alpha - pi; pR) up to a constant).
+    With different parts S keeps its first harmonic: it is 2 pi-periodic only."""
+    a = ca.SX.sym("alpha")
+    pl, pr = ca.SX.sym("pL", len(PARAMS)), ca.SX.sym("pR", len(PARAMS))
+    f = drive_loop(a, "left", **unpack(pl)).theta + drive_loop(a - B.pi, "left", **unpack(pr)).theta
+    df = ca.jacobian(f, a)
+    return ca.Function("pair_sum_parts", [a, pl, pr], [f, df, ca.jacobian(df, a)],
+                       ["alpha", "pL", "pR"], ["f", "df", "d2f"])
+
+
+@cache
+def peak_parts_gradient_function() -> ca.Function:
+    """(pL, pR, a_hi, a_lo) -> (peak, d peak/d[pL; pR]) [mm per mm]: peak = the mean
+    lever arm (r1L + r1R)/2 times S(a_hi) - S(a_lo), at fixed extremes (envelope
+    theorem), so the gradient is the total one for every part's error."""
+    pl, pr = ca.SX.sym("pL", len(PARAMS)), ca.SX.sym("pR", len(PARAMS))
+    a_hi, a_lo = ca.SX.sym("a_hi"), ca.SX.sym("a_lo")
+    S = pair_sum_parts_function()
+    peak = 0.5 * (pl[1] + pr[1]) * (S(a_hi, pl, pr)[0] - S(a_lo, pl, pr)[0])
+    q = ca.vertcat(pl, pr)
+    return ca.Function("peak_parts_gradient", [pl, pr, a_hi, a_lo], [peak, ca.gradient(peak, q)])
+
+
 def string_needed(r0, r1, r3, d):
     """Shortest drive string that reaches the bearing at every crank angle [mm].
 

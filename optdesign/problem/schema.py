@@ -253,6 +253,43 @@ class Tolerances(Strict):
     target_yield: float = Field(
         0.95, gt=0, lt=1, alias="yield", description="yield the robust design must reach [-]"
     )
+    parts: Literal["independent", "shared"] = Field(
+        "independent",
+        description=("independent: the bearing (r0, r3) is one part, each roller draws its own r1 and d, each "
+                     "string its own L; shared: one error per dimension for both sides (the older model)"),
+    )
+    assembly: Literal["adjusted", "fixed"] = Field(
+        "adjusted",
+        description=("adjusted: a tensioner re-centres each build (its best assembly); fixed: the nominal "
+                     "string lengths and phase stay, so an off-centre mismatch counts"),
+    )
+    cam_form: float = Field(
+        0.0, ge=0, le=0.5,
+        description=("a cam's form error: each roller's profile gets random harmonics 2..cam_form_harmonics "
+                     "of its support function, whose largest normal deviation is uniform in [0, t] [mm]"),
+    )
+    cam_form_harmonics: int = Field(8, ge=2, le=48, description="highest harmonic K of the cam's form error [-]")
+
+
+class RobustSettings(Strict):
+    """What the robust search and the co-design optimise (issue 13)."""
+
+    objective: Literal["nominal", "p95"] = Field(
+        "p95",
+        description=("stuck/slack the robust co-design minimises: nominal = the nominal build's peak; p95 = the "
+                     "95th percentile of the built peak, first order (nominal + 1.645 sigma, exact derivatives "
+                     "with respect to every part's error), judged by the Monte Carlo"),
+    )
+    nodes: int = Field(120, ge=16, le=CAM_NODES.upper, description="crank nodes of the co-design NLP (even)")
+    samples: int = Field(2000, ge=YIELD_SAMPLES.lower, le=YIELD_SAMPLES.upper,
+                         description="Monte Carlo builds that judge each co-design route (forward simulator)")
+
+    @field_validator("nodes")
+    @classmethod
+    def _even_nodes(cls, v):
+        if v % 2:
+            raise ValueError(f"nodes must be even, got {v}")
+        return v
 
 
 class Problem(Strict):
@@ -278,6 +315,7 @@ class Problem(Strict):
     cam: Cam = Cam()
     loads: Loads = Loads()
     tolerances: Tolerances = Tolerances()
+    robust: RobustSettings = RobustSettings()
     plots: list[tuple[Literal[VARIABLES], Literal[VARIABLES]]] = Field(
         default_factory=lambda: [("r1", "r3"), ("r0", "r1")],
         description="variable pairs of the feasible-region plots",

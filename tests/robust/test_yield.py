@@ -44,7 +44,8 @@ def test_first_order_sigma_equals_monte_carlo_where_both_are_known():
     # bearing_width is linear: sigma = 2 sqrt(s_r0^2 + s_r3^2) exactly, s = t / sqrt(3);
     # the stroke is smooth and t small, so first order is close. The sample std
     # of 40 000 builds errs by about 1/sqrt(2 n) = 0.35 %; tolerance 1.5 %.
-    pr = problem(tolerances={"r0": 0.01, "r1": 0.01, "r3": 0.01, "d": 0.01, "L": 0.01, "samples": 40000})
+    pr = problem(tolerances={"r0": 0.01, "r1": 0.01, "r3": 0.01, "d": 0.01, "L": 0.01, "samples": 40000,
+                             "parts": "shared"})
     design = Design(**TABLE2)
     fo = first_order(pr, design)
     assert fo["sigma"]["bearing_width"] == pytest.approx(2 * np.sqrt(2) * 0.01 / np.sqrt(3), rel=1e-12)

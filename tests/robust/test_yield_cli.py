@@ -26,7 +26,7 @@ def test_yield_writes_record_samples_and_plots_and_repeats_exactly(tmp_path):
     lo, hi = rec["interval_95"]
     assert lo < rec["yield"] < hi
     assert rec["constraint_yields"]["stroke_min"] == pytest.approx(rec["yield"], abs=1e-12)  # Table 2: only it fails
-    assert set(rec["percentiles"]) == {"stroke_deg", "stuck_slack_peak_um", "wingtip_clearance_margin_deg"}
+    assert set(rec["percentiles"]) == {"stroke_deg", "stroke_right_deg", "stuck_slack_peak_um", "wingtip_clearance_margin_deg"}
     assert rec["most_influential"] == ["r1", "r0"]  # stroke ~ 112.5 r0 / r1: r1 weighs (r0/r1)^2 = 2x more
     rows = list(csv.DictReader((tmp_path / "a" / "samples.csv").open()))
     assert len(rows) == 3000 and sum(float(r["passed"]) for r in rows) == round(rec["yield"] * 3000)
