@@ -22,7 +22,7 @@ from ..geometry.support import FourierSupport
 from ..model import Design, drive_loop
 from ..model.kinematics import crank_grid
 from ..model.symbolic import string_needed
-from .closure import coefficients, node_function
+from .closure import bearing_offset, coefficients, node_function
 
 
 @cache
@@ -85,13 +85,23 @@ def arms(profile, x, side, alpha, r0, r3, d, L):
     return np.asarray(fn(x, alpha.reshape(1, -1), coefficients(profile), [r0, r3, d, L])[2]).ravel()
 
 
+def parabolic_extremes(values, pick):
+    """Refined extreme of each row of periodic samples (..., n) by a parabola
+    through the extreme sample and its two neighbours."""
+    v = np.atleast_2d(values)
+    n = v.shape[-1]
+    i = pick(v, axis=-1)
+    rows = np.arange(v.shape[0])
+    ym, y0, yp = v[rows, i - 1], v[rows, i], v[rows, (i + 1) % n]
+    den = ym - 2 * y0 + yp
+    with np.errstate(invalid="ignore", divide="ignore"):
+        shift = np.where(den != 0, 0.5 * (ym - yp) / den, 0.0)
+    return y0 - 0.25 * (ym - yp) * shift
+
+
 def parabolic_extreme(values, pick):
     """Refined extreme of periodic samples by a parabola through three points."""
-    i = int(pick(values))
-    ym, y0, yp = values[i - 1], values[i], values[(i + 1) % values.size]
-    den = ym - 2 * y0 + yp
-    shift = 0.5 * (ym - yp) / den if den != 0 else 0.0
-    return y0 - 0.25 * (ym - yp) * shift
+    return float(parabolic_extremes(np.asarray(values)[None, :], pick)[0])
 
 
 @dataclass(frozen=True)
@@ -108,64 +118,103 @@ class CamKinematics:
     stroke_right: float
     L: float  # string length of the best assembly [mm]
     contact_left: np.ndarray  # roller-frame normal angle of the external strand's contact
+    offset: float = 0.0  # phase offset of the assembly: mismatch = flap_left - theta_right - offset
 
     @property
     def stuck_slack_peak(self) -> float:
         return float(np.max(np.abs(self.stuck_slack)))
 
 
+def best_offsets(m, w, iters: int = 64):
+    """c minimising max |w (m - c)| along the last axis (a convex function of
+    c, for every row at once): bisection on where the largest w (m - c) meets
+    the largest w (c - m). m, w: (..., points); returns (...)."""
+    m, w = np.asarray(m, float), np.broadcast_to(np.asarray(w, float), np.shape(m))
+    lo, hi = m.min(axis=-1), m.max(axis=-1)
+    for _ in range(iters):
+        c = 0.5 * (lo + hi)
+        up = np.max(w * (m - c[..., None]), axis=-1) > np.max(w * (c[..., None] - m), axis=-1)
+        lo, hi = np.where(up, c, lo), np.where(up, hi, c)
+    return 0.5 * (lo + hi)
+
+
 def _best_offset(m, w):
-    """c minimising max |w (m - c)|: a convex function of c."""
-    res = minimize_scalar(lambda c: np.max(np.abs(w * (m - c))), bounds=(m.min(), m.max()),
-                          method="bounded", options={"xatol": 1e-13})
-    return float(res.x)
+    return float(best_offsets(m, w))
 
 
 def simulate_cam(profile: FourierSupport, design: Design, points: int = 3600,
-                 assemble: bool = False) -> CamKinematics:
-    """Both rollers carrying ``profile`` (roller frame, E at normal angle 0).
+                 assemble: bool = False, right_profile: FourierSupport | None = None,
+                 right_design: Design | None = None, offset: float | None = None) -> CamKinematics:
+    """Both rollers, the left carrying ``profile`` (roller frame, E at normal angle 0).
 
-    The phase offset is always the best one. ``assemble``: also choose the
-    common string length, which sets where on the profile the strings work:
-    a scan over half a roller turn of string each way from design.L, then a
-    bounded refinement."""
+    ``right_profile``/``right_design``: the right roller's own part (a built
+    copy: its profile, its d and string L; the bearing's r0, r3 are
+    ``design``'s); default the point-symmetric twin. The phase offset is the
+    best one, or ``offset`` (a fixed assembly). ``assemble``: also choose the
+    common string length of twins (best_length), which sets where on the
+    profile the strings work."""
     if points % 2:
         raise ValueError("points must be even (the right roller is read half a turn later)")
-    if not assemble:
-        return _simulate(profile, design, points, design.L)
-    return _simulate(profile, design, points, best_length(profile, design))
+    L = best_length(profile, design) if assemble else design.L
+    rprof = profile if right_profile is None else right_profile
+    rd = design.with_(L=L) if right_design is None else right_design
+    return _simulate(profile, design, points, L, rprof, rd.d, rd.L, offset)
 
 
-def best_length(profile: FourierSupport, design: Design, scan: int = 24) -> float:
-    def peak(L):
+COARSE = 12  # lengths of the coarse look over half a roller turn each way (at COARSE_POINTS)
+COARSE_POINTS = 120
+BRACKET_STEP = 0.05  # of half a roller turn of string: the first step of the bracket
+
+
+def best_length(profile: FourierSupport, design: Design) -> float:
+    """The string length of the best assembly (smallest peak stuck/slack at
+    360 crank angles). A coarse look (COARSE lengths over half a roller turn
+    of string each way, at COARSE_POINTS crank angles) picks the valley;
+    from its best length, a downhill walk by growing steps brackets the
+    minimum, and Brent's method closes in. A string too short to close
+    counts as an infinite peak."""
+    def peak(L, points=360):
         try:
-            return _simulate(profile, design, 360, L).stuck_slack_peak
+            return _simulate(profile, design, points, L).stuck_slack_peak
         except ValueError:  # the loop does not close at that length
             return np.inf
 
-    span = np.pi * 2 * float(profile.a[0])  # half a roller turn on each strand
-    Ls = design.L + np.linspace(-span, span, scan + 1)
-    Ls = Ls[Ls > float(string_needed(design.r0, float(profile.a[0]), design.r3, design.d))]
-    peaks = np.array([peak(L) for L in Ls])
-    i = int(np.argmin(peaks))
-    step = Ls[1] - Ls[0] if Ls.size > 1 else 1.0
-    res = minimize_scalar(peak, bounds=(Ls[i] - step, Ls[i] + step), method="bounded",
-                          options={"xatol": 1e-6})
-    return float(res.x) if res.fun <= peaks[i] else float(Ls[i])
+    r = float(profile.a[0])
+    span = np.pi * 2 * r
+    floor = float(string_needed(design.r0, r, design.r3, design.d))
+    Ls = design.L + np.linspace(-span, span, COARSE + 1)
+    Ls = Ls[Ls > floor]
+    a = float(Ls[int(np.argmin([peak(x, COARSE_POINTS) for x in Ls]))]) if Ls.size else design.L
+    step = BRACKET_STEP * span
+    b = a + step
+    fa, fb = peak(a), peak(b)
+    if fb > fa:
+        a, b, fa, fb = b, a, fb, fa
+    c = b + 1.618 * (b - a)
+    fc = peak(c) if c > floor else np.inf
+    while fc < fb:
+        a, b, fa, fb = b, c, fb, fc
+        c = b + 1.618 * (b - a)
+        fc = peak(c) if c > floor else np.inf
+    lo, hi = min(a, c), max(a, c)
+    res = minimize_scalar(peak, bracket=(lo, b, hi), method="brent", options={"xtol": 1e-6, "maxiter": 20})
+    return float(res.x) if res.fun <= fb else float(b)
 
 
-def _simulate(profile, design, points, L):
+def _simulate(profile, design, points, L, right_profile=None, right_d=None, right_L=None, offset=None):
     alpha = crank_grid(points)
     r0, r3, d = design.r0, design.r3, design.d
+    rprof = profile if right_profile is None else right_profile
+    rd, rL = (d if right_d is None else right_d), (L if right_L is None else right_L)
     xl = solve_taut(profile, alpha, "left", r0, r3, d, L)
-    # Point symmetry: the right roller carries the same body, and its angle
-    # at alpha is the left's at alpha - pi, plus pi.
-    xr = solve_taut(profile, alpha, "right", r0, r3, d, L)
+    # Point symmetry: the right roller's angle at alpha is the left's at
+    # alpha - pi, plus pi, for a twin; a built copy is solved on its own part.
+    xr = solve_taut(rprof, alpha, "right", r0, r3, rd, rL)
     th_l, th_r = xl[0], xr[0]
     flap_l = -(th_l - 0.5 * (th_l.max() + th_l.min()))
     raw = flap_l - th_r
-    w = 0.5 * (arms(profile, xl, "left", alpha, r0, r3, d, L) + arms(profile, xr, "right", alpha, r0, r3, d, L))
-    c = _best_offset(raw, w)
+    w = 0.5 * (arms(profile, xl, "left", alpha, r0, r3, d, L) + arms(rprof, xr, "right", alpha, r0, r3, rd, rL))
+    c = _best_offset(raw, w) if offset is None else offset
     mismatch = raw - c
     flap_r = th_r + c
     hi_l, lo_l = parabolic_extreme(th_l, np.argmax), parabolic_extreme(-th_l, np.argmax)
@@ -174,5 +223,141 @@ def _simulate(profile, design, points, L):
         alpha=alpha, theta_left=th_l, theta_right=th_r, flap_left=flap_l, flap_right=flap_r,
         mismatch=mismatch, arm=w, stuck_slack=w * mismatch,
         stroke_left=hi_l + lo_l, stroke_right=hi_r + lo_r, L=L,
-        contact_left=xl[1] - xl[0],
+        contact_left=xl[1] - xl[0], offset=c,
     )
+
+
+# --- many builds at once: the cam Monte Carlo's judge ---------------------------
+
+def _support(A, Bc, phi):
+    """h, h', h'' and the arc antiderivative H of columns' Fourier support
+    functions at phi (m,): A, Bc (K+1, m). Harmonics by the angle-addition
+    recurrence (two trig calls, whatever K); the same sums as FourierSupport.at."""
+    c1, s1 = np.cos(phi), np.sin(phi)
+    h, dh, d2h = A[0] + 0.0 * phi, 0.0 * phi, 0.0 * phi
+    arc = A[0] * phi
+    ck, sk = np.ones_like(phi), np.zeros_like(phi)
+    for k in range(1, A.shape[0]):
+        ck, sk = ck * c1 - sk * s1, sk * c1 + ck * s1
+        a, b = A[k], Bc[k]
+        ac, bs = a * ck, b * sk
+        h = h + ac + bs
+        dh = dh + k * (b * ck - a * sk)
+        d2h = d2h - k * k * (ac + bs)
+        if k >= 2:
+            arc = arc + (1.0 / k - k) * (a * sk - b * ck)
+    return h, dh, d2h, arc
+
+
+def _closure_and_jacobian(x, alpha, side, A, Bc, r0, r3, d, L):
+    """cam.closure.residuals in numpy over columns, with its exact Jacobian
+    in (theta, psi_e, psi_c) written out: (F (3, m), J (m, 3, 3), lever arm)."""
+    theta, psi_e, psi_c = x
+    px, py = bearing_offset(alpha, side, r0, d)
+    he, dhe, d2he, He = _support(A, Bc, psi_e - theta)
+    hc, dhc, d2hc, Hc = _support(A, Bc, psi_c - theta)
+    k = np.arange(2, A.shape[0])[:, None]
+    h0 = -np.sum((1.0 / k - k) * Bc[2:], axis=0)  # H(0), E's arc antiderivative: no trig
+    ce, se, cc, sc = np.cos(psi_e), np.sin(psi_e), np.cos(psi_c), np.sin(psi_c)
+    across_e, across_c = px * ce + py * se, px * cc + py * sc
+    along_e, along_c = -px * se + py * ce, -px * sc + py * cc
+    F = np.stack([across_e - (he - r3), across_c - (hc + r3),
+                  (dhe - along_e) + (dhc - along_c) + r3 * (np.pi + psi_e - psi_c) + 2 * h0 - He - Hc - L])
+    # J's rows: (dhe, along_e - dhe, 0), (dhc, 0, along_c - dhc), (he + hc, across_e + r3 - he, across_c - r3 - hc)
+    J = (dhe, along_e - dhe, dhc, along_c - dhc, he + hc, across_e + r3 - he, across_c - r3 - hc)
+    return F, J, he + hc
+
+
+def _newton_step(F, J):
+    """J^-1 F for the closure's Jacobian pattern (two zeros), by elimination."""
+    j00, j01, j10, j12, j20, j21, j22 = J
+    u, v = j21 / j01, j22 / j12
+    dth = (F[2] - u * F[0] - v * F[1]) / (j20 - u * j00 - v * j10)
+    return np.stack([dth, (F[0] - j00 * dth) / j01, (F[1] - j10 * dth) / j12])
+
+
+def solve_taut_batch(side, A, Bc, alpha, r0, r3, d, L, x0, iters: int = 30, tol: float = 1e-12):
+    """Newton on the closure of many (build, crank angle) columns at once, in
+    numpy: A, Bc (K+1, m) the columns' support coefficients, alpha and the
+    dimensions (m,) or scalars, x0 (3, m). Returns (x, converged mask, lever arm)."""
+    x = np.array(x0, float)
+    m = x.shape[1]
+    cols = [np.broadcast_to(np.asarray(v, float), (m,)) for v in (alpha, r0, r3, d, L)]
+    active = np.arange(m)
+    done = np.zeros(m, bool)
+    arm = np.full(m, np.nan)
+    for _ in range(iters):
+        if active.size == 0:
+            break
+        a, q0, q3, qd, qL = (c[active] for c in cols)
+        xa = x[:, active]
+        F, J, w = _closure_and_jacobian(xa, a, side, A[:, active], Bc[:, active], q0, q3, qd, qL)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            step = _newton_step(F, J)
+        ok = np.all(np.isfinite(step), axis=0)
+        step[:, ~ok] = 0.0
+        x[:, active] = xa - step
+        arm[active] = w  # at the last iterate but one: off by O(step) < tol, to first order
+        fine = ok & (np.max(np.abs(step), axis=0) < tol)
+        done[active[fine]] = True
+        active = active[ok & ~fine]
+    return x, done, arm
+
+
+@dataclass
+class CamBuilds:
+    """The forward simulator's figures of n cam builds (NaN where a loop does not close)."""
+
+    stroke_left: np.ndarray  # [rad]
+    stroke_right: np.ndarray
+    peak: np.ndarray  # peak stuck/slack [mm]
+    closes: np.ndarray  # bool
+
+
+def simulate_cam_builds(left: tuple, right: tuple, r0, r3, points: int = 360, offset: float | None = None,
+                        chunk: int = 36_000) -> CamBuilds:
+    """simulate_cam's figures for n builds, vectorised over builds x crank
+    angles. left, right: (A, B, d, L) of each side, A and B (K+1, n) the
+    profiles' support coefficients (b[0] = 0), d and L (n,); r0, r3 (n,): the
+    bearing. ``offset``: the phase of a fixed assembly (None: each build's best)."""
+    alpha = crank_grid(points)
+    n = left[0].shape[1]
+    r0, r3 = np.broadcast_to(np.asarray(r0, float), (n,)), np.broadcast_to(np.asarray(r3, float), (n,))
+    out = CamBuilds(*(np.full(n, np.nan) for _ in range(3)), np.zeros(n, bool))
+    per = max(1, chunk // points)
+    start = {}  # every build starts from the mean build's taut angles (a few Newton steps away)
+    for side, (A, Bc, d, L) in (("left", left), ("right", right)):
+        mean = [np.full((1, points), v) for v in (np.mean(r0), np.mean(r3), np.mean(d), np.mean(L))]
+        Am, Bm = np.repeat(A.mean(axis=1, keepdims=True), points, 1), np.repeat(Bc.mean(axis=1, keepdims=True), points, 1)
+        x0 = circle_start(alpha, side, Am[0], mean[0][0], mean[1][0], mean[2][0], mean[3][0])
+        for frac in (0.25, 0.5, 0.75, 1.0):  # homotopy from the circle of the mean radius
+            At = Am.copy()
+            At[1:], Bt = frac * Am[1:], frac * Bm
+            x0, conv, _ = solve_taut_batch(side, At, Bt, alpha, *(v[0] for v in mean), x0)
+        if not conv.all():
+            raise NumericalError("the cam's string loop does not close at every crank angle of the mean build")
+        start[side] = x0
+    for s0 in range(0, n, per):
+        j = np.arange(s0, min(n, s0 + per))
+        rep = lambda v, j=j: np.repeat(np.asarray(v)[..., j], points, axis=-1)  # noqa: E731
+        al = np.tile(alpha, j.size)
+        th, w, ok = {}, {}, np.ones(j.size, bool)
+        for side, (A, Bc, d, L) in (("left", left), ("right", right)):
+            Ar, Br, dr, Lr, q0, q3 = rep(A), rep(Bc), rep(d), rep(L), rep(r0), rep(r3)
+            x0 = np.tile(start[side], j.size)
+            x, conv, arm = solve_taut_batch(side, Ar, Br, al, q0, q3, dr, Lr, x0)
+            ok &= conv.reshape(j.size, points).all(axis=1)
+            th[side] = x[0].reshape(j.size, points)
+            w[side] = arm.reshape(j.size, points)
+        th_l, th_r = th["left"], th["right"]
+        flap_l = -(th_l - 0.5 * (th_l.max(axis=1) + th_l.min(axis=1))[:, None])
+        raw = flap_l - th_r
+        ww = 0.5 * (w["left"] + w["right"])
+        c = best_offsets(raw, ww) if offset is None else np.full(j.size, offset)
+        peak = np.max(np.abs(ww * (raw - c[:, None])), axis=1)
+        sl = parabolic_extremes(th_l, np.argmax) + parabolic_extremes(-th_l, np.argmax)
+        sr = parabolic_extremes(th_r, np.argmax) + parabolic_extremes(-th_r, np.argmax)
+        for name, v in (("stroke_left", sl), ("stroke_right", sr), ("peak", peak)):
+            getattr(out, name)[j] = np.where(ok, v, np.nan)
+        out.closes[j] = ok
+    return out

@@ -239,3 +239,107 @@ def yield_study(problem: Problem, design: Design, which: str, samples=None, prog
     shares = {"stroke": regression_shares(b, b.stroke_deg, design),
               "stuck_slack_peak": regression_shares(b, b.peak_um, design)}
     return YieldStudy(which, mc, first_order(problem, design), shares)
+
+
+# --- cams: every build judged by the forward simulator ---------------------------
+
+CAM_POINTS = 360  # crank angles per cam build
+
+
+def draw_form_errors(problem: Problem, order: int, n: int, seed: int | None = None) -> tuple:
+    """(a, b) form errors (order + 1, n) of one side's n profiles: random
+    harmonics 2..cam_form_harmonics whose largest normal deviation is uniform
+    in [0, cam_form]; zero without a form tolerance."""
+    tol = problem.tolerances
+    a, b = np.zeros((order + 1, n)), np.zeros((order + 1, n))
+    if tol.cam_form <= 0:
+        return a, b
+    rng = np.random.default_rng([tol.seed if seed is None else seed, 13])
+    K = tol.cam_form_harmonics
+    ca_, cb = rng.uniform(-1, 1, size=(2, K - 1, n))
+    phi = np.linspace(0, 2 * np.pi, 720, endpoint=False)
+    k = np.arange(2, K + 1)
+    dev = np.cos(np.outer(phi, k)) @ ca_ + np.sin(np.outer(phi, k)) @ cb  # (720, n)
+    scale = tol.cam_form * rng.uniform(0, 1, size=n) / np.max(np.abs(dev), axis=0)
+    a[2 : K + 1], b[2 : K + 1] = ca_ * scale, cb * scale
+    return a, b
+
+
+@dataclass
+class CamYield:
+    """The cam Monte Carlo: per-build figures from the forward simulator."""
+
+    design: Design  # the nominal geometry (L: the cam's best assembly)
+    builds: Builds  # stroke_deg, stroke_right_deg, peak_um, margins of both sides
+    samples: int
+    passed: int
+    coefficients: tuple  # (A_left, B_left, A_right, B_right): every build's profile
+
+    @property
+    def value(self) -> float:
+        return self.passed / self.samples
+
+    @property
+    def interval(self) -> tuple[float, float]:
+        return wilson(self.passed, self.samples)
+
+    def stuck_slack_um(self, nominal_um: float) -> dict:
+        v = self.builds.peak_um[np.isfinite(self.builds.peak_um)]
+        return {"nominal": float(nominal_um), **{f"p{q}": float(np.percentile(v, q)) for q in (50, 95, 99)}}
+
+    def summary(self) -> dict:
+        lo, hi = self.interval
+        b = self.builds
+        alone = {n: float(np.mean(np.nan_to_num(m, nan=-1.0) >= 0)) for n, m in b.margins.items()}
+        name = min(alone, key=alone.get) if alone else "closes"
+        return {"yield": self.value, "interval_95": [lo, hi], "samples": self.samples,
+                "closes": float(b.closes.mean()), "limiting": {"name": name, "yield": alone.get(name, 1.0)},
+                "stroke_left_deg": _pcts(b.stroke_deg), "stroke_right_deg": _pcts(b.stroke_right_deg)}
+
+
+def _pcts(v):
+    v = v[np.isfinite(v)]
+    return {f"p{q}": float(np.percentile(v, q)) for q in PERCENTILES} if v.size else {}
+
+
+def cam_monte_carlo(problem: Problem, profile, design: Design, samples: int | None = None, seed: int | None = None,
+                    objective=None, points: int = CAM_POINTS, offset: float | None = None) -> CamYield:
+    """Yield of a cam roller pair under the problem's tolerances, every build
+    judged by the forward simulator (cam.simulate.simulate_cam_builds): each
+    side's profile is ``profile`` offset by its roller's r1 error (a uniform
+    offset of the profile) plus its own form error, on its own d and string L;
+    the bearing's r0, r3 shared. ``design.L`` is the nominal string length
+    (the cam's best assembly); ``offset``: the phase of a fixed assembly
+    (default: tolerances.assembly = adjusted re-centres each build)."""
+    from ..cam.simulate import simulate_cam_builds
+
+    n = samples or problem.tolerances.samples
+    PL, PR = draw_parts(design, problem, n, seed)
+    K = max(profile.order, problem.tolerances.cam_form_harmonics if problem.tolerances.cam_form > 0 else 0)
+    a0 = np.zeros(K + 1)
+    b0 = np.zeros(K + 1)
+    a0[: profile.order + 1] = np.asarray(profile.a, float)
+    b0[: profile.order + 1] = np.asarray(profile.b, float)
+    sides = []
+    for i, P in enumerate((PL, PR)):
+        fa, fb = draw_form_errors(problem, K, n, (problem.tolerances.seed if seed is None else seed) + i)
+        A = a0[:, None] + fa
+        A[0] += P[1] - design.r1
+        sides.append((A, b0[:, None] + fb, P[3], P[4]))
+    if offset is None and problem.tolerances.assembly == "fixed":
+        offset = _nominal_offset(profile, design, points)
+    cb = simulate_cam_builds(sides[0], sides[1], PL[0], PL[2], points, offset)
+    closes = cb.closes & closes_mask(PL) & closes_mask(PR)
+    stroke, stroke_r = np.degrees(cb.stroke_left), np.degrees(cb.stroke_right)
+    cons = judged(problem, objective)
+    margins = margins_on(cons, Quantities(*PL, stroke_deg=stroke), closes)
+    right = margins_on(cons, Quantities(*PR, stroke_deg=stroke_r), closes)
+    margins = {k: np.fmin(v, right[k]) for k, v in margins.items()}
+    builds = Builds(PL, closes, stroke, 1e3 * cb.peak, margins, PR, stroke_r)
+    return CamYield(design, builds, n, int(builds.passed.sum()), (sides[0][0], sides[0][1], sides[1][0], sides[1][1]))
+
+
+def _nominal_offset(profile, design, points):
+    from ..cam.simulate import simulate_cam
+
+    return simulate_cam(profile, design, points).offset
