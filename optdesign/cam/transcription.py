@@ -28,6 +28,11 @@ from .simulate import circle_start
 # blink and its exact Hessian costs O(N K) per iteration.
 EXPAND = False
 STROKE_MARGIN = 0.9  # of cam.stroke_tolerance_deg: room for what the parabolas leave
+# The cam keeps the design's stroke centre (issue 13 item 6): a robust design
+# centred its stroke in the band, and a cam that drifts within
+# cam.stroke_tolerance_deg would spend that margin. The NLP holds the
+# design's stroke to within this; the judge still checks stroke_tolerance.
+STROKE_HOLD = np.radians(0.02)
 
 
 @dataclass(frozen=True)
@@ -125,7 +130,7 @@ def synthesise(design: Design, spec: CamSpec, verbose=False, max_iter=500) -> Ca
     if spec.waveform is None:
         k_max = int(np.argmax(X0[0]))
         k_min = int(np.argmin(X0[0]))
-        tol = STROKE_MARGIN * spec.stroke_tolerance
+        tol = min(STROKE_MARGIN * spec.stroke_tolerance, STROKE_HOLD)
         # The nodes miss the true turning points by O(h^2): the stroke is taken
         # at the vertices of the parabolas through the turning nodes and their
         # neighbours, as the forward simulator refines its own extremes; what
