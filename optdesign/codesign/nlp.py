@@ -1,0 +1,189 @@
+"""The robust co-design as ONE NLP: geometry (r0, r1, r3, d, L) and the cam's
+support function together (issue 13 item 5).
+
+Unknowns: r0, r3, d, L; the profile's Fourier coefficients c (c[0] is the
+mean radius, the roller's r1); at N crank nodes over a turn the left
+roller's [theta; psi_e; psi_c]. The right roller is the point-symmetric twin
+at nominal (node k + N/2), so the closure at the N nodes holds both rollers.
+
+Constraints: closure at every node; convexity with the smallest radius of
+curvature and the envelope (linear in c, as cam.transcription); each wing's
+stroke in the band backed off by k sigma; every judged sizing rule backed off
+by k sigma. Sigma is first order, exact: the nodes' sensitivities to every
+part's error by the implicit function theorem on the closure (dx/dq =
+-F_x^-1 F_q), q = (r0, r1, r3, d, L) of one side, the left and right parts
+independent (the bearing's r0, r3 shared). Objective (robust.objective):
+p95 = nominal peak + 1.645 sigma_peak, sigma_peak at the pair-sum extremes
+of the warm start (envelope theorem), or the nominal peak alone.
+"""
+
+from dataclasses import dataclass
+from functools import cache
+from statistics import NormalDist
+
+import casadi as ca
+import numpy as np
+
+from ..cam.closure import node_function
+from ..cam.simulate import solve_taut
+from ..cam.transcription import basis
+from ..design.constraints import DEG, Quantities, constraints_for, required_stroke
+from ..design.propagation import sigmas
+from ..geometry.support import FourierSupport
+from ..model import PARAMS, Design
+from ..model.kinematics import crank_grid
+from ..problem.schema import Problem
+from ..solvers import Opti
+
+Z95 = NormalDist().inv_cdf(0.95)
+CLEARANCE = 0.1  # mm between the cam's envelope and the bearing (as cam.run)
+SHARED = ("r0", "r3")  # the bearing: one part for both loops
+
+
+@cache
+def sensitivity_function(order: int) -> ca.Function:
+    """(x, alpha, c, [r0, r3, d, L]) -> d theta / d q (1 x 5), q = (r0, r1, r3, d, L)
+    of the roller's own part (r1: a uniform offset of the profile, c[0])."""
+    x, a = ca.SX.sym("x", 3), ca.SX.sym("alpha")
+    c, p = ca.SX.sym("c", 2 * order + 1), ca.SX.sym("p", 4)
+    F = node_function("left", order)(x, a, c, p)[0]
+    Jx = ca.jacobian(F, x)
+    Jq = ca.horzcat(ca.jacobian(F, p[0]), ca.jacobian(F, c[0]), ca.jacobian(F, p[1]), ca.jacobian(F, p[2]),
+                    ca.jacobian(F, p[3]))
+    dx = -ca.solve(Jx, Jq)
+    return ca.Function("dtheta_dq", [x, a, c, p], [dx[0, :]])
+
+
+def backoff_k(target_yield: float) -> float:
+    """k of every back-off: a build passes when both wings (two sides, two
+    tails of a band) do, so each tail gets a quarter of the failure budget."""
+    return NormalDist().inv_cdf(1.0 - (1.0 - target_yield) / 4.0)
+
+
+def part_sigma(grad_left, grad_right, s, parts: str):
+    """First-order sigma of a figure whose gradients w.r.t. the left part's
+    and the right part's q = (r0, r1, r3, d, L) are given (CasADi rows)."""
+    terms = []
+    for j, name in enumerate(PARAMS):
+        if parts == "shared" or name in SHARED:
+            terms.append(((grad_left[j] + grad_right[j]) * s[j]) ** 2)
+        else:
+            terms += [(grad_left[j] * s[j]) ** 2, (grad_right[j] * s[j]) ** 2]
+    return ca.sqrt(sum(terms) + 1e-16)
+
+
+@dataclass
+class CodesignNLP:
+    opti: Opti
+    geometry: dict  # name -> expression
+    c: object
+    X: object
+    z: object  # nominal peak [um]
+    sigma_peak: object  # [um]
+    stroke: object  # vertex stroke [rad]
+    sigma_stroke: object  # [rad]
+    K: int
+    N: int
+
+
+def build(problem: Problem, warm: Design, profile: FourierSupport, objective: str | None = None,
+          nodes: int | None = None) -> CodesignNLP:
+    """The co-design NLP, warm-started at the sequential route (``warm``: its
+    geometry, L its cam's best assembly; ``profile``: its cam)."""
+    objective = objective or problem.robust.objective
+    N, K = nodes or problem.robust.nodes, profile.order
+    alpha = crank_grid(N)
+    half = N // 2
+    tol = problem.tolerances
+    s = sigmas(tol)
+    k_b = backoff_k(tol.target_yield)
+    X0 = solve_taut(profile, alpha, "left", warm.r0, warm.r3, warm.d, warm.L)
+
+    opti = Opti()
+    b = problem.bounds
+    r0 = opti.variable(init=warm.r0, scale=warm.r0, lower=b.r0.lower, upper=b.r0.upper)
+    r3 = opti.variable(init=warm.r3, scale=max(warm.r3, 0.5), lower=b.r3.lower, upper=b.r3.upper)
+    d = opti.variable(init=warm.d, scale=warm.d, lower=b.d.lower, upper=b.d.upper)
+    L = opti.variable(init=warm.L, scale=warm.L, lower=b.L.lower, upper=b.L.upper)
+    c0 = np.concatenate([np.asarray(profile.a, float), np.asarray(profile.b, float)[1:]])
+    cscale = np.full(2 * K + 1, 0.05 * c0[0])
+    cscale[0] = c0[0]
+    c = opti.variable(init=c0, scale=cscale, n=2 * K + 1)
+    r1 = c[0]
+    Xs = [opti.variable(init=X0[i], scale=float(np.max(np.abs(X0[i]))), n=N) for i in range(3)]
+    X = ca.horzcat(*Xs).T
+    theta = X[0, :]
+    p = ca.vertcat(r0, r3, d, L)
+
+    # --- closure at every node: both rollers (the right is node k + N/2) ---------
+    F, arm = node_function("left", K).map(N)(X, alpha.reshape(1, -1), c, p)
+    opti.constrain("closure", ca.vec(F), lower=0.0, upper=0.0, scale=0.01)
+
+    # --- the profile: convex, smallest radius of curvature, inside the envelope ----
+    roc = problem.manufacturing.min_radius_of_curvature
+    phi = np.linspace(0, 2 * np.pi, max(32 * K, 720), endpoint=False)
+    H0, H1, H2 = basis(K, phi), basis(K, phi, 1), basis(K, phi, 2)
+    opti.constrain("radius_of_curvature", ca.mtimes(H0 + H2, c), lower=1.001 * roc, scale=0.1)
+    h, dh = ca.mtimes(H0, c), ca.mtimes(H1, c)
+    opti.constrain("envelope_inner", h - 0.5 * r1, lower=0.0, scale=0.1)
+    reach = d - r0 - r3 - CLEARANCE
+    opti.constrain("envelope_outer", (0.995 * reach) ** 2 - (h**2 + dh**2), lower=0.0, scale=0.1)
+
+    # --- sensitivities of the nodes to every part's error (IFT) -------------------
+    sens = sensitivity_function(K)
+    k_max, k_min = int(np.argmax(X0[0])), int(np.argmin(X0[0]))
+    pair0 = X0[0][:half] + X0[0][half:]
+    i_hi, i_lo = int(np.argmax(pair0)), int(np.argmin(pair0))
+
+    def g(i):
+        return sens(X[:, i % N], float(alpha[i % N]), c, p)
+
+    d_stroke = g(k_max) - g(k_min)
+    sigma_stroke = part_sigma(d_stroke, 0 * d_stroke, s, "independent")  # one wing: its own part, and the bearing
+    w_mid = 0.5 * (arm[i_hi] + arm[i_lo])
+    sigma_peak = 1e3 * w_mid * part_sigma(g(i_hi) - g(i_lo), g(i_hi + half) - g(i_lo + half), s, tol.parts)
+
+    # --- each wing's stroke in the band, backed off ----------------------------------
+    from ..cam.transcription import vertex
+
+    stroke = vertex(theta, k_max) - vertex(theta, k_min)
+    target, band = required_stroke(problem)
+    lo_v = opti.variable(init=X0[0].min(), scale=abs(X0[0].min()) + 1.0)
+    hi_v = opti.variable(init=X0[0].max(), scale=abs(X0[0].max()) + 1.0)
+    opti.constrain("stroke_window_lo", (theta - lo_v).T, lower=0.0, scale=0.1)
+    opti.constrain("stroke_window_hi", (hi_v - theta).T, lower=0.0, scale=0.1)
+
+    # --- every judged sizing rule (and the stroke band), backed off by k sigma ------
+    qs = ca.SX.sym("q", 5)
+    ss = ca.SX.sym("stroke_deg")
+    cons = [cn for cn in constraints_for(problem) if cn.name != "string_reaches"]
+    m = ca.vertcat(*[cn.margin(Quantities(*ca.vertsplit(qs), stroke_deg=ss)) for cn in cons])
+    M = ca.Function("margins", [qs, ss], [m, ca.jacobian(m, qs), ca.jacobian(m, ss)])
+    q = ca.vertcat(r0, r1, r3, d, L)
+    mv, dmq, dms = M(q, DEG * stroke)
+    dm = dmq + dms @ (DEG * d_stroke)  # total derivative w.r.t. the side's q (via the stroke too)
+    for i, cn in enumerate(cons):
+        if cn.nominal:
+            opti.constrain(cn.name, mv[i], lower=0.0, scale=cn.scale)
+        else:
+            sig = part_sigma(dm[i, :], 0 * dm[i, :], s, "independent")
+            opti.constrain(cn.name + "_backed_off", mv[i] - k_b * sig, lower=0.0, scale=cn.scale)
+    if band is not None:
+        opti.constrain("stroke_window", target + band - k_b * DEG * sigma_stroke - DEG * (hi_v - lo_v), lower=0.0,
+                       scale=1.0)
+
+    # --- objective: p95 (or nominal) of the peak stuck/slack -------------------------
+    pair = theta[:half] + theta[half:]
+    w = 0.5 * (arm[:half] + arm[half:])
+    offset = opti.variable(init=0.5 * (pair0.max() + pair0.min()), scale=abs(pair0.mean()) + 1.0)
+    err = 1e3 * w * (pair - offset)
+    z = opti.variable(init=float(np.max(np.abs(1e3 * warm.r1 * (pair0 - 0.5 * (pair0.max() + pair0.min()))))),
+                      scale=100.0, lower=0.0)
+    opti.constrain("peak_epigraph_hi", (z - err).T, lower=0.0, scale=10.0)
+    opti.constrain("peak_epigraph_lo", (z + err).T, lower=0.0, scale=10.0)
+    kk = np.arange(1, K + 1) ** 2 / K**2
+    smooth = ca.sumsqr(np.concatenate([kk, kk]) * c[1:])
+    robust = Z95 * sigma_peak if objective == "p95" else 0.0
+    opti.minimize((z + robust) / 100.0 + problem.cam.smoothing * smooth / (r1**2))
+    geometry = {"r0": r0, "r1": r1, "r3": r3, "d": d, "L": L}
+    return CodesignNLP(opti, geometry, c, X, z, sigma_peak, stroke, sigma_stroke, K, N)

@@ -1,0 +1,140 @@
+"""The co-design stage: the sequential route (robust geometry, then its cam),
+the one robust NLP warm-started from it, and the article's route, each judged
+by the cam Monte Carlo (forward simulator, independent parts)."""
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..cam.run import cam_spec
+from ..cam.simulate import best_length, simulate_cam
+from ..cam.transcription import synthesise
+from ..design.optimize import design_search
+from ..design.robust import robust_search
+from ..design.yield_ import CamYield, cam_monte_carlo
+from ..errors import SolveFailed
+from ..geometry.support import FourierSupport
+from ..model import Design
+from ..options import current
+from ..problem.schema import Problem
+from . import nlp as codesign_nlp
+
+
+@dataclass
+class Route:
+    """One way to a built mechanism: a geometry, its cam, and the judge's verdict."""
+
+    name: str
+    design: Design  # L: the cam's best assembly
+    profile: FourierSupport
+    nominal_um: float  # forward simulator, nominal build
+    stroke_deg: float
+    mc: CamYield
+
+    def record(self) -> dict:
+        lo, hi = self.mc.interval
+        s = self.mc.summary()
+        return {"design": self.design.as_dict(), "stroke_deg": self.stroke_deg,
+                "support_function": {"a": list(map(float, self.profile.a)), "b": list(map(float, self.profile.b))},
+                "yield": {**s, "yield": self.mc.value, "interval_95": [lo, hi]},
+                "stuck_slack_um": self.mc.stuck_slack_um(self.nominal_um)}
+
+    def p95(self) -> float:
+        return self.mc.stuck_slack_um(self.nominal_um)["p95"]
+
+
+@dataclass
+class CodesignResult:
+    problem: Problem
+    codesign: Route
+    sequential: Route
+    article: Route | None
+    nlp: dict  # success, exit_status, iterations, time_s, objective, first-order figures
+    fell_back: bool  # the NLP's design lost to the sequential one in the Monte Carlo: the sequential is kept
+    two_bodies: bool = False  # left and right nominal profiles differ (not used: twins)
+    timings: dict = field(default_factory=dict)
+
+
+def _judged_route(problem, name, design, profile, samples) -> Route:
+    k = simulate_cam(profile, design, 720)
+    mc = cam_monte_carlo(problem, profile, design, samples)
+    return Route(name, design, profile, 1e3 * k.stuck_slack_peak, float(np.degrees(k.stroke_left)), mc)
+
+
+def cam_for(problem: Problem, design: Design, nodes: int | None = None) -> tuple[Design, FourierSupport]:
+    """The cam stage's transcription for ``design`` (its best assembly as L)."""
+    spec = cam_spec(problem, design, nodes)
+    sol = synthesise(design, spec, verbose=current().verbose, max_iter=problem.solver.max_iter * 5)
+    if not sol.success:
+        raise SolveFailed(f"{problem.name}: the cam transcription did not converge (IPOPT {sol.exit_status})")
+    return design.with_(L=best_length(sol.profile, design)), sol.profile
+
+
+def better(a: Route, b: Route) -> bool:
+    """a is at least as good as b as the Monte Carlo judges: a yield not
+    lower (within one build) and a p95 stuck/slack not larger."""
+    return a.mc.value >= b.mc.value - 0.5 / a.mc.samples and a.p95() <= b.p95()
+
+
+def codesign(problem: Problem, robust_design: Design | None = None, samples: int | None = None,
+             article: bool = True) -> CodesignResult:
+    """The robust co-design of geometry and cam (issue 13 item 5).
+    ``robust_design``: the robust geometry the sequential route starts from
+    (default: found here, by the design search and the robust search)."""
+    t0 = time.perf_counter()
+    n = samples or problem.robust.samples
+    if robust_design is None:
+        robust_design = _robust_geometry(problem)
+    t1 = time.perf_counter()
+    seq_design, seq_profile = cam_for(problem, robust_design)
+    sequential = _judged_route(problem, "sequential", seq_design, seq_profile, n)
+    t2 = time.perf_counter()
+
+    nl = codesign_nlp.build(problem, seq_design, seq_profile)
+    sol = nl.opti.run(verbose=current().verbose, max_iter=problem.solver.max_iter * 5, tol=1e-6, expand=False)
+    t3 = time.perf_counter()
+    info = {"success": sol.success, "exit_status": sol.exit_status, "iterations": sol.iterations,
+            "time_s": sol.time_s, "nodes": nl.N, "harmonics": nl.K, "objective": problem.robust.objective}
+    route = sequential
+    fell_back = True
+    if sol.success:
+        g = {k: float(sol.value(v)) for k, v in nl.geometry.items()}
+        cv = np.asarray(sol.value(nl.c), float).ravel()
+        prof = FourierSupport(cv[: nl.K + 1], np.concatenate([[0.0], cv[nl.K + 1 :]]))
+        info.update(nominal_peak_nlp_um=float(sol.value(nl.z)), sigma_peak_um=float(sol.value(nl.sigma_peak)),
+                    stroke_deg_nlp=float(np.degrees(sol.value(nl.stroke))),
+                    sigma_stroke_deg=float(np.degrees(sol.value(nl.sigma_stroke))))
+        try:
+            design = Design(**g)
+            cand = _judged_route(problem, "codesign", design.with_(L=best_length(prof, design)), prof, n)
+            if better(cand, sequential):
+                route, fell_back = cand, False
+        except ValueError as exc:  # the forward simulator cannot run it: keep the sequential route
+            info["judge_failed"] = str(exc)
+    if fell_back:
+        route = Route("codesign", sequential.design, sequential.profile, sequential.nominal_um,
+                      sequential.stroke_deg, sequential.mc)
+    t4 = time.perf_counter()
+    art = None
+    if article:
+        base = Design(**problem.design.model_dump())
+        try:
+            ad, ap = cam_for(problem, base)
+            art = _judged_route(problem, "article", ad, ap, n)
+        except (SolveFailed, ValueError):
+            art = None
+    t5 = time.perf_counter()
+    timings = {"robust_geometry_s": t1 - t0, "sequential_s": t2 - t1, "nlp_s": t3 - t2, "judge_s": t4 - t3,
+               "article_s": t5 - t4, "total_s": t5 - t0}
+    return CodesignResult(problem, route, sequential, art, info, fell_back, False, timings)
+
+
+def _robust_geometry(problem: Problem) -> Design:
+    result = design_search(problem)
+    if not result.success:
+        raise SolveFailed(f"{problem.name}: no optimum: {result.message}")
+    found = robust_search(problem, result.design, verbose=current().verbose)
+    if not found.success:
+        raise SolveFailed(f"{problem.name}: no robust design: {found.message}")
+    return found.point.design
