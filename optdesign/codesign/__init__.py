@@ -1,7 +1,7 @@
 """The robust co-design of geometry and cam (issue 13): ``codesign(problem)``
-returns a CodesignResult; ``write_codesign(result, out)`` writes its folder."""
+returns a CodesignResult; its writer is ``optdesign.report.codesign_report.write_codesign``
+(the report layer sits above this one)."""
 
 from .run import CodesignResult, Route, codesign
-from .writer import write_codesign
 
-__all__ = ["CodesignResult", "Route", "codesign", "write_codesign"]
+__all__ = ["CodesignResult", "Route", "codesign"]

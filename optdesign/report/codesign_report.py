@@ -1,0 +1,109 @@
+"""Outputs of `codesign`: codesign.json, profile.csv/.dxf/.svg (the co-design's
+left roller at its crank-0 pose, counter-clockwise, 1440 points: the cam's
+conventions and exporters), sequential/profile.csv, codesign.pdf."""
+
+import numpy as np
+
+from ..cam.simulate import simulate_cam
+from ..cam.smoothing import certify
+from ..codesign import CodesignResult, Route
+from ..design.yield_ import part_errors
+from ..errors import SolveFailed
+from .cam_report import outline, write_dxf, write_svg
+from .style import new_figure, pdf_pages, save
+
+
+def _outline(route: Route):
+    pose = float(simulate_cam(route.profile, route.design, 720).theta_left[0])
+    return outline(route.profile, pose)
+
+
+def record(result: CodesignResult) -> dict:
+    c = result.codesign.record()
+    tol = result.problem.tolerances
+    return {
+        "problem": result.problem.name,
+        **c,
+        "fell_back_to_sequential": result.fell_back,
+        "two_bodies": result.two_bodies,
+        "nlp": result.nlp,
+        "judged_by": (f"cam Monte Carlo: {result.codesign.mc.samples} builds, forward simulator at 360 crank angles, "
+                      f"parts {tol.parts}, assembly {tol.assembly}, {tol.distribution} errors"),
+        "tolerances": tol.model_dump(by_alias=True),
+        "sequential": result.sequential.record(),
+        "article": result.article.record() if result.article else None,
+        "timings_s": result.timings,
+    }
+
+
+def write_codesign(result: CodesignResult, out) -> dict:
+    """Write the co-design's folder into ``out`` (an output.OutputDir)."""
+    x, y = _outline(result.codesign)
+    cert = certify(x, y, result.problem.manufacturing.min_radius_of_curvature * (1 - 1e-3))
+    if not cert.convex:
+        raise SolveFailed(f"{result.problem.name}: the co-design's profile failed its convexity certificate; nothing written")
+    out.write_csv("profile.csv", {"x_mm": x, "y_mm": y}, fmt="%.9f")
+    write_dxf(out.path("profile.dxf"), x, y)
+    write_svg(out.path("profile.svg"), x, y)
+    sx, sy = _outline(result.sequential)
+    out.write_csv("sequential/profile.csv", {"x_mm": sx, "y_mm": sy}, fmt="%.9f")
+    rec = record(result)
+    out.write_json("codesign.json", rec)
+    with pdf_pages(out.path("codesign.pdf")) as pages:
+        _distributions(pages, result)
+        _scatter(pages, result)
+    return rec
+
+
+def _routes(result):
+    return [r for r in (result.article, result.sequential, result.codesign) if r is not None]
+
+
+def _distributions(pages, result):
+    routes = _routes(result)
+    fig, axes = new_figure(1, len(routes), sharey=True)
+    axes = np.atleast_1d(axes)
+    for ax, r in zip(axes, routes):
+        v = r.mc.builds.peak_um[np.isfinite(r.mc.builds.peak_um)]
+        s = r.mc.stuck_slack_um(r.nominal_um)
+        ax.hist(v, bins=40, color="C0" if r.name != "codesign" else "C2")
+        for key, ls in (("p50", "--"), ("p95", "-"), ("p99", ":")):
+            ax.axvline(s[key], color="k", ls=ls, lw=1.0, label=f"{key} {s[key]:.1f} µm")
+        ax.set_title(f"{r.name}: yield {100 * r.mc.value:.1f} %")
+        ax.set_xlabel("peak stuck/slack of a build [µm]")
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel("builds")
+    fig.suptitle(f"{result.problem.name}: built stuck/slack by route (cam Monte Carlo, independent parts)")
+    save(pages, fig)
+
+
+def influential(route: Route, count: int = 2) -> list[str]:
+    """The part errors that best separate passing from failing builds (or,
+    when all pass, that move the peak most): largest |correlation|."""
+    b = route.mc.builds
+    errors = part_errors(b.P, b.PR, route.design)
+    ok = np.isfinite(b.peak_um)
+    target = b.passed.astype(float) if 0 < b.passed.mean() < 1 else b.peak_um
+    score = {}
+    for n, e in errors.items():
+        if np.std(e[ok]) > 0 and np.std(target[ok]) > 0:
+            score[n] = abs(float(np.corrcoef(e[ok], target[ok])[0, 1]))
+    return sorted(score, key=lambda n: -score[n])[:count]
+
+
+def _scatter(pages, result):
+    r = result.codesign
+    names = influential(r)
+    if len(names) < 2:
+        return
+    b = r.mc.builds
+    e = part_errors(b.P, b.PR, r.design)
+    fig, ax = new_figure()
+    for mask, colour, label in ((b.passed, "C2", "pass"), (~b.passed, "C3", "fail")):
+        ax.plot(1e3 * e[names[0]][mask], 1e3 * e[names[1]][mask], ".", ms=3, color=colour,
+                label=f"{label} ({int(mask.sum())})")
+    ax.set_xlabel(f"error of {names[0]} [µm]")
+    ax.set_ylabel(f"error of {names[1]} [µm]")
+    ax.legend()
+    ax.set_title(f"{result.problem.name} co-design: pass/fail by its two most influential part errors")
+    save(pages, fig)
