@@ -15,15 +15,13 @@ the samples, the verdict on all of them.
 from dataclasses import dataclass, field
 from statistics import NormalDist
 
-import numpy as np
-
-from ..model import PARAMS, Design, simulate
+from ..model import Design, simulate
 from ..problem.schema import VARIABLES, Problem
 from .constraints import evaluate
 from .nlp import build
 from .objectives import objective as get_objective
 from .search import baseline_design, nlp_string_length, objective_value, solve_from
-from .yield_ import YieldResult, monte_carlo
+from .yield_ import YieldResult, monte_carlo, peak_first_order  # noqa: F401 (peak_first_order: the robust objective)
 
 MAX_ROUNDS = 12  # back-off rounds per target
 MIN_STEP = 0.1  # smallest rise of k while no design meets the target
@@ -258,39 +256,3 @@ def robustness(problem: Problem, nominal: Design, verbose=False, progress=iter) 
     return Robustness(found, curve, monte_carlo(problem, baseline_design(problem)),
                       monte_carlo(problem, nominal), {n: K_FREE for n in rs.free})
 
-
-Z_P95 = NormalDist().inv_cdf(0.95)
-
-
-def peak_first_order(problem: Problem, design: Design, kinematics=None) -> dict:
-    """First-order p95 of the built peak stuck/slack [um]: nominal + z95 sigma,
-    sigma from the exact CasADi gradient of the peak with respect to every
-    part's error (model.symbolic.peak_parts_gradient_function, at the nominal
-    extremes of S: envelope theorem), under the problem's tolerances.parts.
-    For the best assembly per build (tolerances.assembly = adjusted)."""
-    from ..model.symbolic import peak_parts_gradient_function
-    from .propagation import sigmas
-    from .yield_ import PART_ERRORS
-
-    k = kinematics or simulate(design, 720)
-    p = design.as_vector()
-    a_hi, a_lo = k.pair_sum_extremes
-    peak, g = peak_parts_gradient_function()(p, p, a_hi, a_lo)
-    g = 1e3 * np.asarray(g).ravel()
-    gl, gr = g[:5], g[5:]
-    s = dict(zip(PARAMS, sigmas(problem.tolerances)))
-    if problem.tolerances.parts == "shared":
-        grad = dict(zip(PARAMS, gl + gr))
-        sig = s
-    else:
-        grad = {"r0": gl[0] + gr[0], "r3": gl[2] + gr[2]}
-        for side, gs in (("left", gl), ("right", gr)):
-            grad.update({f"r1_{side}": gs[1], f"d_{side}": gs[3], f"L_{side}": gs[4]})
-        sig = {n: s[n.split("_")[0]] for n in PART_ERRORS}
-    terms = {n: float((grad[n] * sig[n]) ** 2) for n in grad}
-    sigma = float(np.sqrt(sum(terms.values())))
-    nominal = 1e3 * float(peak)
-    total = sum(terms.values())
-    return {"nominal_um": nominal, "sigma_um": sigma, "p95_um": nominal + Z_P95 * sigma,
-            "gradient_um_per_mm": {n: float(v) for n, v in grad.items()},
-            "share": {n: (t / total if total > 0 else 0.0) for n, t in terms.items()}}

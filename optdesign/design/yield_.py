@@ -8,15 +8,17 @@ build, not an error.
 """
 
 from dataclasses import dataclass
+from statistics import NormalDist
 
 import numpy as np
 
-from ..model import PARAMS, Design
+from ..model import PARAMS, Design, simulate
 from ..model.batch import pair_figures
 from ..model.dimensions import closes_mask
+from ..model.symbolic import peak_parts_gradient_function
 from ..problem.schema import Problem
 from .constraints import Quantities, margins_on
-from .propagation import judged
+from .propagation import judged, sigmas
 
 MC_POINTS = 180  # crank grid that locates the extremes; values are exact (see batch._vertex)
 CHUNK = 1 << 16  # builds x crank angles per chunk: 0.5 MB working arrays stay in cache
@@ -212,6 +214,39 @@ def regression_shares(builds: Builds, values: np.ndarray, design: Design) -> dic
     }
 
 
+Z_P95 = NormalDist().inv_cdf(0.95)
+
+
+def peak_first_order(problem: Problem, design: Design, kinematics=None) -> dict:
+    """First-order p95 of the built peak stuck/slack [um]: nominal + z95 sigma,
+    sigma from the exact CasADi gradient of the peak with respect to every
+    part's error (model.symbolic.peak_parts_gradient_function, at the nominal
+    extremes of S: envelope theorem), under the problem's tolerances.parts.
+    For the best assembly per build (tolerances.assembly = adjusted)."""
+    k = kinematics or simulate(design, 720)
+    p = design.as_vector()
+    a_hi, a_lo = k.pair_sum_extremes
+    peak, g = peak_parts_gradient_function()(p, p, a_hi, a_lo)
+    g = 1e3 * np.asarray(g).ravel()
+    gl, gr = g[:5], g[5:]
+    s = dict(zip(PARAMS, sigmas(problem.tolerances)))
+    if problem.tolerances.parts == "shared":
+        grad = dict(zip(PARAMS, gl + gr))
+        sig = s
+    else:
+        grad = {"r0": gl[0] + gr[0], "r3": gl[2] + gr[2]}
+        for side, gs in (("left", gl), ("right", gr)):
+            grad.update({f"r1_{side}": gs[1], f"d_{side}": gs[3], f"L_{side}": gs[4]})
+        sig = {n: s[n.split("_")[0]] for n in PART_ERRORS}
+    terms = {n: float((grad[n] * sig[n]) ** 2) for n in grad}
+    sigma = float(np.sqrt(sum(terms.values())))
+    nominal = 1e3 * float(peak)
+    total = sum(terms.values())
+    return {"nominal_um": nominal, "sigma_um": sigma, "p95_um": nominal + Z_P95 * sigma,
+            "gradient_um_per_mm": {n: float(v) for n, v in grad.items()},
+            "share": {n: (t / total if total > 0 else 0.0) for n, t in terms.items()}}
+
+
 @dataclass
 class YieldStudy:
     """The `yield` stage: a design's Monte Carlo yield, with the first-order
@@ -238,7 +273,12 @@ def yield_study(problem: Problem, design: Design, which: str, samples=None, prog
     b = mc.builds
     shares = {"stroke": regression_shares(b, b.stroke_deg, design),
               "stuck_slack_peak": regression_shares(b, b.peak_um, design)}
-    return YieldStudy(which, mc, first_order(problem, design), shares)
+    fo = first_order(problem, design)
+    if problem.tolerances.parts == "independent":  # the peak's sigma under independent parts, by part error
+        pk = peak_first_order(problem, design)
+        fo["stuck_slack_peak"] = {"sigma": pk["sigma_um"], "unit": "um", "gradient_per_mm": pk["gradient_um_per_mm"],
+                                  "share": pk["share"]}
+    return YieldStudy(which, mc, fo, shares)
 
 
 # --- cams: every build judged by the forward simulator ---------------------------

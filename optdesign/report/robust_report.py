@@ -52,6 +52,9 @@ def write_yield(out, problem: Problem, study: YieldStudy) -> dict:
     out.write_json("yield.json", rec)
     b = study.mc.builds
     cols = {n: b.P[i] for i, n in enumerate(PARAMS)}
+    if b.PR is not None and b.PR is not b.P:  # independent parts: the right roller's own r1, d, L
+        cols.update({f"{n}_right": b.PR[i] for i, n in enumerate(PARAMS) if n in ("r1", "d", "L")})
+        cols.update(stroke_right_deg=b.stroke_right_deg)
     cols.update(stroke_deg=b.stroke_deg, stuck_slack_peak_um=b.peak_um, closes=b.closes, passed=b.passed)
     out.write_csv("samples.csv", cols)
     with pdf_pages(out.path("yield.pdf")) as pages:

@@ -3,8 +3,7 @@
 import numpy as np
 import pytest
 
-from optdesign.design.robust import peak_first_order
-from optdesign.design.yield_ import monte_carlo
+from optdesign.design.yield_ import monte_carlo, peak_first_order
 from optdesign.model import Design
 
 # ye2023's robust design (results/ye2023/design.json before issue 13) and Table 2
