@@ -4,7 +4,7 @@ parts of `optimize` (design.json's robust block, tradeoff.csv, a report page).""
 import numpy as np
 
 from ..design.robust import Robustness
-from ..design.yield_ import YieldResult, YieldStudy
+from ..design.yield_ import YieldResult, YieldStudy, monte_carlo
 from ..model import PARAMS
 from ..problem.schema import Problem
 from .style import new_figure, pdf_pages, save
@@ -169,4 +169,39 @@ def robust_page(pages, problem: Problem, rob: Robustness, nominal_peak: float, b
             "with margin ≥ k σ_g (first-order σ from exact derivatives); only the Monte Carlo yield counts." +
             (f" Back-offs that cost next to nothing are held at k = 4: {', '.join(rob.free)}." if rob.free else ""))
     tab.text(0, 0.05, note, transform=tab.transAxes, fontsize=8, wrap=True, va="bottom")
+    save(pages, fig)
+    parts_page(pages, problem, [(label, mc.design) for label, mc, _, _ in designs])
+
+
+PARTS_SAMPLES = 4000  # builds per design and parts model on the parts page
+
+
+def parts_page(pages, problem: Problem, designs: list) -> None:
+    """Shared against independent parts (issue 13): each design's Monte Carlo
+    yield and p95 peak stuck/slack when left and right parts err together and
+    when they err apart (the bearing one part, each roller and string its own)."""
+    rows = []
+    for label, design in designs:
+        row = [label]
+        for parts in ("shared", "independent"):
+            pr = problem.model_copy(update={"tolerances": problem.tolerances.model_copy(update={"parts": parts})})
+            mc = monte_carlo(pr, design, PARTS_SAMPLES)
+            lo, hi = mc.interval
+            row += [f"{100 * mc.value:.1f} [{100 * lo:.1f}, {100 * hi:.1f}]",
+                    f"{np.nanpercentile(mc.builds.peak_um, 95):.1f}"]
+        rows.append(row)
+    fig, ax = new_figure(figsize=(11.69, 4.5))
+    ax.axis("off")
+    t = ax.table(cellText=rows, colLabels=["design", "yield, shared [%]", "p95 peak, shared [µm]",
+                                            "yield, independent [%]", "p95 peak, independent [µm]"],
+                 loc="upper center", cellLoc="left")
+    t.auto_set_font_size(False)
+    t.set_fontsize(8)
+    t.scale(1, 1.6)
+    ax.set_title(f"{problem.name}: parts that err together against parts made apart "
+                 f"({PARTS_SAMPLES} builds each; both wings' strokes and every rule on both sides)", fontsize=10)
+    ax.text(0, 0.05, "Independent parts: the bearing (r0, r3) is one part; each roller draws its own r1 and d, each "
+            "string its own L. The problem's tolerances.parts chooses which model the yields elsewhere use; "
+            "the robust co-design (optdesign codesign) is judged under independent parts.",
+            transform=ax.transAxes, fontsize=8, wrap=True)
     save(pages, fig)
