@@ -25,7 +25,7 @@ import casadi as ca
 import numpy as np
 
 from ..cam.closure import node_function
-from ..cam.simulate import solve_taut
+from ..cam.simulate import simulate_cam, solve_taut
 from ..cam.transcription import basis
 from ..design.constraints import DEG, Quantities, constraints_for, required_stroke
 from ..design.propagation import sigmas
@@ -146,7 +146,12 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
     # --- each wing's stroke in the band, backed off ----------------------------------
     from ..cam.transcription import vertex
 
-    stroke = vertex(theta, k_max) - vertex(theta, k_min)
+    # The nodes' parabolas miss the simulator's stroke by O(h^2): what they
+    # miss at the warm start is added back (defect correction, as cam.transcription).
+    judged_stroke = simulate_cam(profile, warm, 720).stroke_left
+    defect = judged_stroke - (vertex(X0[0], k_max) - vertex(X0[0], k_min))
+    window_defect = judged_stroke - (X0[0].max() - X0[0].min())
+    stroke = vertex(theta, k_max) - vertex(theta, k_min) + defect
     target, band = required_stroke(problem)
     lo_v = opti.variable(init=X0[0].min(), scale=abs(X0[0].min()) + 1.0)
     hi_v = opti.variable(init=X0[0].max(), scale=abs(X0[0].max()) + 1.0)
@@ -169,8 +174,8 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
             sig = part_sigma(dm[i, :], 0 * dm[i, :], s, "independent")
             opti.constrain(cn.name + "_backed_off", mv[i] - k_b * sig, lower=0.0, scale=cn.scale)
     if band is not None:
-        opti.constrain("stroke_window", target + band - k_b * DEG * sigma_stroke - DEG * (hi_v - lo_v), lower=0.0,
-                       scale=1.0)
+        opti.constrain("stroke_window", target + band - k_b * DEG * sigma_stroke - DEG * (hi_v - lo_v + window_defect),
+                       lower=0.0, scale=1.0)
 
     # --- objective: p95 (or nominal) of the peak stuck/slack -------------------------
     pair = theta[:half] + theta[half:]

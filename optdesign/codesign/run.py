@@ -78,16 +78,18 @@ def better(a: Route, b: Route) -> bool:
 
 
 def codesign(problem: Problem, robust_design: Design | None = None, samples: int | None = None,
-             article: bool = True) -> CodesignResult:
+             article: bool = True, sequential: tuple | None = None) -> CodesignResult:
     """The robust co-design of geometry and cam (issue 13 item 5).
     ``robust_design``: the robust geometry the sequential route starts from
-    (default: found here, by the design search and the robust search)."""
+    (default: found here, by the design search and the robust search);
+    ``sequential``: (design with its cam's best L, profile) when its cam is
+    already made (else the cam stage's transcription is run here)."""
     t0 = time.perf_counter()
     n = samples or problem.robust.samples
-    if robust_design is None:
+    if robust_design is None and sequential is None:
         robust_design = _robust_geometry(problem)
     t1 = time.perf_counter()
-    seq_design, seq_profile = cam_for(problem, robust_design)
+    seq_design, seq_profile = sequential if sequential is not None else cam_for(problem, robust_design)
     sequential = _judged_route(problem, "sequential", seq_design, seq_profile, n)
     t2 = time.perf_counter()
 
@@ -109,7 +111,8 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
                     sigma_stroke_deg=float(np.degrees(sol.value(nl.sigma_stroke))))
         try:
             design = Design(**g)
-            cand = _judged_route(problem, "codesign", design.with_(L=best_length(prof, design)), prof, n)
+            # judged at the NLP's own string length: it chose L with the profile (and the stroke with both)
+            cand = _judged_route(problem, "codesign", design, prof, n)
             if better(cand, sequential):
                 route, fell_back = cand, False
         except ValueError as exc:  # the forward simulator cannot run it: keep the sequential route
