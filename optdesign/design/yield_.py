@@ -121,12 +121,24 @@ def judge_builds(problem: Problem, P: np.ndarray, objective=None, points=MC_POIN
         j = idx[i : i + step]
         f = pair_figures(P[:, j], PR[:, j], points)
         stroke[j], stroke_r[j], peak[j] = np.degrees(f.stroke_left), np.degrees(f.stroke_right), 1e3 * f.peak(centre)
-    cons = judged(problem, objective)
-    margins = margins_on(cons, Quantities(*P, stroke_deg=stroke), closes)
-    if PR is not P:
-        right = margins_on(cons, Quantities(*PR, stroke_deg=stroke_r), closes)
-        margins = {k: np.fmin(v, right[k]) if k in right else v for k, v in margins.items()}
+    margins = both_sides(judged(problem, objective), P, PR, stroke, stroke_r, closes)
     return Builds(P, closes, stroke, peak, margins, PR, stroke_r)
+
+
+ACROSS = ("span", "flapping_span")  # rules on both rollers together: 2 (d + r1) reads dL + r1L + dR + r1R
+
+
+def both_sides(cons, P, PR, stroke, stroke_r, closes) -> dict:
+    """Each rule's margin for a build of two parts: a rule on one roller
+    (its width, collision, stroke, wingtip) is the worse of the two sides';
+    a rule across the mechanism (ACROSS) takes the two sides' mean d and r1."""
+    margins = margins_on(cons, Quantities(*P, stroke_deg=stroke), closes)
+    if PR is P:
+        return margins
+    right = margins_on(cons, Quantities(*PR, stroke_deg=stroke_r), closes)
+    mean = margins_on([c for c in cons if c.name in ACROSS],
+                      Quantities(*(0.5 * (P + PR)), stroke_deg=0.5 * (stroke + stroke_r)), closes)
+    return {k: mean[k] if k in mean else np.fmin(v, right[k]) for k, v in margins.items()}
 
 
 def assembly_centre(problem: Problem, design: Design, points=MC_POINTS) -> float | None:
@@ -371,10 +383,7 @@ def cam_monte_carlo(problem: Problem, profile, design: Design, samples: int | No
     cb = simulate_cam_builds(sides[0], sides[1], PL[0], PL[2], points, offset)
     closes = cb.closes & closes_mask(PL) & closes_mask(PR)
     stroke, stroke_r = np.degrees(cb.stroke_left), np.degrees(cb.stroke_right)
-    cons = judged(problem, objective)
-    margins = margins_on(cons, Quantities(*PL, stroke_deg=stroke), closes)
-    right = margins_on(cons, Quantities(*PR, stroke_deg=stroke_r), closes)
-    margins = {k: np.fmin(v, right[k]) for k, v in margins.items()}
+    margins = both_sides(judged(problem, objective), PL, PR, stroke, stroke_r, closes)
     builds = Builds(PL, closes, stroke, 1e3 * cb.peak, margins, PR, stroke_r)
     return CamYield(design, builds, n, int(builds.passed.sum()), (sides[0][0], sides[0][1], sides[1][0], sides[1][1]))
 
