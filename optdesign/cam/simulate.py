@@ -196,8 +196,9 @@ def best_length(profile: FourierSupport, design: Design) -> float:
         a, b, fa, fb = b, c, fb, fc
         c = b + 1.618 * (b - a)
         fc = peak(c) if c > floor else np.inf
-    lo, hi = min(a, c), max(a, c)
-    res = minimize_scalar(peak, bracket=(lo, b, hi), method="brent", options={"xtol": 1e-6, "maxiter": 20})
+    lo, hi = max(min(a, c), floor + 1e-9), max(a, c)  # never below the shortest string that reaches
+    # bounded Brent inside the bracket (it needs no strict f(b) < f(a), f(c), which flat ends break)
+    res = minimize_scalar(peak, bounds=(lo, hi), method="bounded", options={"xatol": 1e-6, "maxiter": 25})
     return float(res.x) if res.fun <= fb else float(b)
 
 
