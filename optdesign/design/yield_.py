@@ -318,34 +318,19 @@ def draw_form_errors(problem: Problem, order: int, n: int, seed: int | None = No
 
 
 @dataclass
-class CamYield:
-    """The cam Monte Carlo: per-build figures from the forward simulator."""
+class CamYield(YieldResult):
+    """The cam Monte Carlo: per-build figures from the forward simulator
+    (design.L: the cam's best assembly; builds: both sides' strokes and margins)."""
 
-    design: Design  # the nominal geometry (L: the cam's best assembly)
-    builds: Builds  # stroke_deg, stroke_right_deg, peak_um, margins of both sides
-    samples: int
-    passed: int
-    coefficients: tuple  # (A_left, B_left, A_right, B_right): every build's profile
-
-    @property
-    def value(self) -> float:
-        return self.passed / self.samples
-
-    @property
-    def interval(self) -> tuple[float, float]:
-        return wilson(self.passed, self.samples)
+    coefficients: tuple = ()  # (A_left, B_left, A_right, B_right): every build's profile
 
     def stuck_slack_um(self, nominal_um: float) -> dict:
         v = self.builds.peak_um[np.isfinite(self.builds.peak_um)]
         return {"nominal": float(nominal_um), **{f"p{q}": float(np.percentile(v, q)) for q in (50, 95, 99)}}
 
     def summary(self) -> dict:
-        lo, hi = self.interval
         b = self.builds
-        alone = {n: float(np.mean(np.nan_to_num(m, nan=-1.0) >= 0)) for n, m in b.margins.items()}
-        name = min(alone, key=alone.get) if alone else "closes"
-        return {"yield": self.value, "interval_95": [lo, hi], "samples": self.samples,
-                "closes": float(b.closes.mean()), "limiting": {"name": name, "yield": alone.get(name, 1.0)},
+        return {**super().summary(), "closes": float(b.closes.mean()),
                 "stroke_left_deg": _pcts(b.stroke_deg), "stroke_right_deg": _pcts(b.stroke_right_deg)}
 
 

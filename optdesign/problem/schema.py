@@ -280,17 +280,10 @@ class RobustSettings(Strict):
                      "95th percentile of the built peak, first order (nominal + 1.645 sigma, exact derivatives "
                      "with respect to every part's error), judged by the Monte Carlo"),
     )
-    nodes: int = Field(72, ge=16, le=CAM_NODES.upper,
+    nodes: int = Field(72, ge=16, le=CAM_NODES.upper, multiple_of=2,
                        description="crank nodes of the co-design NLP over a turn (even); the forward simulator judges at 360")
     samples: int = Field(2000, ge=YIELD_SAMPLES.lower, le=YIELD_SAMPLES.upper,
                          description="Monte Carlo builds that judge each co-design route (forward simulator)")
-
-    @field_validator("nodes")
-    @classmethod
-    def _even_nodes(cls, v):
-        if v % 2:
-            raise ValueError(f"nodes must be even, got {v}")
-        return v
 
 
 class Problem(Strict):
