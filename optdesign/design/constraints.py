@@ -11,11 +11,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import objectives_catalog
 from ..geometry import backend as B
-from ..model import Design, simulate
+from ..model import JUDGE_POINTS, Design, simulate
 from ..model.symbolic import string_needed
+from ..problem import design_of
 from ..problem.schema import Problem
-from . import objectives
 
 DEG = 180.0 / np.pi
 ACTIVE_TOL = 1e-5  # normalised margin below which a constraint counts as active
@@ -36,6 +37,22 @@ class Quantities:
 def eq14_stroke_deg(r0, r1):
     """The article's fitted law, Eq. 14 [deg]: the `fast` stroke model."""
     return 112.5 * r0 / r1 + 0.3
+
+
+def stroke_deg(problem: Problem, r0, r1, exact: Callable[[], object]):
+    """The stroke the constraints are written in [deg]; the one place where
+    the stroke model is chosen: Eq. 14 under ``stroke.model: fast``, else
+    ``exact()``, the exact closure model's stroke as the caller has it (a
+    simulation, turning-point unknowns, a rootfinder). ``exact`` is only
+    called when it is used. Numbers or CasADi symbols alike."""
+    return eq14_stroke_deg(r0, r1) if uses_fast_stroke(problem) else exact()
+
+
+def quantities(problem: Problem, dims, exact: Callable[[], object]) -> Quantities:
+    """Quantities of ``dims`` (a mapping with r0, r1, r3, d, L: numbers,
+    arrays or CasADi symbols), the stroke by ``stroke_deg``."""
+    return Quantities(dims["r0"], dims["r1"], dims["r3"], dims["d"], dims["L"],
+                      stroke_deg(problem, dims["r0"], dims["r1"], exact))
 
 
 @dataclass(frozen=True)
@@ -103,7 +120,7 @@ def constraints_for(problem: Problem, objective: str | None = None) -> list[Cons
     lo = target - (tol or 0.0)
     c.append(Constraint("stroke_min", "Eq. 11", f"stroke >= {lo:g} deg",
                         lambda q: q.stroke_deg, lambda q: lo, ">=", "deg", 180.0, "requirement"))
-    if tol is not None and not objectives.OBJECTIVES[objective].stroke_is_minimum:
+    if tol is not None and not objectives_catalog.INFO[objective].stroke_is_minimum:
         hi = target + tol
         c.append(Constraint("stroke_max", "Eq. 11", f"stroke <= {hi:g} deg",
                             lambda q: q.stroke_deg, lambda q: hi, "<=", "deg", 180.0, "requirement"))
@@ -129,7 +146,7 @@ def required_stroke(problem: Problem) -> tuple[float, float | None]:
     """(target, tolerance) in degrees; without a stroke section, the baseline's."""
     if problem.stroke is not None:
         return problem.stroke.target_deg, problem.stroke.tolerance_deg
-    base = simulate(Design(**problem.design.model_dump()), 720)
+    base = simulate(design_of(problem), JUDGE_POINTS)
     return float(np.degrees(base.stroke_left)), 0.5
 
 
@@ -141,12 +158,8 @@ def design_quantities(problem: Problem, design: Design, kinematics=None) -> Quan
     """Numbers for the constraints, with the stroke model the problem asks for:
     the exact closure model, or Eq. 14 under `fast` (reports then show the
     exact stroke beside it)."""
-    if uses_fast_stroke(problem):
-        stroke = eq14_stroke_deg(design.r0, design.r1)
-    else:
-        k = kinematics or simulate(design, 720)
-        stroke = float(np.degrees(k.stroke_left))
-    return Quantities(design.r0, design.r1, design.r3, design.d, design.L, stroke)
+    return quantities(problem, design.as_dict(),
+                      lambda: float(np.degrees((kinematics or simulate(design, JUDGE_POINTS)).stroke_left)))
 
 
 def evaluate(problem: Problem, design: Design, objective: str | None = None, kinematics=None) -> list[dict]:

@@ -6,6 +6,7 @@ Stuck/slack is an epigraph over crank nodes of S = theta_L(a) + theta_L(a - pi).
 The NLP is built once; each multi-start only sets new initial values.
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -14,9 +15,10 @@ import numpy as np
 from ..model.symbolic import theta_function, turning_guesses
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import Opti
-from .constraints import DEG, Quantities, constraints_for, eq14_stroke_deg, uses_fast_stroke
+from .constraints import DEG, constraints_for, quantities
+from .margins import margin_function
 from .objectives import objective as get_objective
-from .propagation import margin_function, sigma_of, sigmas
+from .propagation import sigma_of, sigmas
 
 REQUIREMENT_WEIGHT = 100.0  # elastic mode relaxes the stroke requirement last
 
@@ -25,12 +27,8 @@ REQUIREMENT_WEIGHT = 100.0  # elastic mode relaxes the stroke requirement last
 class DesignNLP:
     opti: Opti
     x: dict  # variable name -> expression
-    quantities: Quantities
-    objective: object  # the objective in its reported unit
-    slacks: dict  # constraint name -> elastic slack (elastic mode only)
-    L: float
     starters: list = field(default_factory=list)  # (variable, start -> initial value)
-    backoff: object = None  # Opti parameter: k of each backed-off constraint (None: nominal)
+    backoff: ca.MX | None = None  # Opti parameter: k of each backed-off constraint (None: nominal)
     backed_off: tuple = ()  # their names, in the order of backoff
 
     def start_from(self, start: dict) -> None:
@@ -48,12 +46,12 @@ class Terms:
 
     problem: Problem
     x: dict  # r0, r1, r3, d -> expression
-    p: object  # [r0, r1, r3, d, L] for the model's CasADi Functions
-    stroke_deg: object
+    p: ca.MX  # [r0, r1, r3, d, L] for the model's CasADi Functions
+    stroke_deg: ca.MX
     sizing: list  # normalised sizing margins (>= 0 when met)
     L: float
     opti: Opti
-    variable: object  # (guess: start -> value, scale, lower=None, upper=None) -> expression
+    variable: Callable  # (guess: start -> value, scale, lower=None, upper=None) -> expression
 
     def p_at(self, start: dict) -> list:
         """p at a start (numbers), for initial guesses."""
@@ -87,9 +85,9 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
     }
     p = ca.vertcat(x["r0"], x["r1"], x["r3"], x["d"], L)
 
-    if uses_fast_stroke(problem):
-        stroke_deg = eq14_stroke_deg(x["r0"], x["r1"])
-    else:
+    turning = [0.0, 0.0]  # the turning-point unknowns, when the exact stroke is used
+
+    def exact_stroke():
         th = theta_function("left")
         a_max = variable(lambda s: turning_guesses("left", s["r1"], s["d"])[0], 1.0, np.pi / 2, 1.5 * np.pi)
         a_min = variable(lambda s: turning_guesses("left", s["r1"], s["d"])[1], 1.0, -np.pi / 2, np.pi / 2)
@@ -98,15 +96,16 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
         opti.constrain("turning_point_min", lo[1], lower=0.0, upper=0.0)
         opti.constrain("turning_point_max_is_max", hi[2], upper=0.0)
         opti.constrain("turning_point_min_is_min", lo[2], lower=0.0)
-        stroke_deg = DEG * (hi[0] - lo[0])
+        turning[:] = a_max, a_min
+        return DEG * (hi[0] - lo[0])
 
-    q = Quantities(x["r0"], x["r1"], x["r3"], x["d"], L, stroke_deg)
+    q = quantities(problem, {**x, "L": L}, exact_stroke)
+    stroke_deg = q.stroke_deg
     backoff, sigma, names = None, {}, ()
     if robust:
         fn, names = margin_function(problem, objective)
         backoff = opti.parameter(len(names))
         opti.set_value(backoff, np.zeros(len(names)))
-        turning = (a_max, a_min) if not uses_fast_stroke(problem) else (0.0, 0.0)
         sig = sigma_of(fn(p, *turning)[1], sigmas(problem.tolerances))
         sigma = {n: sig[i] for i, n in enumerate(names)}
     sizing, slacks, penalty = [], {}, 0
@@ -123,13 +122,11 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
         if c.kind == "sizing":
             sizing.append(g / c.scale)
 
-    nlp = DesignNLP(opti, x, q, None, slacks, L, starters, backoff, names)
+    nlp = DesignNLP(opti, x, starters, backoff, names)
     if elastic:
-        nlp.objective = penalty
         opti.minimize(penalty)
         return nlp
     row = get_objective(objective, "search")
-    value, minimise = row.term(Terms(problem, x, p, stroke_deg, sizing, L, opti, variable))
+    _, minimise = row.term(Terms(problem, x, p, stroke_deg, sizing, L, opti, variable))
     opti.minimize(minimise)
-    nlp.objective = value
     return nlp

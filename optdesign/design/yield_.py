@@ -18,7 +18,7 @@ from ..model.dimensions import closes_mask
 from ..model.symbolic import peak_parts_gradient_function
 from ..problem.schema import Problem
 from .constraints import Quantities, margins_on
-from .propagation import judged, sigmas
+from .propagation import first_order, judged, sigmas
 
 MC_POINTS = 180  # crank grid that locates the extremes; values are exact (see batch._vertex)
 CHUNK = 1 << 16  # builds x crank angles per chunk: 0.5 MB working arrays stay in cache
@@ -279,8 +279,6 @@ class YieldStudy:
 
 
 def yield_study(problem: Problem, design: Design, which: str, samples=None, progress=iter) -> YieldStudy:
-    from .propagation import first_order
-
     mc = monte_carlo(problem, design, samples, progress=progress)
     b = mc.builds
     shares = {"stroke": regression_shares(b, b.stroke_deg, design),
