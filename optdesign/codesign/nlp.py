@@ -27,7 +27,8 @@ import numpy as np
 from ..cam.closure import node_function
 from ..cam.simulate import simulate_cam, solve_taut
 from ..cam.transcription import basis
-from ..design.constraints import DEG, Quantities, constraints_for, required_stroke
+from ..design.constraints import DEG, constraints_for, required_stroke
+from ..design.margins import judged, margins
 from ..design.propagation import sigmas
 from ..geometry.support import FourierSupport
 from ..model import PARAMS, Design
@@ -159,20 +160,24 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
     opti.constrain("stroke_window_hi", (hi_v - theta).T, lower=0.0, scale=0.1)
 
     # --- every judged sizing rule (and the stroke band), backed off by k sigma ------
+    # the one margins builder (design.margins) on symbols: the side's q and its stroke
     qs = ca.SX.sym("q", 5)
     ss = ca.SX.sym("stroke_deg")
-    cons = [cn for cn in constraints_for(problem) if cn.name != "string_reaches"]
-    m = ca.vertcat(*[cn.margin(Quantities(*ca.vertsplit(qs), stroke_deg=ss)) for cn in cons])
+    names, m = margins(problem, None, dict(zip(PARAMS, ca.vertsplit(qs))), lambda: ss)
+    built = {c.name for c in judged(problem)}
+    scale = {c.name: c.scale for c in constraints_for(problem)}
     M = ca.Function("margins", [qs, ss], [m, ca.jacobian(m, qs), ca.jacobian(m, ss)])
     q = ca.vertcat(r0, r1, r3, d, L)
     mv, dmq, dms = M(q, DEG * stroke)
     dm = dmq + dms @ (DEG * d_stroke)  # total derivative w.r.t. the side's q (via the stroke too)
-    for i, cn in enumerate(cons):
-        if cn.nominal:
-            opti.constrain(cn.name, mv[i], lower=0.0, scale=cn.scale)
+    for i, name in enumerate(names):
+        if name == "string_reaches":  # the circle's reach: the closure at every node holds the cam's
+            continue
+        if name not in built:
+            opti.constrain(name, mv[i], lower=0.0, scale=scale[name])
         else:
             sig = part_sigma(dm[i, :], 0 * dm[i, :], s, "independent")
-            opti.constrain(cn.name + "_backed_off", mv[i] - k_b * sig, lower=0.0, scale=cn.scale)
+            opti.constrain(name + "_backed_off", mv[i] - k_b * sig, lower=0.0, scale=scale[name])
     if band is not None:
         opti.constrain("stroke_window", target + band - k_b * DEG * sigma_stroke - DEG * (hi_v - lo_v + window_defect),
                        lower=0.0, scale=1.0)
