@@ -21,7 +21,7 @@ def problem(**tol):
 
 
 @pytest.mark.parametrize("tol", [{"r0": 0.02, "r1": 0.02, "d": 0.02, "L": 0.02, "cam_form": 0.01},
-                                 {"assembly": "fixed", "cam_form": 0.005}])
+                                 pytest.param({"assembly": "fixed", "cam_form": 0.005}, marks=pytest.mark.slow)])
 def test_cam_monte_carlo_equals_simulate_cam_build_by_build(tol):
     pr, design, prof = problem(**tol), Design(**TABLE2), FourierSupport(A, B)
     y = cam_monte_carlo(pr, prof, design, 20)

@@ -1,6 +1,7 @@
 """The cam keeps the design's stroke centre (issue 13 item 6)."""
 
 import numpy as np
+import pytest
 
 from optdesign.cam.simulate import simulate_cam
 from optdesign.cam.transcription import STROKE_HOLD, CamSpec, synthesise
@@ -8,6 +9,7 @@ from optdesign.model import Design, simulate
 from tests.conftest import TABLE2
 
 
+@pytest.mark.slow
 def test_the_cam_holds_the_designs_stroke_not_just_the_tolerance():
     design = Design(**TABLE2)
     spec = CamSpec(nodes=72, harmonics=3, stroke_tolerance=np.radians(0.5), roundness=1.0)
