@@ -23,7 +23,7 @@ from .nlp import build
 from .objectives import objective as get_objective
 from .propagation import first_order
 from .search import multi_start
-from .yield_ import YieldResult, monte_carlo
+from .yield_ import YieldResult, monte_carlo, peak_first_order  # noqa: F401 (peak_first_order: the robust objective)
 
 MAX_ROUNDS = 12  # back-off rounds per target
 MIN_STEP = 0.1  # smallest rise of k while no design meets the target
@@ -246,3 +246,4 @@ def robustness(problem: Problem, nominal: Design, verbose=False, progress=iter) 
     curve = tradeoff(rs, progress=progress)
     return Robustness(found, curve, monte_carlo(problem, baseline_design(problem)),
                       monte_carlo(problem, nominal), {n: K_FREE for n in rs.free})
+
