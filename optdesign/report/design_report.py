@@ -1,5 +1,7 @@
 """Outputs of `optimize`: design.json, report.pdf, region PDFs, kinematics."""
 
+from contextlib import ExitStack
+
 import numpy as np
 
 from ..design.optimize import Outcome
@@ -148,11 +150,14 @@ def write_design_outputs(out, o: Outcome) -> dict:
     }
     rob = o.robust.search.point if o.robust is not None else None
     extra = backed_off(o.problem, rob) if rob is not None else None
-    with pdf_pages(out.path("report.pdf")) as pages:
+    with ExitStack() as files:  # each region page is drawn once, into report.pdf and its own file
+        pages = files.enter_context(pdf_pages(out.path("report.pdf")))
+        alone = {xy: files.enter_context(pdf_pages(out.path(f"region_{xy[0]}_{xy[1]}.pdf"))) for xy in regions}
+        figure5 = files.enter_context(pdf_pages(out.path("figure5_replica.pdf")))
         _summary_pages(pages, o)
         for (x, y), region in regions.items():
-            plot_region(pages, region, at, ref, x, y, name, ties_d_to_span(o.problem, at, x, y), extra)
-        plot_figure5(pages, o.problem, ref, at)
+            plot_region((pages, alone[(x, y)]), region, at, ref, x, y, name, ties_d_to_span(o.problem, at, x, y), extra)
+        plot_figure5((pages, figure5), o.problem, ref, at)
         _kinematics_page(pages, o)
         _sensitivity_page(pages, o)
         if o.robust is not None:
@@ -160,11 +165,6 @@ def write_design_outputs(out, o: Outcome) -> dict:
                         1e3 * base.kinematics.stuck_slack_peak)
     if o.robust is not None:
         out.write_csv("tradeoff.csv", tradeoff_columns(o.robust))
-    for x, y in regions:
-        with pdf_pages(out.path(f"region_{x}_{y}.pdf")) as pages:
-            plot_region(pages, regions[(x, y)], at, ref, x, y, name, ties_d_to_span(o.problem, at, x, y), extra)
-    with pdf_pages(out.path("figure5_replica.pdf")) as pages:
-        plot_figure5(pages, o.problem, ref, at)
     # What `simulate` writes, for the optimum and (in baseline/) the baseline.
     for prefix, a, label in (("", opt, "optimum"), ("baseline/", base, "baseline")):
         write_kinematics(out, a.kinematics, f"{o.problem.name} {label}", prefix)

@@ -94,7 +94,7 @@ def yield_pages(pages, problem: Problem, study: YieldStudy) -> None:
     fig, ax = new_figure(figsize=(8.27, 6.5))
     for mask, colour, label in ((ok, "C2", "passes"), (~ok, "C3", "fails")):
         ax.plot(1e3 * (b.P[i, mask] - x0[i]), 1e3 * (b.P[j, mask] - x0[j]), ".", ms=2, color=colour,
-                label=f"{label} ({int(mask.sum())})")
+                label=f"{label} ({int(mask.sum())})", rasterized=True)  # thousands of dots: one image
     share = study.first_order["constraints"].get(mc.limiting()[0], study.first_order["stroke"])["share"]
     ax.set_xlabel(f"error of {x} [µm] (first-order variance share {100 * share[x]:.0f} %)")
     ax.set_ylabel(f"error of {y} [µm] (first-order variance share {100 * share[y]:.0f} %)")

@@ -7,6 +7,7 @@ inline figures) alone, and no figure lingers in pyplot's registry.
 import numpy as np
 from matplotlib.backends.backend_pdf import PdfPages
 from matplotlib.figure import Figure
+from matplotlib.layout_engine import PlaceHolderLayoutEngine
 
 PDF_METADATA = {"Creator": "optdesign", "Producer": "optdesign", "CreationDate": None}
 CRANK_TICKS = np.arange(0, 361, 60)
@@ -33,5 +34,15 @@ def new_figure(rows=1, cols=1, **kw):
     return fig, fig.subplots(rows, cols, gridspec_kw=sub or None, **kw)
 
 
-def save(pages: PdfPages, fig) -> None:
-    pages.savefig(fig)
+def save(pages, fig) -> None:
+    """Save ``fig`` as the next page of ``pages`` (one PdfPages, or several:
+    the same page in each). The layout is computed once and then frozen:
+    with a layout engine left on, every savefig draws the figure twice
+    (once to lay it out) and lays it out again, which was half the cost
+    of writing the PDFs."""
+    engine = fig.get_layout_engine()
+    if engine is not None and not isinstance(engine, PlaceHolderLayoutEngine):
+        engine.execute(fig)
+        fig.set_layout_engine("none")
+    for p in pages if isinstance(pages, (list, tuple)) else (pages,):
+        p.savefig(fig)
