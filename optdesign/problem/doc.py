@@ -1,6 +1,9 @@
-"""The README's field table, generated from the schema so the two agree."""
+"""The field table of docs/problem-file.md, generated from the schema so the
+two agree (a test keeps it current). ``python -m optdesign.problem.doc``
+rewrites the table in that file, between its BEGIN and END lines."""
 
 import typing
+from pathlib import Path
 
 from pydantic import BaseModel
 from pydantic_core import PydanticUndefined
@@ -9,6 +12,7 @@ from .schema import Problem
 
 BEGIN = "<!-- fields:begin (generated: python -m optdesign.problem.doc) -->"
 END = "<!-- fields:end -->"
+DOC = Path(__file__).resolve().parents[2] / "docs" / "problem-file.md"
 
 
 def _model_of(annotation):
@@ -43,5 +47,12 @@ def table() -> str:
     return "\n".join([BEGIN, "| field | default | meaning [unit] |", "|---|---|---|", *rows(), END])
 
 
+def write(path: Path = DOC) -> None:
+    """Replace the table in ``path`` (from BEGIN to END) by the generated one."""
+    text = path.read_text(encoding="utf-8")
+    head, rest = text.split(BEGIN, 1)
+    path.write_text(head + table() + rest.split(END, 1)[1], encoding="utf-8")
+
+
 if __name__ == "__main__":
-    print(table())
+    write()
