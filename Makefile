@@ -1,11 +1,12 @@
-# `make optimize` and `make test` are all the set-up a fresh machine needs:
-# each (re)builds .venv/ from pyproject.toml when it is missing or older.
+# `make optimize`, `make test` and `make quick` are all the set-up a fresh
+# machine needs: each (re)builds .venv/ from pyproject.toml when it is missing
+# or older.
 PYTHON ?= python3
 VENV := .venv
 STAMP := $(VENV)/.installed
 BIN := $(VENV)/bin
 
-.PHONY: optimize test benchmark clean-venv schema mutants
+.PHONY: optimize test quick benchmark clean-venv schema mutants
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -15,9 +16,15 @@ $(STAMP): pyproject.toml
 optimize: $(STAMP)
 	$(BIN)/optdesign run-all problems --results results
 
+# What CI runs: lint, then the whole suite on two workers (pytest-xdist).
 test: $(STAMP)
 	$(BIN)/ruff check .
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
+
+# Feedback in a minute: all but the tests marked slow (real processes, PDFs,
+# full pipeline runs; tests/conftest.py says where their claims are checked).
+quick: $(STAMP)
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup -m "not slow"
 
 benchmark: $(STAMP)
 	for b in benchmarks/*.py; do $(BIN)/python $$b || exit 1; done
@@ -27,7 +34,8 @@ schema: $(STAMP)
 	$(BIN)/optdesign schema > problems/schema.json
 
 # Mutation testing of geometry/, model/ and design/constraints.py with the
-# fast tests ([tool.mutmut] in pyproject.toml); slow, so not part of CI.
+# quick tier's tests of them ([tool.mutmut] in pyproject.toml: -m "not slow");
+# slow, so not part of CI.
 # Survivors: `$(BIN)/mutmut results`, one diff: `$(BIN)/mutmut show NAME`.
 mutants: $(STAMP)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[test,mutation]'

@@ -1,6 +1,13 @@
+"""Shared test data: the article's Table 2, problem-file variants, and the
+expensive results that many tests read (computed once per session).
+
+Tiers: ``make quick`` runs everything not marked ``slow`` (a real process, a
+PDF or a full pipeline run); ``make test`` runs all of it."""
+
 from pathlib import Path
 
 import pytest
+import yaml
 
 from optdesign.model import Design
 
@@ -9,6 +16,50 @@ PROBLEMS = ROOT / "problems"
 
 # Table 2 of Ye et al. 2023, with the string length of its Section 4.
 TABLE2 = dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)
+
+# The cam of a quick ye2023 variant: a small transcription and march.
+FAST_CAM = {"cam.nodes": 72, "cam.harmonics": 3, "cam.march_steps": 90}
+
+
+# The session's expensive results: under pytest-xdist (make test, make quick:
+# -n 2 --dist loadgroup) every test that reads them runs on one worker, so
+# they are computed once, not once per worker.
+SHARED = {"ye_fast", "run_all_folder", "optimized", "record"}
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "xdist_group(name): run on one pytest-xdist worker (loadgroup)")
+
+
+def pytest_collection_modifyitems(items):
+    for item in items:
+        if SHARED & set(item.fixturenames):
+            item.add_marker(pytest.mark.xdist_group("ye-fast"))
+
+
+def problem_file(folder, name="ye-fast", base="ye2023.yaml", **changes) -> Path:
+    """Write FOLDER/NAME.yaml: problems/BASE renamed NAME, two starts, and
+    ``changes`` by dotted path (``**{"cam.nodes": 72}``; a missing section is
+    made). The one way tests write a variant of a problem file."""
+    data = yaml.safe_load((PROBLEMS / base).read_text())
+    data["name"] = name
+    data.setdefault("solver", {})["starts"] = 2
+    for path, value in changes.items():
+        node = data
+        *parents, last = path.split(".")
+        for p in parents:
+            node = node.setdefault(p, {})
+        node[last] = value
+    f = Path(folder) / f"{name}.yaml"
+    f.write_text(yaml.safe_dump(data))
+    return f
+
+
+def minimal_file(folder, text: str | None = None, name="p.yaml") -> Path:
+    """A problem file with only name: and design: (Table 2), or ``text``."""
+    f = Path(folder) / name
+    f.write_text(text if text is not None else "name: p\ndesign: {" + ", ".join(f"{k}: {v}" for k, v in TABLE2.items()) + "}\n")
+    return f
 
 
 @pytest.fixture
@@ -21,6 +72,42 @@ def ye2023():
     from optdesign.problem import load_problem
 
     return load_problem(PROBLEMS / "ye2023.yaml")
+
+
+@pytest.fixture(scope="session")
+def ye_fast(tmp_path_factory):
+    """(problem file, Outcome): the optimize stage of ye2023 with two starts
+    (and the quick cam of FAST_CAM, for run-all), in the library: no files."""
+    from optdesign import pipeline
+    from optdesign.problem import load_problem
+
+    f = problem_file(tmp_path_factory.mktemp("ye-fast"), **FAST_CAM, **{"cam.designs": ["optimum"]})
+    return f, pipeline.optimize(load_problem(f))
+
+
+@pytest.fixture(scope="session")
+def run_all_folder(tmp_path_factory, ye_fast):
+    """(problems folder, results/ye-fast, the problem names optimize searched):
+    ONE run-all of the ye-fast problem. Read it, never write into it."""
+    import optdesign.design.optimize as opt
+    from optdesign import pipeline
+
+    tmp = tmp_path_factory.mktemp("run-all")
+    folder = tmp / "problems"
+    folder.mkdir()
+    (folder / "ye-fast.yaml").write_bytes(ye_fast[0].read_bytes())
+    searched = []
+    real = opt.search
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(opt, "search", lambda *a, **k: searched.append(a[0].name) or real(*a, **k))
+        outcomes = pipeline.run_all(folder, tmp / "results", echo=lambda line: None)
+    assert [exc for _, exc in outcomes] == [None]
+    return folder, tmp / "results" / "ye-fast", searched
+
+
+def tree(folder) -> dict:
+    """relative path -> bytes of every file under ``folder``."""
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(Path(folder).rglob("*")) if p.is_file()}
 
 
 def assert_same_outputs(a, b, clocked=None) -> None:

@@ -13,14 +13,9 @@ import yaml
 
 from optdesign.cli import main
 from optdesign.report.output import SLOW_COMMIT, OutputDir, recover
-from tests.conftest import PROBLEMS, ROOT
+from tests.conftest import PROBLEMS, ROOT, minimal_file, tree
 
 STEPS = ("staged", "old-moved-aside", "new-in-place", "old-removed")
-
-
-def tree(folder) -> dict:
-    """relative path -> bytes of every file under ``folder``."""
-    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
 
 
 def cli(args, env=None, **kw):
@@ -47,8 +42,7 @@ def kill_at(args, step, timeout=300):
 def two_sets(tmp_path_factory):
     """Reference folders of an old and a new simulate run (they differ in r0)."""
     tmp = tmp_path_factory.mktemp("sets")
-    f = tmp / "p.yaml"
-    f.write_text(yaml.safe_dump({"name": "p", "design": dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)}))
+    f = minimal_file(tmp)
     for name, r0 in (("old", "1.6"), ("new", "1.7")):
         assert main(["simulate", str(f), "--points", "720", "--set", f"r0={r0}", "-o", str(tmp / name)]) == 0
     # A subfolder that simulate does not write: it carries over (optimize's baseline/ shares the folder).
@@ -58,6 +52,7 @@ def two_sets(tmp_path_factory):
     return f, tree(tmp / "old"), tree(tmp / "new")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("step", STEPS)
 def test_sigkill_mid_commit_leaves_a_complete_set_after_recovery(tmp_path, two_sets, step):
     f, old, new = two_sets
@@ -74,6 +69,7 @@ def test_sigkill_mid_commit_leaves_a_complete_set_after_recovery(tmp_path, two_s
     assert [p.name for p in target.parent.iterdir()] == ["p"]  # no .staging-* or .old-* left
 
 
+@pytest.mark.slow
 def test_the_next_run_cleans_what_a_killed_run_left(tmp_path, two_sets):
     f, _, new = two_sets
     target = tmp_path / "p"
@@ -108,17 +104,15 @@ def test_a_failure_record_is_committed_over_the_old_set(tmp_path):
     assert json.loads((target / "failure.json").read_text()) == {"run": 2}
 
 
-def test_an_interrupted_run_all_never_mixes_a_new_design_with_an_old_cam(tmp_path):
+@pytest.mark.slow
+def test_an_interrupted_run_all_never_mixes_a_new_design_with_an_old_cam(tmp_path, run_all_folder):
     """run-all commits each problem's folder (design.json, baseline/, cam-*/) as one unit."""
+    done_problems, done, _ = run_all_folder  # the old set: the session's one run-all of ye-fast
     folder = tmp_path / "problems"
     folder.mkdir()
-    data = yaml.safe_load((PROBLEMS / "ye2023.yaml").read_text())
-    data.update(name="ye-fast", plots=[["r1", "r3"], ["r0", "r1"]])
-    data["solver"]["starts"] = 2
-    data["cam"].update(nodes=72, harmonics=3, march_steps=90, designs=["optimum"])
-    (folder / "ye-fast.yaml").write_text(yaml.safe_dump(data))
+    data = yaml.safe_load((done_problems / "ye-fast.yaml").read_text())
     results = tmp_path / "results"
-    assert main(["run-all", str(folder), "--results", str(results)]) == 0
+    shutil.copytree(done, results / "ye-fast")
     old = tree(results / "ye-fast")
     data["stroke"]["target_deg"] += 1.0  # a new optimum, so a new cam
     data["plots"] = [["r1", "r3"]]
@@ -203,8 +197,7 @@ def test_a_full_disk_is_one_line_exit_2_and_the_old_results_stay(tmp_path, capsy
     """Simulate on a 64 KiB tmpfs: write_csv hits ENOSPC (the old, smaller set fits)."""
     if os.geteuid() != 0:
         pytest.skip("needs root to mount a tmpfs")
-    f = tmp_path / "p.yaml"
-    f.write_text(yaml.safe_dump({"name": "p", "design": dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)}))
+    f = minimal_file(tmp_path)
     tiny = tmp_path / "tiny"
     tiny.mkdir()
     subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(tiny)], check=True)
@@ -229,8 +222,7 @@ def test_an_oserror_from_a_write_is_one_line_exit_2(tmp_path, capsys, monkeypatc
     def full(self, name, columns, fmt="%.10g"):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(self.path(name)))
 
-    f = tmp_path / "p.yaml"
-    f.write_text(yaml.safe_dump({"name": "p", "design": dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)}))
+    f = minimal_file(tmp_path)
     out = tmp_path / "s"
     assert main(["simulate", str(f), "--points", "720", "-o", str(out)]) == 0
     old = tree(out)
@@ -245,8 +237,7 @@ def test_an_oserror_from_a_write_is_one_line_exit_2(tmp_path, capsys, monkeypatc
 
 
 def test_a_symlinked_output_folder_is_refused_and_old_links_are_cleaned(tmp_path, capsys):
-    f = tmp_path / "p.yaml"
-    f.write_text(yaml.safe_dump({"name": "p", "design": dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)}))
+    f = minimal_file(tmp_path)
     real = tmp_path / "realdir"
     assert main(["simulate", str(f), "--points", "720", "-o", str(real)]) == 0
     before = tree(real)

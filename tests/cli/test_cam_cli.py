@@ -7,14 +7,13 @@ import pytest
 
 from optdesign.cam.smoothing import certify
 from optdesign.cli import main
-from tests.cli.test_optimize_cli import problem_file
-from tests.conftest import assert_same_outputs
+from tests.conftest import FAST_CAM, assert_same_outputs, minimal_file, problem_file
 
 
 @pytest.fixture(scope="module")
 def cam_run(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("cam")
-    f = problem_file(tmp, **{"cam.nodes": 72, "cam.harmonics": 3, "cam.march_steps": 90})
+    f = problem_file(tmp, **FAST_CAM)
     out = tmp / "out"
     assert main(["cam", str(f), "--design", "baseline", "-o", str(out)]) == 0
     return tmp, f, out
@@ -102,6 +101,7 @@ def test_envelope_too_small_gets_one_line_exit_2(tmp_path, capsys, changes, mess
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_two_cam_runs_give_identical_bytes(cam_run, tmp_path):
     _, f, out = cam_run
     again = tmp_path / "again"
@@ -110,8 +110,7 @@ def test_two_cam_runs_give_identical_bytes(cam_run, tmp_path):
 
 
 def test_simulate_sweep_and_cam_accept_a_file_with_only_name_and_design(tmp_path):
-    f = tmp_path / "min.yaml"
-    f.write_text("name: minimal\ndesign: {r0: 1.7, r1: 1.2, r3: 1.9, d: 10.15, L: 34.7}\n")
+    f = minimal_file(tmp_path, name="min.yaml")
     assert main(["simulate", str(f), "--points", "360", "-o", str(tmp_path / "s")]) == 0
     assert main(["sweep", str(f), "--param", "r3", "--values", "1:2:3", "-o", str(tmp_path / "w")]) == 0
     assert main(["cam", str(f), "--nodes", "48", "-o", str(tmp_path / "c")]) == 0

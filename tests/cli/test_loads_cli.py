@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from optdesign.cli import main
+from tests.conftest import problem_file
 
 ROOT = Path(__file__).resolve().parents[2]
 YE = ROOT / "problems" / "ye2023.yaml"
@@ -16,6 +17,7 @@ SUMMARY = ("tension_peak_N", "tension_rms_N", "crank_torque_peak_Nmm", "crank_to
            "stroke_kinematic_deg", "slack_fraction")
 
 
+@pytest.mark.slow
 def test_loads_writes_its_files_and_two_runs_agree(tmp_path):
     for name in ("a", "b"):
         assert main(["loads", str(YE), "--voltage", "2.0", "-o", str(tmp_path / name)]) == 0
@@ -39,6 +41,7 @@ def test_loads_writes_its_files_and_two_runs_agree(tmp_path):
         assert (out / f).read_bytes() == (tmp_path / "b" / f).read_bytes(), f
 
 
+@pytest.mark.slow
 def test_frequency_sweep_writes_sweep_files(tmp_path):
     out = tmp_path / "s"
     assert main(["loads", str(YE), "--sweep-frequency", "6:12:3", "-o", str(out)]) == 0
@@ -61,8 +64,7 @@ def test_bad_loads_options_exit_2_with_one_line(tmp_path, capsys, args, words):
 
 
 def test_bad_loads_section_names_the_field(tmp_path, capsys):
-    p = tmp_path / "bad.yaml"
-    p.write_text(YE.read_text().replace("gear_ratio: 40.0", "gear_ratio: -4"))
+    p = problem_file(tmp_path, "bad", **{"loads.motor.gear_ratio": -4})
     assert main(["loads", str(p), "-o", str(tmp_path / "x")]) == 2
     assert "loads.motor.gear_ratio" in capsys.readouterr().err
 

@@ -1,42 +1,34 @@
-import csv
 import json
 import re
 import subprocess
 import sys
 
 import pytest
-import yaml
 
 from optdesign.cli import main
-from tests.conftest import PROBLEMS, assert_same_outputs
-
-
-def problem_file(tmp_path, name="ye-fast", **changes):
-    data = yaml.safe_load((PROBLEMS / "ye2023.yaml").read_text())
-    data["name"] = name
-    data["solver"]["starts"] = 2
-    for path, value in changes.items():
-        node = data
-        *parents, last = path.split(".")
-        for p in parents:
-            node = node.setdefault(p, {})
-        node[last] = value
-    f = tmp_path / f"{name}.yaml"
-    f.write_text(yaml.safe_dump(data))
-    return f
+from tests.conftest import PROBLEMS, assert_same_outputs, problem_file  # noqa: F401 (problem_file: imported from here too)
 
 
 @pytest.fixture(scope="module")
-def optimized(tmp_path_factory):
+def record(ye_fast):
+    """design.json of the ye-fast optimum, as optimize writes it (no PDFs drawn)."""
+    from optdesign.report.design_report import design_record
+
+    return json.loads(json.dumps(design_record(ye_fast[1]), default=lambda a: a.tolist()))
+
+
+@pytest.fixture(scope="module")
+def optimized(tmp_path_factory, ye_fast):
+    """A real `optimize` run of ye-fast (its PDFs drawn): for the slow tests."""
     tmp = tmp_path_factory.mktemp("opt")
-    f = problem_file(tmp)
+    f = tmp / "ye-fast.yaml"
+    f.write_bytes(ye_fast[0].read_bytes())
     assert main(["optimize", str(f), "--results", str(tmp / "results")]) == 0
     return tmp, f, tmp / "results" / "ye-fast"
 
 
-def test_optimize_writes_the_design_record(optimized):
-    _, _, out = optimized
-    rec = json.loads((out / "design.json").read_text())
+def test_optimize_writes_the_design_record(record):
+    rec = record
     assert rec["success"] is True and rec["exit_status"] == "Solve_Succeeded"
     assert rec["objective"]["name"] == "min_mismatch" and rec["objective"]["value"] > 0
     assert set(rec["design"]) == {"r0", "r1", "r3", "d", "L"}
@@ -49,10 +41,11 @@ def test_optimize_writes_the_design_record(optimized):
     assert rec["baseline"]["stuck_slack_peak_um"] > rec["stuck_slack_peak_um"]
 
 
+@pytest.mark.slow
 def test_optimize_writes_report_regions_and_kinematics(optimized):
     _, _, out = optimized
     names = {p.name for p in out.iterdir()}
-    assert {"design.json", "report.pdf", "kinematics.csv", "kinematics.pdf", "summary.json", "figure5_replica.pdf",
+    assert {"design.json", "tradeoff.csv", "report.pdf", "kinematics.csv", "kinematics.pdf", "summary.json", "figure5_replica.pdf",
             "region_r1_r3.pdf", "region_r0_r1.pdf", "region_r0_d.pdf", "baseline"} <= names
     base = json.loads((out / "baseline" / "summary.json").read_text())
     assert base["which_design"] == "baseline" and base["design"]["r0"] == 1.7
@@ -63,13 +56,15 @@ def test_optimize_writes_report_regions_and_kinematics(optimized):
     assert opt["stuck_slack_peak_um"] == pytest.approx(json.loads((out / "design.json").read_text())["stuck_slack_peak_um"])
 
 
-def test_optimize_writes_the_robust_design_and_its_tradeoff(optimized):
-    _, _, out = optimized
-    rob = json.loads((out / "design.json").read_text())["robust"]
+def test_optimize_writes_the_robust_design_and_its_tradeoff(record, ye_fast):
+    from optdesign.report.robust_report import tradeoff_columns
+
+    rob = record["robust"]
     assert rob["success"] is True and rob["yield"]["yield"] >= rob["target_yield"] == 0.95
     assert rob["yield"]["samples"] == 20000 and rob["backoff_k"] > 0
     assert rob["nominal_optimum_yield"]["yield"] < 0.5 < rob["baseline_yield"]["yield"] < rob["yield"]["yield"]
-    rows = list(csv.DictReader((out / "tradeoff.csv").open()))
+    cols = tradeoff_columns(ye_fast[1].robust)  # what tradeoff.csv holds, one row per target
+    rows = [dict(zip(cols, map(float, row))) for row in zip(*cols.values())]
     yields = [float(r["yield"]) for r in rows]
     # targets 50 ... 99.9 %, each met within the bracket's tolerance (quick sample: 5000 builds)
     assert len(rows) >= 6 and 0.5 <= min(yields) <= 0.55 and max(yields) >= 0.999
@@ -78,18 +73,25 @@ def test_optimize_writes_the_robust_design_and_its_tradeoff(optimized):
     assert peaks == sorted(peaks)  # more yield costs peak stuck/slack
 
 
-def test_two_runs_give_identical_bytes(optimized, tmp_path):
+@pytest.mark.slow
+def test_two_runs_give_identical_bytes_and_a_success_clears_a_stale_failure(optimized, tmp_path):
     _, f, out = optimized
+    (tmp_path / "ye-fast").mkdir()
+    (tmp_path / "ye-fast" / "failure.json").write_text("{}\n")  # what a failed run left
     assert main(["optimize", str(f), "--results", str(tmp_path)]) == 0
+    assert not (tmp_path / "ye-fast" / "failure.json").exists()
     assert_same_outputs(out, tmp_path / "ye-fast")
 
 
-def test_infeasible_problem_exits_3_names_the_constraint_and_keeps_old_results(optimized, capsys):
-    tmp, _, out = optimized
+def test_infeasible_problem_exits_3_names_the_constraint_and_keeps_old_results(tmp_path, capsys):
+    out = tmp_path / "results" / "ye-fast"  # an old set of optimize's files (a later success clears
+    for rel in ("design.json", "summary.json", "baseline/summary.json"):  # failure.json: the slow
+        (out / rel).parent.mkdir(parents=True, exist_ok=True)  # test_two_runs_give_identical_bytes...)
+        (out / rel).write_text(f"{rel}\n")
     before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
-    (tmp / "bad").mkdir()
-    bad = problem_file(tmp / "bad", **{"wing.redundancy": 0.7})
-    code = main(["optimize", str(bad), "--results", str(tmp / "results")])
+    (tmp_path / "bad").mkdir()
+    bad = problem_file(tmp_path / "bad", **{"wing.redundancy": 0.7})
+    code = main(["optimize", str(bad), "--results", str(tmp_path / "results")])
     assert code == 3
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1
@@ -100,9 +102,6 @@ def test_infeasible_problem_exits_3_names_the_constraint_and_keeps_old_results(o
     assert failure["success"] is False
     assert [v["name"] for v in failure["violated"]] == ["wingtip_clearance"]
     assert failure["violated"][0]["amount"] == pytest.approx(18.66, abs=0.01)
-    # A later success clears the stale failure.
-    assert main(["optimize", str(tmp / "ye-fast.yaml"), "--results", str(tmp / "results")]) == 0
-    assert not (out / "failure.json").exists()
 
 
 MALFORMED = [
@@ -151,13 +150,14 @@ def test_schema_command_prints_the_json_schema(capsys):
     assert {"name", "design", "envelope", "wing", "stroke", "bounds", "objective", "solver", "plots"} <= set(schema["properties"])
 
 
-def test_readme_field_table_is_the_generated_one():
-    from optdesign.problem.doc import table
+def test_the_documented_field_table_is_the_generated_one():
+    from optdesign.problem.doc import DOC, table
 
-    readme = (PROBLEMS.parent / "README.md").read_text()
-    assert table() in readme, "README's field table is stale: run python -m optdesign.problem.doc"
+    assert DOC == PROBLEMS.parent / "docs" / "problem-file.md"
+    assert table() in DOC.read_text(), "docs/problem-file.md's field table is stale: run python -m optdesign.problem.doc"
 
 
+@pytest.mark.slow
 def test_no_traceback_and_quiet_solver(tmp_path):
     f = problem_file(tmp_path, **{"wing.redundancy": 0.7})
     proc = subprocess.run([sys.executable, "-m", "optdesign.cli", "optimize", str(f), "--results", str(tmp_path / "r")],

@@ -5,14 +5,11 @@ import json
 import pytest
 
 from optdesign import pipeline
-from optdesign.cli import main
 from optdesign.design import objectives
 from optdesign.design.optimize import design_search
 from optdesign.problem import load_problem
 from optdesign.problem.schema import Problem
-from tests.cli.test_optimize_cli import problem_file
-
-FAST_CAM = {"cam.nodes": 72, "cam.harmonics": 3, "cam.march_steps": 90}
+from tests.conftest import FAST_CAM, problem_file
 
 
 def test_schema_and_readme_take_the_objectives_from_the_table():
@@ -30,29 +27,22 @@ def test_every_objective_is_reached_by_the_optimize_stage_or_names_its_stage():
         objectives.objective("max_tolerance", "search")
 
 
-def test_cam_on_the_optimum_of_a_max_tolerance_problem(tmp_path, capsys):
-    """Was a traceback: the cam stage searched max_tolerance as an NLP objective."""
-    f = problem_file(tmp_path, objective="max_tolerance", **FAST_CAM)
-    out = tmp_path / "cam"
-    assert main(["cam", str(f), "--design", "optimum", "-o", str(out)]) == 0
-    rec = json.loads((out / "summary.json").read_text())
+def test_cam_on_the_optimum_of_a_max_tolerance_problem(tmp_path):
+    """Was a traceback: the cam stage searched max_tolerance as an NLP objective.
+    (In the library: the CLI's cam command is this stage and its writer.)"""
+    from optdesign.report.cam_report import exported_certificate, summary
+
+    problem = load_problem(problem_file(tmp_path, objective="max_tolerance", **FAST_CAM))
+    r = pipeline.synthesise_cam(problem, "optimum")
+    rec = summary(r.outcome, r.method, r.which, exported_certificate(r.outcome, r.method)[2])  # summary.json
     # The cam is made for the Chebyshev centre that optimize reports.
-    assert rec["design"] == design_search(load_problem(f)).design.as_dict()
+    assert rec["design"] == design_search(problem).design.as_dict()
 
 
-def test_run_all_searches_each_problem_once_and_the_cam_takes_that_optimum(tmp_path, monkeypatch):
-    import optdesign.design.optimize as opt
-
-    calls = []
-    real = opt.search
-    monkeypatch.setattr(opt, "search", lambda *a, **k: calls.append(a[0].name) or real(*a, **k))
-    folder = tmp_path / "problems"
-    folder.mkdir()
-    problem_file(folder, **FAST_CAM)
-    outcomes = pipeline.run_all(folder, tmp_path / "results", echo=lambda line: None)
-    assert [exc for _, exc in outcomes] == [None]
+@pytest.mark.slow
+def test_run_all_searches_each_problem_once_and_the_cam_takes_that_optimum(run_all_folder):
+    _, root, calls = run_all_folder  # run-all with opt.search counted (tests/conftest.py)
     assert calls == ["ye-fast"]
-    root = tmp_path / "results" / "ye-fast"
     design = json.loads((root / "design.json").read_text())["design"]
     assert json.loads((root / "cam-optimum" / "summary.json").read_text())["design"] == design
 

@@ -4,7 +4,11 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 from tests.conftest import ROOT
+
+pytestmark = pytest.mark.slow  # fresh interpreters
 
 
 def test_importing_optdesign_and_its_api_leaves_pyplot_unimported():

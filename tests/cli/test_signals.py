@@ -6,21 +6,18 @@ import subprocess
 import sys
 import time
 
-import yaml
+import pytest
 
-from tests.conftest import PROBLEMS, ROOT
+from tests.conftest import ROOT, minimal_file, problem_file
+
+pytestmark = pytest.mark.slow  # real processes, interrupted
 
 SOLVING = "iter    objective"  # IPOPT's iteration header (shown with -v)
 
 
 def slow_problem(folder, name):
     """ye2023 with enough crank nodes that one start takes about a second or more."""
-    data = yaml.safe_load((PROBLEMS / "ye2023.yaml").read_text())
-    data["name"] = name
-    data["solver"].update(nodes=600, starts=8, max_iter=3000)
-    f = folder / f"{name}.yaml"
-    f.write_text(yaml.safe_dump(data))
-    return f
+    return problem_file(folder, name, **{"solver.nodes": 600, "solver.starts": 8, "solver.max_iter": 3000})
 
 
 def interrupt_mid_solve(args, timeout=120):
@@ -65,8 +62,7 @@ def test_sigint_stops_run_all_before_the_next_problem(tmp_path):
 
 def test_sigint_during_the_commit_waits_for_it_and_leaves_a_complete_set(tmp_path):
     """The interrupt lands between the two renames: the commit still completes."""
-    f = tmp_path / "p.yaml"
-    f.write_text(yaml.safe_dump({"name": "p", "design": dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)}))
+    f = minimal_file(tmp_path)
     out = tmp_path / "out"
     args = ["simulate", str(f), "--points", "720", "-o", str(out)]
     assert subprocess.run([sys.executable, "-m", "optdesign.cli", *args, "--set", "r0=1.6"], cwd=ROOT).returncode == 0

@@ -99,6 +99,7 @@ def test_failed_run_leaves_earlier_results_intact(tmp_path, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["o"]
 
 
+@pytest.mark.slow
 def test_console_script_prints_no_traceback(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: x\ndesign: {r0: 1, r1: 1, r3: 1, d: 2, L: 30}\n")

@@ -12,6 +12,7 @@ from optdesign.report.animate import DPI, FRAMES, SIZE_IN, loop_polyline, mechan
 from ..conftest import PROBLEMS, TABLE2
 
 
+@pytest.mark.slow
 def test_cli_writes_one_turn_of_frames_at_the_stated_size(tmp_path):
     assert main(["animate", str(PROBLEMS / "ye2023.yaml"), "-o", str(tmp_path)]) == 0
     with Image.open(tmp_path / "mechanism.gif") as im:

@@ -2,21 +2,16 @@ import csv
 import json
 
 import pytest
-import yaml
 
 from optdesign.cli import main
-from tests.conftest import PROBLEMS
+from tests import conftest
 
 
 def problem_file(tmp_path, **tolerances):
-    data = yaml.safe_load((PROBLEMS / "ye2023.yaml").read_text())
-    data["name"] = "ye-yield"
-    data["tolerances"].update(tolerances)
-    f = tmp_path / "ye-yield.yaml"
-    f.write_text(yaml.safe_dump(data))
-    return f
+    return conftest.problem_file(tmp_path, "ye-yield", **{f"tolerances.{k}": v for k, v in tolerances.items()})
 
 
+@pytest.mark.slow
 def test_yield_writes_record_samples_and_plots_and_repeats_exactly(tmp_path):
     f = problem_file(tmp_path)
     for run in ("a", "b"):
@@ -33,6 +28,23 @@ def test_yield_writes_record_samples_and_plots_and_repeats_exactly(tmp_path):
     assert (tmp_path / "a" / "yield.pdf").read_bytes()[:5] == b"%PDF-"
     for name in ("yield.json", "samples.csv", "yield.pdf"):
         assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name
+
+
+def test_the_yield_record_of_table2(ye2023):
+    """yield.json's claims, from the stage and its record (no files; the slow
+    test above checks the written files and their bytes)."""
+    from optdesign.pipeline import yield_of
+    from optdesign.report.robust_report import yield_record
+
+    study = yield_of(ye2023, "baseline", 3000)
+    rec = yield_record(ye2023, study)
+    assert rec["samples"] == 3000 and rec["which_design"] == "baseline"
+    lo, hi = rec["interval_95"]
+    assert lo < rec["yield"] < hi
+    assert rec["constraint_yields"]["stroke_min"] == pytest.approx(rec["yield"], abs=1e-12)  # Table 2: only it fails
+    assert set(rec["percentiles"]) == {"stroke_deg", "stuck_slack_peak_um", "wingtip_clearance_margin_deg"}
+    assert rec["most_influential"] == ["r1", "r0"]  # stroke ~ 112.5 r0 / r1: r1 weighs (r0/r1)^2 = 2x more
+    assert int(study.mc.builds.passed.sum()) == round(rec["yield"] * 3000)  # samples.csv's passed column
 
 
 @pytest.mark.parametrize("change, message", [
