@@ -11,18 +11,23 @@ def problem_file(tmp_path, **tolerances):
     return conftest.problem_file(tmp_path, "ye-yield", **{f"tolerances.{k}": v for k, v in tolerances.items()})
 
 
-@pytest.mark.slow
-def test_yield_writes_record_samples_and_plots_and_repeats_exactly(tmp_path):
-    f = problem_file(tmp_path)
-    for run in ("a", "b"):
-        assert main(["yield", str(f), "--design", "baseline", "--samples", "3000", "-o", str(tmp_path / run)]) == 0
-    rec = json.loads((tmp_path / "a" / "yield.json").read_text())
+def check_table2_record(rec):
+    """What yield.json says of Table 2's design over 3000 builds."""
     assert rec["samples"] == 3000 and rec["which_design"] == "baseline"
     lo, hi = rec["interval_95"]
     assert lo < rec["yield"] < hi
     assert rec["constraint_yields"]["stroke_min"] == pytest.approx(rec["yield"], abs=1e-12)  # Table 2: only it fails
     assert set(rec["percentiles"]) == {"stroke_deg", "stuck_slack_peak_um", "wingtip_clearance_margin_deg"}
     assert rec["most_influential"] == ["r1", "r0"]  # stroke ~ 112.5 r0 / r1: r1 weighs (r0/r1)^2 = 2x more
+
+
+@pytest.mark.slow
+def test_yield_writes_record_samples_and_plots_and_repeats_exactly(tmp_path):
+    f = problem_file(tmp_path)
+    for run in ("a", "b"):
+        assert main(["yield", str(f), "--design", "baseline", "--samples", "3000", "-o", str(tmp_path / run)]) == 0
+    rec = json.loads((tmp_path / "a" / "yield.json").read_text())
+    check_table2_record(rec)
     rows = list(csv.DictReader((tmp_path / "a" / "samples.csv").open()))
     assert len(rows) == 3000 and sum(float(r["passed"]) for r in rows) == round(rec["yield"] * 3000)
     assert (tmp_path / "a" / "yield.pdf").read_bytes()[:5] == b"%PDF-"
@@ -38,12 +43,7 @@ def test_the_yield_record_of_table2(ye2023):
 
     study = yield_of(ye2023, "baseline", 3000)
     rec = yield_record(ye2023, study)
-    assert rec["samples"] == 3000 and rec["which_design"] == "baseline"
-    lo, hi = rec["interval_95"]
-    assert lo < rec["yield"] < hi
-    assert rec["constraint_yields"]["stroke_min"] == pytest.approx(rec["yield"], abs=1e-12)  # Table 2: only it fails
-    assert set(rec["percentiles"]) == {"stroke_deg", "stuck_slack_peak_um", "wingtip_clearance_margin_deg"}
-    assert rec["most_influential"] == ["r1", "r0"]  # stroke ~ 112.5 r0 / r1: r1 weighs (r0/r1)^2 = 2x more
+    check_table2_record(rec)
     assert int(study.mc.builds.passed.sum()) == round(rec["yield"] * 3000)  # samples.csv's passed column
 
 
