@@ -25,11 +25,20 @@ def crank_axis(ax) -> None:
     ax.grid(True, alpha=0.3)
 
 
+# Fixed margins (figure fractions) of every report page. A layout engine
+# (constrained layout) made each savefig draw the page twice and lay it out
+# each time: half of the cost of writing the PDFs.
+MARGINS = dict(left=0.1, right=0.97, bottom=0.09, top=0.92, hspace=0.35, wspace=0.28)
+
+
 def new_figure(rows=1, cols=1, **kw):
-    """(Figure, axes) like pyplot.subplots, without pyplot."""
+    """(Figure, axes) like pyplot.subplots, without pyplot, at MARGINS
+    (``constrained_layout=False``: the caller places the axes itself)."""
     figsize = kw.pop("figsize", (8.27, 5.8))
-    layout = "constrained" if kw.pop("constrained_layout", True) else None
-    fig = Figure(figsize=figsize, layout=layout)
+    ours = kw.pop("constrained_layout", True)
+    fig = Figure(figsize=figsize)
+    if ours:
+        fig.subplots_adjust(**MARGINS)
     sub = {k: kw.pop(k) for k in ("height_ratios", "width_ratios") if k in kw}
     return fig, fig.subplots(rows, cols, gridspec_kw=sub or None, **kw)
 
