@@ -19,6 +19,7 @@ def cam_run(tmp_path_factory):
     return tmp, f, out
 
 
+@pytest.mark.slow
 def test_profile_csv_is_a_closed_ccw_outline_of_at_least_720_points(cam_run):
     _, _, out = cam_run
     with open(out / "profile.csv") as fh:
@@ -34,6 +35,7 @@ def test_profile_csv_is_a_closed_ccw_outline_of_at_least_720_points(cam_run):
     assert 0.6 - 1e-9 <= np.hypot(x, y).min() and np.hypot(x, y).max() <= 1.8 + 1e-6
 
 
+@pytest.mark.slow
 def test_dxf_round_trips_and_passes_audit(cam_run):
     _, _, out = cam_run
     doc = ezdxf.readfile(out / "profile.dxf")
@@ -49,6 +51,7 @@ def test_dxf_round_trips_and_passes_audit(cam_run):
     np.testing.assert_allclose(pts, rows, atol=1e-9)
 
 
+@pytest.mark.slow
 def test_summary_names_the_three_peaks_judged_by_the_simulator(cam_run):
     _, _, out = cam_run
     s = json.loads((out / "summary.json").read_text())
@@ -109,9 +112,14 @@ def test_two_cam_runs_give_identical_bytes(cam_run, tmp_path):
     assert_same_outputs(out, again)
 
 
-def test_simulate_sweep_and_cam_accept_a_file_with_only_name_and_design(tmp_path):
+def test_simulate_and_sweep_accept_a_file_with_only_name_and_design(tmp_path):
     f = minimal_file(tmp_path, name="min.yaml")
     assert main(["simulate", str(f), "--points", "360", "-o", str(tmp_path / "s")]) == 0
     assert main(["sweep", str(f), "--param", "r3", "--values", "1:2:3", "-o", str(tmp_path / "w")]) == 0
+
+
+@pytest.mark.slow
+def test_cam_accepts_a_file_with_only_name_and_design(tmp_path):
+    f = minimal_file(tmp_path, name="min.yaml")
     assert main(["cam", str(f), "--nodes", "48", "-o", str(tmp_path / "c")]) == 0
     assert json.loads((tmp_path / "c" / "summary.json").read_text())["nodes"] == 48

@@ -27,6 +27,7 @@ def test_every_objective_is_reached_by_the_optimize_stage_or_names_its_stage():
         objectives.objective("max_tolerance", "search")
 
 
+@pytest.mark.slow
 def test_cam_on_the_optimum_of_a_max_tolerance_problem(tmp_path):
     """Was a traceback: the cam stage searched max_tolerance as an NLP objective.
     (In the library: the CLI's cam command is this stage and its writer.)"""

@@ -20,6 +20,7 @@ def test_cli_writes_one_turn_of_frames_at_the_stated_size(tmp_path):
         assert im.size == (round(SIZE_IN[0] * DPI), round(SIZE_IN[1] * DPI))
 
 
+@pytest.mark.slow
 def test_two_runs_give_identical_bytes(tmp_path):
     design = Design(**TABLE2)
     for name in ("a.gif", "b.gif"):
