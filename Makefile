@@ -22,7 +22,7 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
 
 # Feedback in a minute: all but the tests marked slow (real processes, PDFs,
-# full pipeline runs; tests/conftest.py says where their claims are checked).
+# full pipeline runs; docs/validation.md says where their claims are checked).
 quick: $(STAMP)
 	$(BIN)/python -m pytest -q -n 2 --dist loadgroup -m "not slow"
 

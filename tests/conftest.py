@@ -2,7 +2,8 @@
 expensive results that many tests read (computed once per session).
 
 Tiers: ``make quick`` runs everything not marked ``slow`` (a real process, a
-PDF or a full pipeline run); ``make test`` runs all of it."""
+PDF or a full pipeline run); ``make test`` runs all of it. Where each slow
+test's claim is checked in the quick tier: docs/validation.md, "Test tiers"."""
 
 from pathlib import Path
 
