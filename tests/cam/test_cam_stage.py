@@ -27,6 +27,7 @@ def point_bearing(ye2023):
     return run_cam(problem, design, spec)
 
 
+@pytest.mark.slow  # a full cam synthesis (transcription, march, judge), tens of seconds
 def test_point_bearing_cam_works_on_r3_zero(point_bearing, table2):
     o = point_bearing
     assert o.spec.point_bearing and o.design.r3 == 0.0 and o.design.r0 == table2.r0
@@ -53,6 +54,7 @@ def test_retreat_nodes_are_where_contact_and_roller_turn_the_same_way():
     assert {10, 11} <= set(got) <= set(range(9, 14)), got
 
 
+@pytest.mark.slow  # a full cam synthesis (transcription, march, judge), tens of seconds
 def test_summary_reports_the_retreat_at_its_crank_angles(point_bearing):
     o = point_bearing
     prof = o.solution.profile

@@ -57,6 +57,7 @@ def test_a_convex_fit_of_a_smooth_convex_curve_is_the_plain_fit():
 
 
 
+@pytest.mark.slow  # a full cam synthesis (transcription, march, judge), tens of seconds
 def test_cam_method_march_exports_and_says_so(small, capsys):
     """`cam --method march` exited 3 on every shipped problem. It exports now,
     and its one line says that it misses the stroke."""

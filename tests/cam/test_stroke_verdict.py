@@ -14,6 +14,7 @@ def test_a_judged_stroke_outside_the_tolerance_fails_naming_the_amount():
         check_stroke("p", target + np.radians(0.75), target, tol)
 
 
+@pytest.mark.slow  # a full cam synthesis (transcription, march, judge), tens of seconds
 def test_few_nodes_still_give_the_judged_stroke_within_tolerance(small):
     """At 32 nodes (11.25 deg apart) the turning nodes miss the true turning
     points by O(h^2); the NLP's parabolic vertices with the circle's defect

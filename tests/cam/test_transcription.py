@@ -47,6 +47,7 @@ def test_recovers_an_eccentric_circle(table2):
     assert contact < 1.3e-7 and wave < 6e-11
 
 
+@pytest.mark.slow  # a full cam synthesis (transcription, march, judge), tens of seconds
 def test_error_falls_geometrically_with_nodes():
     """Claim: with K = N / 12 harmonics the error falls geometrically in N, as
     the ellipse's Fourier coefficients do (by ((a - b)/(a + b))^2 per two

@@ -30,6 +30,7 @@ def _run(small, name, flap_deg, *extra):
     return code, out
 
 
+@pytest.mark.slow  # a full cam synthesis (transcription, march, judge), tens of seconds
 @pytest.mark.parametrize("name, flap_deg", [("flat", 0 * ALPHA), ("sine80", 40 * np.sin(np.radians(ALPHA)))])
 def test_an_unreachable_waveform_exits_3_and_says_by_how_much(small, capsys, name, flap_deg):
     # Both exited 0 before, with a cam stroke of ~115 deg: the Table 2 drive
@@ -47,6 +48,7 @@ def test_an_unreachable_waveform_exits_3_and_says_by_how_much(small, capsys, nam
     assert (out / "cam.pdf").stat().st_size > 0
 
 
+@pytest.mark.slow  # a full cam synthesis (transcription, march, judge), tens of seconds
 def test_the_circles_own_waveform_is_met(small):
     circle = simulate_cam(FourierSupport.circle(1.2), Design(**TABLE2), ALPHA.size)
     code, out = _run(small, "circle", np.degrees(circle.flap_left))
@@ -63,6 +65,7 @@ def test_the_circles_own_waveform_is_met(small):
     np.testing.assert_allclose(np.column_stack([sx, sy]), csv, rtol=0, atol=1e-6)  # 6 decimals written
 
 
+@pytest.mark.slow  # a full cam synthesis (transcription, march, judge), tens of seconds
 def test_the_option_overrides_the_schema_tolerance(small):
     code, out = _run(small, "flat", 0 * ALPHA, "--waveform-tolerance", "90")
     assert code == 0

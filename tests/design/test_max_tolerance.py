@@ -6,6 +6,7 @@ from optdesign.design.optimize import optimize
 from optdesign.design.tolerance import linearised, tolerance_at
 
 
+@pytest.mark.slow  # a multi-start search re-linearised to the centre, tens of seconds
 def test_max_tolerance_moves_to_a_feasible_centre_with_more_tolerance(ye2023):
     problem = ye2023.model_copy(update={"objective": "max_tolerance"})
     o = optimize(problem)

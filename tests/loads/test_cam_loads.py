@@ -21,6 +21,7 @@ def cam(ye2023):
     return CamRoller(s.profile, s.design, d.L)
 
 
+@pytest.mark.slow  # a full cam synthesis (transcription, march, judge), tens of seconds
 def test_cam_stretch_is_the_simulators_length_residual(cam):
     """The expansion about the taut angle against the forward simulator's
     string-length residual with both tangencies solved, over +-0.05 rad of
@@ -35,6 +36,7 @@ def test_cam_stretch_is_the_simulators_length_residual(cam):
             assert np.max(np.abs(exact - approx)) < 2e-3 * np.max(np.abs(exact))
 
 
+@pytest.mark.slow  # a full cam synthesis (transcription, march, judge), tens of seconds
 def test_circle_needs_more_rms_crank_torque_than_the_cam(ye2023, cam):
     """Table 2 at ye2023's operating point, under both drives."""
     d = design_of(ye2023)
@@ -46,6 +48,7 @@ def test_circle_needs_more_rms_crank_torque_than_the_cam(ye2023, cam):
         assert circle["power_mean_mW"] > camr["power_mean_mW"]
 
 
+@pytest.mark.slow  # a full cam synthesis (transcription, march, judge), tens of seconds
 def test_cam_tensions_are_point_symmetric(ye2023, cam):
     r = solve_loads(ye2023, cam, load_model(ye2023, "frequency"))
     T_l, T_r = r.judged.series("T_left"), r.judged.series("T_right")
