@@ -44,14 +44,13 @@ def new_figure(rows=1, cols=1, **kw):
 
 
 def save(pages, fig) -> None:
-    """Save ``fig`` as the next page of ``pages`` (one PdfPages, or several:
-    the same page in each). The layout is computed once and then frozen:
-    with a layout engine left on, every savefig draws the figure twice
-    (once to lay it out) and lays it out again, which was half the cost
-    of writing the PDFs."""
+    """Save ``fig`` as the next page of ``pages``: anything with a savefig
+    (a PdfPages), or a tuple of them (the same page in each). A figure with a
+    layout engine is laid out once and then frozen: left on, the engine makes
+    every savefig draw the figure twice and lay it out again."""
     engine = fig.get_layout_engine()
     if engine is not None and not isinstance(engine, PlaceHolderLayoutEngine):
         engine.execute(fig)
         fig.set_layout_engine("none")
-    for p in pages if isinstance(pages, (list, tuple)) else (pages,):
+    for p in pages if isinstance(pages, tuple) else (pages,):
         p.savefig(fig)
