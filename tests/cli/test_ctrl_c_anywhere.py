@@ -13,8 +13,6 @@ import pytest
 from tests.conftest import PROBLEMS, ROOT
 
 SOLVING = "iter    objective"  # IPOPT's iteration header (shown with -v)
-LOADS_XFAIL = pytest.mark.xfail(strict=False, reason="loads/periodic.py calls nlpsol around the Ctrl-C guard "
-                                                     "until the solvers branch (issue 15, item 2) lands")
 
 
 def command(name, tmp_path):
@@ -50,7 +48,7 @@ def interrupt(args, after_s, timeout=300):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("after_s", [0.05, 0.6, 2.5])
-@pytest.mark.parametrize("name", [pytest.param("loads", marks=LOADS_XFAIL), "yield", "cam", "animate", "run-all"])
+@pytest.mark.parametrize("name", ["loads", "yield", "cam", "animate", "run-all"])
 def test_ctrl_c_gives_exit_130_one_line_and_nothing_new(tmp_path, name, after_s):
     args = command(name, tmp_path)
     rc, err = interrupt(args, after_s)
