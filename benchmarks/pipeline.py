@@ -1,0 +1,62 @@
+"""run-all over problems/: this tree against a baseline commit, in one process tree.
+
+Target (issue 15, item 4): `run-all --stages optimize,cam,loads` over problems/
+takes <= 0.55x the baseline's run-all (the main before issue 15, whose run-all
+ran exactly those stages, one problem after another). Both runs are child
+processes of this script, one after the other, each timed by wall clock and by
+CPU (the children's user + sys), so a busy machine slows both alike.
+
+    .venv/bin/python benchmarks/pipeline.py [--baseline REV] [--problems DIR]
+"""
+
+import argparse
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+BASELINE = "9e5b5b4"  # main as issue 15 found it
+TARGET = 0.55
+RUN = "import sys; from optdesign.cli import main; sys.exit(main(sys.argv[1:]))"
+
+
+def timed_run(code_root: Path, args: list[str]) -> tuple[float, float]:
+    """(wall s, CPU s) of one `optdesign ARGS` importing the package from ``code_root``."""
+    env = dict(os.environ, PYTHONPATH=str(code_root))
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", RUN, *args], cwd=code_root, env=env, check=True,
+                   stdout=subprocess.DEVNULL)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--baseline", default=BASELINE)
+    ap.add_argument("--problems", type=Path, default=ROOT / "problems")
+    a = ap.parse_args()
+    problems = a.problems.resolve()
+    with tempfile.TemporaryDirectory(prefix="optdesign-bench-") as tmp:
+        old = Path(tmp) / "baseline"
+        old.mkdir()
+        archive = subprocess.run(["git", "-C", str(ROOT), "archive", a.baseline], check=True, capture_output=True).stdout
+        subprocess.run(["tar", "-x", "-C", str(old)], input=archive, check=True)
+        base = timed_run(old, ["run-all", str(problems), "--results", str(Path(tmp) / "old")])
+        new = timed_run(ROOT, ["run-all", str(problems), "--results", str(Path(tmp) / "new"),
+                               "--stages", "optimize,cam,loads"])
+    print(f"baseline {a.baseline}: run-all {base[0]:.1f} s wall, {base[1]:.1f} s CPU")
+    print(f"this tree: run-all --stages optimize,cam,loads {new[0]:.1f} s wall, {new[1]:.1f} s CPU")
+    for what, i in (("wall", 0), ("CPU", 1)):
+        ratio = new[i] / base[i]
+        print(f"ratio ({what}): {ratio:.2f}  target <= {TARGET}: {'met' if ratio <= TARGET else 'NOT MET'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
