@@ -2,7 +2,7 @@
 the judge's agreement, on ye2023's Table 2 design (circle roller).
 
 Targets (issue 8): one periodic solution at 360 nodes < 2 s; a 20-point
-frequency sweep < 20 s; collocation and solve_ivp agree to 0.1 deg of beta
+frequency sweep < 20 s (NLP only; with its 20 judges it takes longer); collocation and solve_ivp agree to 0.1 deg of beta
 and 1 % of peak tension. Times are wall clock on a shared machine: the NLP's
 first solve includes building it (once per process), later ones reuse it.
 """
@@ -15,6 +15,7 @@ import numpy as np
 from optdesign.loads.params import load_model
 from optdesign.loads.periodic import collocation, judge
 from optdesign.loads.rollers import CircleRoller
+from optdesign.loads.run import sweep_frequency
 from optdesign.problem import design_of, load_problem
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -41,28 +42,13 @@ def main():
               f"{100 * j.tension_error:.2g} % of peak (target 1 %); energy balance "
               f"{abs(j.work - j.dissipated - j.energy_change) / abs(j.work):.1e} relative")
     freqs = np.linspace(5.0, 24.0, 20)
-    x0, prev = None, None
-
-    def sweep():
-        nonlocal x0, prev
-        out = []
-        for f in freqs:
-            m = load_model(problem, "frequency", float(f))
-            if x0 is not None:
-                x0 = x0.copy()
-                x0[1] *= f / prev
-            p = collocation(roller, m, 360, x0=x0)
-            x0, prev = p.x, f
-            out.append(p)
-        return out
-
-    ps, ts = timed(sweep)
-    print(f"  20-point frequency sweep 5-24 Hz (NLP only, warm-started): {ts:.2f} s (target < 20 s); "
-          f"{sum(p.success for p in ps)}/20 converged")
-    js, tj = timed(lambda: [judge(roller, load_model(problem, "frequency", float(f)), p, 3) for f, p in zip(freqs, ps)])
-    print(f"  its 20 judges: {tj:.2f} s; worst beta {max(j.beta_error_deg for j in js):.2g} deg, worst tension "
-          f"{100 * max(j.tension_error for j in js):.2g} % of peak")
-
+    rs, ts = timed(lambda: sweep_frequency(problem, design_of(problem), freqs))
+    print(f"  20-point frequency sweep 5-24 Hz (warm-started, each point judged; refined where the judge "
+          f"disagrees): {ts:.2f} s; {sum(r.judged_ok for r in rs)}/20 within the judge's limits")
+    for r in rs:
+        j = r.judged
+        print(f"    {r.model.frequency:5.2f} Hz  {r.periodic.alpha.size:5d} nodes  beta {j.beta_error_deg:.2g} deg  "
+              f"tension {100 * j.tension_error:.2g} % of peak  {'ok' if r.judged_ok else 'BEYOND LIMITS'}")
 
 if __name__ == "__main__":
     main()

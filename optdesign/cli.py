@@ -182,6 +182,8 @@ def add_version(parser) -> None:
 
 def cmd_loads(args) -> int:
     from . import pipeline
+    from .loads.run import unjudged
+    from .pipeline.outputs import FAILURE
     from .report.stages import write_loads_result
 
     problem = _load(args)
@@ -197,7 +199,13 @@ def cmd_loads(args) -> int:
         r = pipeline.loads(problem, args.design, args.roller, frequency=args.frequency, voltage=args.voltage,
                            sweep=sweep)
         line = write_loads_result(out, r)
+        missed = unjudged(r) if sweep is not None else ""
+        if missed:  # every point is written (sweep.csv's judged_ok, marked on sweep.pdf), then exit 3
+            out.write_json(FAILURE, {"problem": problem.name, "success": False, "stage": "loads", "message": missed,
+                                     "frequencies_hz": [x.model.frequency for x in r if not x.judged_ok]})
     print(line)
+    if missed:
+        raise SolveFailed(f"{missed} (details: {out.target / FAILURE})")
     return EXIT_OK
 
 

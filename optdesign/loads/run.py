@@ -11,6 +11,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from .. import limits
 from ..errors import SolveFailed, UserError
 from ..model import Design
 from ..problem.schema import Problem
@@ -23,6 +24,7 @@ ROLLERS = ("circle", "cam")
 JUDGE_TURNS = 3
 JUDGE_BETA_DEG = 0.1  # largest |beta_ivp - beta_nlp| [deg]
 JUDGE_TENSION = 0.01  # largest |T_ivp - T_nlp| / peak T_nlp
+JUDGE_REFINE = 2  # node doublings tried where the judge disagrees (360 -> 720 -> 1440)
 RESONANCE_BAND = 0.15  # a crank harmonic within 15 % of the mode is near resonance
 HARMONICS = 4  # the crank harmonics that count
 
@@ -56,6 +58,11 @@ class LoadsResult:
     model: LoadModel
     periodic: Periodic
     judged: Judged
+
+    @property
+    def judged_ok(self) -> bool:
+        """The judge agrees with the NLP within JUDGE_BETA_DEG and JUDGE_TENSION."""
+        return not judge_failure(self.judged)
 
     @property
     def title(self) -> str:
@@ -185,32 +192,70 @@ def check_stall(problem: Problem, roller, m: LoadModel, failed: bool = False):
                               f"stall torque {stall:.3g} N mm at the crank, below the peak {need:.3g} N mm it needs")
 
 
-def check_judge(problem: Problem, j: Judged):
-    """SolveFailed when the judge disagrees with the NLP beyond the stated limits."""
+def judge_failure(j: Judged) -> str:
+    """What of the judge is beyond its stated limits ('' when it agrees)."""
     if j.beta_error_deg > JUDGE_BETA_DEG:
-        raise SolveFailed(f"{problem.name}: the loads judge (solve_ivp) differs from the periodic NLP by "
-                          f"{j.beta_error_deg:.3g} deg of beta (limit {JUDGE_BETA_DEG:g} deg)")
+        return f"{j.beta_error_deg:.3g} deg of beta (limit {JUDGE_BETA_DEG:g} deg)"
     if j.tension_error > JUDGE_TENSION:
+        return f"{100 * j.tension_error:.3g} % of peak tension (limit {100 * JUDGE_TENSION:g} %)"
+    return ""
+
+
+def check_judge(problem: Problem, j: Judged, nodes: int | None = None):
+    """SolveFailed when the judge disagrees with the NLP beyond the stated limits."""
+    if judge_failure(j):
         raise SolveFailed(f"{problem.name}: the loads judge (solve_ivp) differs from the periodic NLP by "
-                          f"{100 * j.tension_error:.3g} % of peak tension (limit {100 * JUDGE_TENSION:g} %)")
+                          f"{judge_failure(j)}{f' at {nodes} nodes' if nodes else ''}")
+
+
+def resample(x, nodes: int) -> np.ndarray:
+    """Periodic rows ``x`` (n x N on a uniform turn from alpha = 0) on ``nodes``
+    nodes: band-limited (Fourier) interpolation, the warm start of a finer
+    collocation or of a sweep's next point at its own node count."""
+    x = np.atleast_2d(np.asarray(x, float))
+    N = x.shape[1]
+    if N == nodes:
+        return x
+    F = np.fft.rfft(x, axis=1)
+    k = min(F.shape[1], nodes // 2 + 1)
+    G = np.zeros((x.shape[0], nodes // 2 + 1), complex)
+    G[:, :k] = F[:, :k]
+    if N % 2 == 0 and k == N // 2 + 1 and nodes > N:
+        G[:, k - 1] *= 0.5  # the Nyquist term of the coarse grid splits into +- that frequency
+    return np.fft.irfft(G, nodes, axis=1) * (nodes / N)
 
 
 def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", nodes=None, x0=None,
-                verbose=False) -> LoadsResult:
-    """Collocation, then its judge; a failed solve or a judge that disagrees is SolveFailed."""
+                verbose=False, enforce=True) -> LoadsResult:
+    """Collocation, then its judge; a failed solve is SolveFailed. Where the judge
+    disagrees (near the string-wing mode the O(h^4) transcription's error grows
+    over the judge's turns), the collocation is solved again at twice the nodes,
+    up to JUDGE_REFINE times (each within limits.LOADS_NODES), warm-started from
+    the coarser solution; a judge that still disagrees is SolveFailed, or, with
+    ``enforce=False`` (a sweep that reports every point), the result with
+    ``judged_ok`` false."""
     nodes = nodes or problem.loads.operating.nodes
     if nodes % 2 or nodes < 16:
         raise UserError(f"loads.operating.nodes: must be even and >= 16, got {nodes}")
     check_stall(problem, roller, model)
-    p = robust_collocation(roller, model, nodes, x0=x0, verbose=verbose)
-    if not p.success:
-        check_stall(problem, roller, model, failed=True)
-        raise SolveFailed(f"{problem.name}: the periodic loads NLP did not converge (IPOPT {p.exit_status})")
-    try:
-        j = judge(roller, model, p, JUDGE_TURNS)
-    except RuntimeError as exc:
-        raise SolveFailed(f"{problem.name}: the judge's integration failed: {exc}") from None
-    check_judge(problem, j)
+    p, j = None, None
+    for level in range(JUDGE_REFINE + 1):
+        finer = robust_collocation(roller, model, nodes, x0=None if x0 is None else resample(x0, nodes),
+                                   verbose=verbose)
+        if not finer.success:
+            if p is not None:  # the refined NLP failed: the coarser, judged answer stands
+                break
+            check_stall(problem, roller, model, failed=True)
+            raise SolveFailed(f"{problem.name}: the periodic loads NLP did not converge (IPOPT {finer.exit_status})")
+        try:
+            p, j = finer, judge(roller, model, finer, JUDGE_TURNS)
+        except RuntimeError as exc:
+            raise SolveFailed(f"{problem.name}: the judge's integration failed: {exc}") from None
+        if not judge_failure(j) or level == JUDGE_REFINE or 2 * nodes > limits.LOADS_NODES.upper:
+            break
+        x0, nodes = p.x, 2 * nodes
+    if enforce:
+        check_judge(problem, j, p.alpha.size)
     return LoadsResult(problem, which, roller, model, p, j)
 
 
@@ -226,7 +271,9 @@ def loads(problem: Problem, design: Design, which="baseline", roller="circle", f
 
 def sweep_frequency(problem: Problem, design: Design, freqs, which="baseline", roller="circle",
                     progress=iter, verbose=False, where="") -> list[LoadsResult]:
-    """One periodic solution per frequency, each warm-started from the last."""
+    """One periodic solution per frequency, each warm-started from the last.
+    Every point is kept: one whose judge still disagrees after refinement has
+    ``judged_ok`` false (the writer marks it; the command then exits 3)."""
     rol = make_roller(problem, design, roller, verbose, where)
     out, x0, prev = [], None, None
     for f in progress(list(freqs)):
@@ -234,7 +281,18 @@ def sweep_frequency(problem: Problem, design: Design, freqs, which="baseline", r
         if x0 is not None:
             x0 = x0.copy()
             x0[1] *= f / prev
-        r = solve_loads(problem, rol, m, which, x0=x0, verbose=verbose)
+        r = solve_loads(problem, rol, m, which, x0=x0, verbose=verbose, enforce=False)
         x0, prev = r.periodic.x, f
         out.append(r)
     return out
+
+
+def unjudged(results: list[LoadsResult]) -> str:
+    """The sweep's points whose judge disagrees ('' when none), for one line."""
+    bad = [r for r in results if not r.judged_ok]
+    if not bad:
+        return ""
+    pts = "; ".join(f"{r.model.frequency:.4g} Hz: {judge_failure(r.judged)}" for r in bad[:6])
+    return (f"{results[0].problem.name}: the loads judge (solve_ivp) differs from the periodic NLP at {len(bad)} of "
+            f"{len(results)} sweep frequencies beyond its limits, after refining to "
+            f"{max(r.periodic.alpha.size for r in bad)} nodes ({pts}{'; ...' if len(bad) > 6 else ''})")

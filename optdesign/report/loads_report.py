@@ -91,6 +91,8 @@ def write_loads_sweep(out, results) -> str:
     cols["judge_tension_diff_of_peak"] = [row["judge"]["tension_max_diff_of_peak"] for row in rows]
     cols["mode_frequency_hz"] = [row["mode_frequency_hz"] for row in rows]
     cols["near_resonance"] = [int(row["near_resonance"]) for row in rows]
+    cols["judged_ok"] = [int(r.judged_ok) for r in results]  # the judge within its limits (else exit 3)
+    cols["nodes"] = [row["nlp"]["nodes"] for row in rows]  # collocation nodes (more where the judge needed them)
     out.write_csv("sweep.csv", cols)
     f = cols["frequency_hz"]
     with pdf_pages(out.path("sweep.pdf")) as pages:
@@ -98,6 +100,10 @@ def write_loads_sweep(out, results) -> str:
         for ax, key, label in zip(axes, ("stroke_loaded_deg", "tension_peak_N", "current_rms_mA"),
                                   ("loaded stroke [deg]", "peak tension [N]", "RMS current [mA]")):
             ax.plot(f, cols[key], "o-")
+            bad = [i for i, ok in enumerate(cols["judged_ok"]) if not ok]
+            if bad:  # points whose judge disagrees beyond its limits
+                ax.plot([f[i] for i in bad], [cols[key][i] for i in bad], "x", color="tab:red", ms=10, mew=2,
+                        label="judge beyond its limits" if ax is axes[0] else None)
             ax.set_ylabel(label)
             ax.grid(True, alpha=0.3)
         mode = rows[0]["mode_frequency_hz"]
