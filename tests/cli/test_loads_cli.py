@@ -82,3 +82,25 @@ def test_a_bad_output_path_is_refused_before_any_work(tmp_path, capsys, monkeypa
     assert main([command, str(YE), "-o", str(afile)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "afile" in err[0]
+
+
+
+@pytest.mark.slow
+def test_a_sweep_point_beyond_the_judge_is_written_marked_and_exits_3(tmp_path, monkeypatch, capsys):
+    """Every point is written; the one whose judge disagrees (made to here: the 9 Hz point, whose
+    turn lasts 0.11 s) has judged_ok 0, failure.json names it, and the command exits 3 naming it."""
+    from optdesign.loads import run
+
+    real = run.judge_failure
+    monkeypatch.setattr(run, "judge_failure",
+                        lambda j: "0.5 deg of beta (limit 0.1 deg)" if j.time[-1] < 0.13 else real(j))
+    out = tmp_path / "s"
+    assert main(["loads", str(YE), "--sweep-frequency", "6:9:2", "-o", str(out)]) == 3
+    err = capsys.readouterr().err
+    assert "at 1 of 2 sweep frequencies" in err and "9 Hz: 0.5 deg of beta" in err
+    with open(out / "sweep.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [int(float(r["judged_ok"])) for r in rows] == [1, 0]
+    f = json.loads((out / "failure.json").read_text())
+    assert f["frequencies_hz"] == [9.0] and "9 Hz" in f["message"]
+    assert (out / "sweep.pdf").read_bytes()[:5] == b"%PDF-"
