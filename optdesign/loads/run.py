@@ -17,13 +17,15 @@ from ..model import Design
 from ..problem.schema import Problem
 from .model import LOSSES, LoadModel
 from .params import load_model
-from .periodic import Judged, Periodic, judge, kinematic_beta, quasi_static, robust_collocation
+from .periodic import Judged, Periodic, integrate, judge, kinematic_beta, quasi_static, robust_collocation, warm_start
 from .rollers import CamRoller, CircleRoller
 
 ROLLERS = ("circle", "cam")
 JUDGE_TURNS = 3
 JUDGE_BETA_DEG = 0.1  # largest |beta_ivp - beta_nlp| [deg]
 JUDGE_TENSION = 0.01  # largest |T_ivp - T_nlp| / peak T_nlp
+ATTRACTING = 0.02  # the wing's relaxation time 2 I_w / (c a^2) below this part of a turn: start from the ODE
+ODE_START_TURNS = 2  # turns of the ODE from the kinematic start (the transient decays by e^-100 and more)
 JUDGE_REFINE = 2  # node doublings tried where the judge disagrees (360 -> 720 -> 1440)
 RESONANCE_BAND = 0.15  # a crank harmonic within 15 % of the mode is near resonance
 HARMONICS = 4  # the crank harmonics that count
@@ -225,6 +227,27 @@ def resample(x, nodes: int) -> np.ndarray:
     return np.fft.irfft(G, nodes, axis=1) * (nodes / N)
 
 
+def relaxation_turns(m: LoadModel) -> float:
+    """The wing's relaxation time on its damped string, 2 I_w / (c a^2) with a ~ 2.4 mm, in crank turns."""
+    return 2.0 * m.I_wing / max(m.damping * 2.4**2, 1e-300) * m.frequency
+
+
+def attracted_start(roller, m: LoadModel, nodes: int):
+    """At a low frequency the string's damping (c = loss_factor k / omega) relaxes the wing
+    within a small part of a turn: the periodic orbit attracts strongly, the ODE reaches it
+    in ODE_START_TURNS turns, and the collocation converges from there in a few iterations
+    (ye2023 0.5 Hz: 5 instead of 200 failing ones from the kinematic start). None elsewhere."""
+    if m.drive != "frequency" or relaxation_turns(m) >= ATTRACTING:
+        return None
+    alpha = np.linspace(0.0, 2 * np.pi, nodes, endpoint=False)
+    start = warm_start(roller, m, alpha)[:, 0]
+    try:
+        res, _ = integrate(roller, m, start, ODE_START_TURNS, alpha, rtol=1e-6, atol=1e-9)
+    except RuntimeError:
+        return None
+    return res.y[: start.size]
+
+
 def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", nodes=None, x0=None,
                 verbose=False, enforce=True) -> LoadsResult:
     """Collocation, then its judge; a failed solve is SolveFailed. Where the judge
@@ -238,6 +261,8 @@ def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", no
     if nodes % 2 or nodes < 16:
         raise UserError(f"loads.operating.nodes: must be even and >= 16, got {nodes}")
     check_stall(problem, roller, model)
+    if x0 is None:
+        x0 = attracted_start(roller, model, nodes)
     p, j = None, None
     for level in range(JUDGE_REFINE + 1):
         finer = robust_collocation(roller, model, nodes, x0=None if x0 is None else resample(x0, nodes),

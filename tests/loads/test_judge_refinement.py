@@ -41,6 +41,7 @@ def fake_stage(monkeypatch, beta_error_at):
     monkeypatch.setattr(run, "judge", lambda roller, m, p, turns: SimpleNamespace(
         beta_error_deg=beta_error_at[p.alpha.size], tension_error=0.0, alpha=p.alpha))
     monkeypatch.setattr(run, "check_stall", lambda *a, **k: None)
+    monkeypatch.setattr(run, "attracted_start", lambda *a: None)
     return calls
 
 
@@ -72,3 +73,20 @@ def test_near_the_mode_the_refined_collocation_passes_the_judge(ye2023):
     r = run.solve_loads(ye2023, CircleRoller(design_of(ye2023)), m, nodes=360)
     assert r.periodic.alpha.size == 720
     assert r.judged.beta_error_deg < run.JUDGE_BETA_DEG and r.judged.tension_error < run.JUDGE_TENSION
+
+
+def test_only_a_strongly_damped_orbit_starts_from_the_ode(ye2023):
+    """The wing relaxes on its string within 0.05 % of a turn at 0.5 Hz, 20 % at 10 Hz."""
+    assert run.relaxation_turns(load_model(ye2023, "frequency", 0.5)) < run.ATTRACTING
+    assert run.attracted_start(CircleRoller(design_of(ye2023)), load_model(ye2023, "frequency", 10.0), 360) is None
+    assert run.attracted_start(CircleRoller(design_of(ye2023)), load_model(ye2023, "voltage"), 360) is None
+
+
+@pytest.mark.slow
+def test_at_half_a_hertz_the_ode_start_converges_in_a_few_iterations(ye2023):
+    """From the kinematic start IPOPT stopped at 200 iterations (then the fallback ran): 7 s of 14 s."""
+    from optdesign.loads.periodic import collocation
+
+    roller, m = CircleRoller(design_of(ye2023)), load_model(ye2023, "frequency", 0.5)
+    p = collocation(roller, m, 360, x0=run.attracted_start(roller, m, 360))
+    assert p.success and p.iterations <= 10
