@@ -150,12 +150,17 @@ class LoadsJudgement:
         return self.out[OUTPUTS.index(name)]
 
 
+def relaxation_turns(m: LoadModel) -> float:
+    """The wing's relaxation time on its damped string, 2 I_w / (c a^2) with a ~ 2.4 mm, in crank turns."""
+    return 2.0 * m.I_wing / max(m.damping * 2.4**2, 1e-300) * m.frequency
+
+
 def stiff(m: LoadModel) -> bool:
     """The string's damping relaxes the wing within a small part of a crank
     turn (at low frequency and high stiffness): an explicit integrator would
-    take millions of steps, so the judge uses Radau there. Relaxation time
-    2 I_w / (c a^2) with a ~ 2.4 mm, against 1e-3 of the turn."""
-    return 2.0 * m.I_wing / max(m.damping * 2.4**2, 1e-300) < 1e-3 / m.frequency or m.k > 200.0
+    take millions of steps, so the judge uses Radau there (relaxation within
+    1e-3 of the turn)."""
+    return relaxation_turns(m) < 1e-3 or m.k > 200.0
 
 
 class Outputs:
