@@ -6,7 +6,7 @@ ran exactly those stages, one problem after another). Both runs are child
 processes of this script, one after the other, each timed by wall clock and by
 CPU (the children's user + sys), so a busy machine slows both alike.
 
-    .venv/bin/python benchmarks/pipeline.py [--baseline REV] [--problems DIR]
+    .venv/bin/python benchmarks/pipeline.py [--baseline REV]
 """
 
 import argparse
@@ -39,16 +39,15 @@ def timed_run(code_root: Path, args: list[str]) -> tuple[float, float]:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", default=BASELINE)
-    ap.add_argument("--problems", type=Path, default=ROOT / "problems")
     a = ap.parse_args()
-    problems = a.problems.resolve()
     with tempfile.TemporaryDirectory(prefix="optdesign-bench-") as tmp:
         old = Path(tmp) / "baseline"
         old.mkdir()
         archive = subprocess.run(["git", "-C", str(ROOT), "archive", a.baseline], check=True, capture_output=True).stdout
         subprocess.run(["tar", "-x", "-C", str(old)], input=archive, check=True)
-        base = timed_run(old, ["run-all", str(problems), "--results", str(Path(tmp) / "old")])
-        new = timed_run(ROOT, ["run-all", str(problems), "--results", str(Path(tmp) / "new"),
+        # each tree runs its own problems/ (the problem file's loads section changed in between)
+        base = timed_run(old, ["run-all", str(old / "problems"), "--results", str(Path(tmp) / "old")])
+        new = timed_run(ROOT, ["run-all", str(ROOT / "problems"), "--results", str(Path(tmp) / "new"),
                                "--stages", "optimize,cam,loads"])
     print(f"baseline {a.baseline}: run-all {base[0]:.1f} s wall, {base[1]:.1f} s CPU")
     print(f"this tree: run-all --stages optimize,cam,loads {new[0]:.1f} s wall, {new[1]:.1f} s CPU")

@@ -228,10 +228,12 @@ class Losses(Strict):
     """Friction where it acts (model notes section 9), and a constant drag."""
 
     bearing_friction: float = Field(0.003, ge=0, le=1, description=(
-        "ball bearing friction coefficient mu_b: torque mu_b r_bore |vector resultant of the four strand forces| [-]"))
+        "ball bearing friction coefficient mu_b: torque mu_b r_bore times the magnitude of the vector "
+        "resultant of the four strand forces [-]"))
     bearing_bore_radius: float = Field(0.75, ge=0, description="bearing bore radius r_bore [mm]")
     axle_friction: float = Field(0.2, ge=0, le=1, description=(
-        "roller axle friction coefficient mu_a: torque mu_a r_axle |the roller's own two strand forces| [-]"))
+        "roller axle friction coefficient mu_a: torque mu_a r_axle times the magnitude of the resultant "
+        "of the roller's own two strand forces [-]"))
     axle_radius: float = Field(0.5, ge=0, description="roller axle (pin) radius r_axle [mm]")
     race_friction: float = Field(0.0, ge=0, le=1, description=(
         "capstan friction mu_s of the strings sliding on the bearing's race; 0 = off [-]"))
