@@ -153,6 +153,29 @@ def cmd_animate(args) -> int:
     return EXIT_OK
 
 
+def cmd_codesign(args) -> int:
+    """The robust co-design of geometry and cam (issue 13): codesign/ of the problem."""
+    from . import pipeline
+    from .report.stages import write_codesign_result
+
+    problem = _load(args)
+    if args.samples is not None:
+        limits.YIELD_SAMPLES.check(args.samples, "--samples")
+    with _results("codesign", _folder(args, problem, "codesign"), problem) as out:  # checked before any work
+        line = write_codesign_result(out, pipeline.codesign(problem, samples=args.samples))
+    print(line)
+    return EXIT_OK
+
+
+def add_codesign(sub, common) -> None:
+    p = common(sub.add_parser("codesign", help="robust co-design of geometry and cam in one NLP, "
+                                               "judged by the cam Monte Carlo"))
+    p.add_argument("--samples", type=int,
+                   help=f"Monte Carlo builds that judge each route (default: robust.samples; "
+                        f"{limits.YIELD_SAMPLES.lower} to {limits.YIELD_SAMPLES.upper})")
+    p.set_defaults(run=cmd_codesign)
+
+
 def add_waveform_tolerance(p) -> None:
     p.add_argument("--waveform-tolerance", type=float, metavar="DEG",
                    help="largest peak tracking error of --waveform [deg] (default: cam.waveform_tolerance_deg, 1)")
@@ -302,7 +325,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="builds kept in samples.csv and yield.pdf's scatter (default 100000; all are counted)")
     p.set_defaults(run=cmd_yield)
 
-    p = sub.add_parser("run-all", help="optimize and make cams for every problem file in a folder")
+    p = sub.add_parser("run-all", help="optimize, cams, loads and the co-design for every problem file in a folder")
     p.add_argument("folder", help="folder of problem YAML files")
     p.add_argument("--results", default="results", type=results_root,
                        help="results root (default: results)")
@@ -310,12 +333,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-j", "--jobs", type=int, metavar="N",
                    help="problems at once, in worker processes (default: min(cores, problems))")
     p.add_argument("--stages", metavar="A,B,...",
-                   help="run only these stages, in run-all's order (default: all; e.g. optimize,cam)")
+                   help="run only these stages, in run-all's order (default: all: optimize,cam,loads,codesign)")
     p.set_defaults(run=cmd_run_all)
 
     p = sub.add_parser("schema", help="print the problem file's JSON Schema")
     p.set_defaults(run=cmd_schema)
     add_animate(sub, common)
+    add_codesign(sub, common)
     add_version(parser)
     return parser
 

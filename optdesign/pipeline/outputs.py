@@ -41,10 +41,14 @@ WRITES = {
                                                        "sweep.pdf", FAILURE)),
     "yield": Writes("yield-{design}", ("yield.json", "samples.csv", "yield.pdf", FAILURE)),
     "animate": Writes("animation-{design}-{roller}", ("mechanism.gif", FAILURE)),
+    "codesign": Writes("codesign", ("codesign.json", "profile.csv", "profile.dxf", "profile.svg", "sequential",
+                                    "codesign.pdf", FAILURE)),
 }
-# The subfolders of RESULTS/<name>/ that each belong to one command's run.
-UNITS = tuple(sorted({w.folder.split("{")[0] + "*" for w in WRITES.values() if w.folder}))
-# run-all's row (optimize's files and its steps' subfolders: cam-<design>/, loads-<design>-<roller>/)
+# The subfolders of RESULTS/<name>/ that each belong to one command's run
+# (``cam-*`` for a folder named by the command's choices, ``codesign`` for a fixed one).
+UNITS = tuple(sorted({w.folder.split("{")[0] + "*" if "{" in w.folder else w.folder
+                      for w in WRITES.values() if w.folder}))
+# run-all's row (optimize's files and its steps' subfolders: cam-<design>/, loads-<design>-<roller>/, codesign/)
 # is the union of what its steps write: pipeline/runall.py adds it beside the step table.
 
 # What each command carries over from its old folder (the rest of the old set goes).

@@ -30,7 +30,7 @@ from ..model import GeometryError
 from ..output import OutputDir, keep_matching
 from ..problem import Problem, load_problem
 from .outputs import FAILURE, MARKERS, UNITS, WRITES, Writes
-from .stages import loads, optimize, synthesise_cam
+from .stages import codesign, loads, made_cam, optimize, synthesise_cam
 
 
 @dataclass
@@ -82,12 +82,25 @@ def loads_step(run: Run) -> str:
     return "\n".join(lines)
 
 
+def codesign_step(run: Run) -> str:
+    """The robust co-design (issue 13) into codesign/: from the optimize
+    step's robust design, and with the cams the cam step made (the robust
+    design's, the baseline's for the article's route), so nothing is searched twice."""
+    from ..report.stages import write_codesign_result
+
+    made = made_cam(run.results.get("cam-robust"))
+    article = made_cam(run.results.get("cam-baseline")) or True
+    r = codesign(run.problem, sequential=made, article=article, upstream=run.results.get("optimize"))
+    run.results["codesign"] = r
+    return write_codesign_result(run.out.sub("codesign"), r)
+
+
 STEPS = [
     Step("optimize", optimize_step, WRITES["optimize"].files),
     Step("cam", cam_step, ("cam-*",)),
     Step("loads", loads_step, ("loads-*",)),
-    # TODO(codesign, issue 13): the codesign branch adds its step here, one line, e.g.
-    # Step("codesign", codesign_step, ("codesign-*",)); its command's row goes into outputs.WRITES.
+    # after loads: it needs only optimize's robust design and cam's cams, and nothing reads it
+    Step("codesign", codesign_step, ("codesign",)),
 ]
 RUN_ALL = STEPS  # the name before the split
 STAGE_NAMES = tuple(s.name for s in STEPS)

@@ -8,7 +8,6 @@ Logs and progress bars follow ``optdesign.options`` (set once, by the CLI or
 a notebook's ``with using(Options(verbose=True)):``), not arguments.
 """
 
-import importlib.util
 from dataclasses import dataclass
 
 from .. import options
@@ -169,10 +168,33 @@ def animate(problem: Problem, which: str = "baseline", roller: str = "circle",
     return AnimationResult(problem, which, roller, animation_frames(problem, design, roller, _verbose()))
 
 
-def codesign(problem: Problem, *args, **kwargs):
-    """The co-design stage (issue 13): optdesign.codesign.codesign, when this build has it."""
-    if importlib.util.find_spec("optdesign.codesign") is None:
-        raise UserError("codesign: not available in this build (optdesign.codesign is missing)")
-    from ..codesign import codesign as run_codesign  # optional module, not a cycle: layer 8 below this one
+def codesign(problem: Problem, robust_design: Design | None = None, samples: int | None = None,
+             article: bool | tuple = True, sequential: tuple | None = None, upstream: Outcome | None = None):
+    """The co-design stage (issue 13): optdesign.codesign.codesign, a
+    CodesignResult (the writer is report.stages.write_codesign_result).
+    ``upstream``: an optimize Outcome whose robust design starts the
+    sequential route (instead of searching it again); ``sequential``, and
+    ``article`` in place of True: (design with its cam's best L, profile) when
+    that cam is already made (run-all's cam step), so no cam is made twice."""
+    from ..codesign import codesign as run_codesign
+    from ..codesign.run import _judged_route as judged_route  # the routes' one judge (cam Monte Carlo)
 
-    return run_codesign(problem, *args, **kwargs)
+    if robust_design is None and sequential is None and upstream is not None:
+        robust_design = design_for(problem, "robust", upstream)
+    made = isinstance(article, tuple)
+    result = run_codesign(problem, robust_design=robust_design, samples=samples, article=article is True,
+                          sequential=sequential)
+    if made:
+        try:
+            result.article = judged_route(problem, "article", *article, samples or problem.robust.samples)
+        except ValueError:  # the forward simulator cannot run it: no article route, as codesign says then
+            result.article = None
+    return result
+
+
+def made_cam(cam: "CamResult | None") -> tuple | None:
+    """(design with its cam's best L, profile) of a cam stage's result, as codesign takes it."""
+    if cam is None:
+        return None
+    o = cam.outcome
+    return o.design.with_(L=o.transcription.L), o.solution.profile

@@ -101,3 +101,19 @@ def write_animation_result(out, r) -> str:
 
     n = write_animation(out.path("mechanism.gif"), r.frames, r.title)
     return f"{r.problem.name}: {n} frames, {r.roller} rollers ({r.which}) -> {out.target / 'mechanism.gif'}"
+
+
+def write_codesign_result(out, result) -> str:
+    """The co-design's folder (report.codesign_report.write_codesign) and its
+    line: the yield with its interval and the p95 stuck/slack, against the
+    sequential route (robust geometry, then its cam), as the cam Monte Carlo judges both."""
+    from .codesign_report import write_codesign
+
+    rec = write_codesign(result, out)
+    y, seq = rec["yield"], rec["sequential"]
+    lo, hi = y["interval_95"]
+    kept = "; the NLP lost to the sequential route, which is kept" if rec["fell_back_to_sequential"] else ""
+    return (f"{result.problem.name} codesign: yield {100 * y['yield']:.2f} % [{100 * lo:.2f}, {100 * hi:.2f}] "
+            f"of {y['samples']} builds, p95 stuck/slack {rec['stuck_slack_um']['p95']:.1f} um "
+            f"(sequential {seq['stuck_slack_um']['p95']:.1f} um at {100 * seq['yield']['yield']:.2f} %){kept} "
+            f"-> {out.target}")
