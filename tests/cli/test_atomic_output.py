@@ -108,6 +108,9 @@ def test_a_failure_record_is_committed_over_the_old_set(tmp_path):
     assert json.loads((target / "failure.json").read_text()) == {"run": 2}
 
 
+STAGES = ["--stages", "optimize,cam,loads"]  # the co-design (minutes) is not what this is about
+
+
 def test_an_interrupted_run_all_never_mixes_a_new_design_with_an_old_cam(tmp_path):
     """run-all commits each problem's folder (design.json, baseline/, cam-*/) as one unit."""
     folder = tmp_path / "problems"
@@ -118,12 +121,12 @@ def test_an_interrupted_run_all_never_mixes_a_new_design_with_an_old_cam(tmp_pat
     data["cam"].update(nodes=72, harmonics=3, march_steps=90, designs=["optimum"])
     (folder / "ye-fast.yaml").write_text(yaml.safe_dump(data))
     results = tmp_path / "results"
-    assert main(["run-all", str(folder), "--results", str(results)]) == 0
+    assert main(["run-all", str(folder), "--results", str(results), *STAGES]) == 0
     old = tree(results / "ye-fast")
     data["stroke"]["target_deg"] += 1.0  # a new optimum, so a new cam
     data["plots"] = [["r1", "r3"]]
     (folder / "ye-fast.yaml").write_text(yaml.safe_dump(data))
-    kill_at(["run-all", str(folder), "--results", str(results)], "new-in-place")
+    kill_at(["run-all", str(folder), "--results", str(results), *STAGES], "new-in-place")
     recover(results)
     now = tree(results / "ye-fast")
     assert now != old  # the kill came once the new set was in place

@@ -49,7 +49,8 @@ def test_run_all_searches_each_problem_once_and_the_cam_takes_that_optimum(tmp_p
     folder = tmp_path / "problems"
     folder.mkdir()
     problem_file(folder, **FAST_CAM)
-    outcomes = pipeline.run_all(folder, tmp_path / "results", echo=lambda line: None)
+    outcomes = pipeline.run_all(folder, tmp_path / "results", echo=lambda line: None,
+                                stages="optimize,cam,loads")  # codesign: tests/cli/test_codesign_cli.py
     assert [exc for _, exc in outcomes] == [None]
     assert calls == ["ye-fast"]
     root = tmp_path / "results" / "ye-fast"
@@ -58,4 +59,4 @@ def test_run_all_searches_each_problem_once_and_the_cam_takes_that_optimum(tmp_p
 
 
 def test_run_all_steps_are_a_list_of_named_stages():
-    assert [s.name for s in pipeline.RUN_ALL] == ["optimize", "cam", "loads"]
+    assert [s.name for s in pipeline.RUN_ALL] == ["optimize", "cam", "loads", "codesign"]

@@ -1,6 +1,5 @@
 """The public API exports the loads, yield and codesign stages (issue 15, item 7)."""
 
-import pytest
 
 import optdesign as od
 import optdesign.pipeline as pipeline
@@ -13,11 +12,3 @@ def test_loads_yield_and_codesign_are_the_pipeline_stages():
     assert od.yield_of is pipeline.yield_of
     assert od.codesign is pipeline.codesign
     assert {"loads", "yield_of", "codesign", "animate"} <= set(od.__all__)
-
-
-def test_codesign_says_when_this_build_lacks_it(ye2023, monkeypatch):
-    import importlib.util
-
-    monkeypatch.setattr(importlib.util, "find_spec", lambda name: None)
-    with pytest.raises(od.UserError, match="codesign: not available"):
-        od.codesign(ye2023)
