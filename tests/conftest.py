@@ -101,7 +101,8 @@ def run_all_folder(tmp_path_factory, ye_fast):
     real = opt.search
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(opt, "search", lambda *a, **k: searched.append(a[0].name) or real(*a, **k))
-        outcomes = pipeline.run_all(folder, tmp / "results", echo=lambda line: None)
+        outcomes = pipeline.run_all(folder, tmp / "results", echo=lambda line: None,
+                                    stages="optimize,cam,loads")  # the co-design: tests/cli/test_codesign_*.py
     assert [exc for _, exc in outcomes] == [None]
     return folder, tmp / "results" / "ye-fast", searched
 
