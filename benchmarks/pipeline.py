@@ -3,8 +3,10 @@
 Target (issue 15, item 4): `run-all --stages optimize,cam,loads` over problems/
 takes <= 0.55x the baseline's run-all (the main before issue 15, whose run-all
 ran exactly those stages, one problem after another). Both runs are child
-processes of this script, one after the other, each timed by wall clock and by
-CPU (the children's user + sys), so a busy machine slows both alike.
+processes of this script, one after the other, timed by wall clock (the
+target's measure; a busy machine slows both). CPU time is shown for the
+baseline only: run-all's process-pool workers are not children this script
+can account for.
 
     .venv/bin/python benchmarks/pipeline.py [--baseline REV]
 """
@@ -50,10 +52,9 @@ def main() -> int:
         new = timed_run(ROOT, ["run-all", str(ROOT / "problems"), "--results", str(Path(tmp) / "new"),
                                "--stages", "optimize,cam,loads"])
     print(f"baseline {a.baseline}: run-all {base[0]:.1f} s wall, {base[1]:.1f} s CPU")
-    print(f"this tree: run-all --stages optimize,cam,loads {new[0]:.1f} s wall, {new[1]:.1f} s CPU")
-    for what, i in (("wall", 0), ("CPU", 1)):
-        ratio = new[i] / base[i]
-        print(f"ratio ({what}): {ratio:.2f}  target <= {TARGET}: {'met' if ratio <= TARGET else 'NOT MET'}")
+    print(f"this tree: run-all --stages optimize,cam,loads {new[0]:.1f} s wall")
+    ratio = new[0] / base[0]
+    print(f"ratio (wall): {ratio:.2f}  target <= {TARGET}: {'met' if ratio <= TARGET else 'NOT MET'}")
     return 0
 
 
