@@ -231,23 +231,26 @@ def _simulate(profile, design, points, L, right_profile=None, right_d=None, righ
 # --- many builds at once: the cam Monte Carlo's judge ---------------------------
 
 def _support(A, Bc, phi):
-    """h, h', h'' and the arc antiderivative H of columns' Fourier support
+    """h, h' and the arc antiderivative H of columns' Fourier support
     functions at phi (m,): A, Bc (K+1, m). Harmonics by the angle-addition
-    recurrence (two trig calls, whatever K); the same sums as FourierSupport.at."""
+    recurrence (two trig calls, whatever K); the same sums as FourierSupport.at.
+    (h'' is not needed: the closure's Jacobian holds H' - h'' = h.)"""
     c1, s1 = np.cos(phi), np.sin(phi)
-    h, dh, d2h = A[0] + 0.0 * phi, 0.0 * phi, 0.0 * phi
+    h, dh = A[0] + 0.0 * phi, 0.0 * phi
     arc = A[0] * phi
-    ck, sk = np.ones_like(phi), np.zeros_like(phi)
+    ck, sk = c1, s1
     for k in range(1, A.shape[0]):
-        ck, sk = ck * c1 - sk * s1, sk * c1 + ck * s1
+        if k > 1:
+            ck, sk = ck * c1 - sk * s1, sk * c1 + ck * s1
         a, b = A[k], Bc[k]
         ac, bs = a * ck, b * sk
-        h = h + ac + bs
-        dh = dh + k * (b * ck - a * sk)
-        d2h = d2h - k * k * (ac + bs)
+        h += ac
+        h += bs
+        bc_as = b * ck - a * sk
+        dh += k * bc_as if k > 1 else bc_as
         if k >= 2:
-            arc = arc + (1.0 / k - k) * (a * sk - b * ck)
-    return h, dh, d2h, arc
+            arc -= (1.0 / k - k) * bc_as
+    return h, dh, arc
 
 
 def _closure_and_jacobian(x, alpha, side, A, Bc, r0, r3, d, L):
@@ -255,8 +258,8 @@ def _closure_and_jacobian(x, alpha, side, A, Bc, r0, r3, d, L):
     in (theta, psi_e, psi_c) written out: (F (3, m), J (m, 3, 3), lever arm)."""
     theta, psi_e, psi_c = x
     px, py = bearing_offset(alpha, side, r0, d)
-    he, dhe, d2he, He = _support(A, Bc, psi_e - theta)
-    hc, dhc, d2hc, Hc = _support(A, Bc, psi_c - theta)
+    he, dhe, He = _support(A, Bc, psi_e - theta)
+    hc, dhc, Hc = _support(A, Bc, psi_c - theta)
     k = np.arange(2, A.shape[0])[:, None]
     h0 = -np.sum((1.0 / k - k) * Bc[2:], axis=0)  # H(0), E's arc antiderivative: no trig
     ce, se, cc, sc = np.cos(psi_e), np.sin(psi_e), np.cos(psi_c), np.sin(psi_c)
@@ -298,11 +301,19 @@ def solve_taut_batch(side, A, Bc, alpha, r0, r3, d, L, x0, iters: int = 30, tol:
         ok = np.all(np.isfinite(step), axis=0)
         step[:, ~ok] = 0.0
         x[:, active] = xa - step
-        arm[active] = w  # at the last iterate but one: off by O(step) < tol, to first order
+        # the lever arm at the new iterate, to first order (J's first column is dh_e, dh_c):
+        # off by O(step^2)
+        arm[active] = w + (J[0] + J[2]) * step[0] - J[0] * step[1] - J[2] * step[2]
         fine = ok & (np.max(np.abs(step), axis=0) < tol)
         done[active[fine]] = True
         active = active[ok & ~fine]
     return x, done, arm
+
+
+# Newton's step that ends a build's solve: the iterate after a step s is off by
+# O(s^2) (quadratic convergence), so 1e-9 leaves ~1e-18 rad, and saves the one
+# more evaluation that a 1e-12 step would need to be seen.
+BUILD_TOL = 1e-9
 
 
 @dataclass
@@ -316,7 +327,7 @@ class CamBuilds:
 
 
 def simulate_cam_builds(left: tuple, right: tuple, r0, r3, points: int = 360, offset: float | None = None,
-                        chunk: int = 36_000) -> CamBuilds:
+                        chunk: int = 18_000) -> CamBuilds:
     """simulate_cam's figures for n builds, vectorised over builds x crank
     angles. left, right: (A, B, d, L) of each side, A and B (K+1, n) the
     profiles' support coefficients (b[0] = 0), d and L (n,); r0, r3 (n,): the
@@ -346,7 +357,7 @@ def simulate_cam_builds(left: tuple, right: tuple, r0, r3, points: int = 360, of
         for side, (A, Bc, d, L) in (("left", left), ("right", right)):
             Ar, Br, dr, Lr, q0, q3 = rep(A), rep(Bc), rep(d), rep(L), rep(r0), rep(r3)
             x0 = np.tile(start[side], j.size)
-            x, conv, arm = solve_taut_batch(side, Ar, Br, al, q0, q3, dr, Lr, x0)
+            x, conv, arm = solve_taut_batch(side, Ar, Br, al, q0, q3, dr, Lr, x0, tol=BUILD_TOL)
             ok &= conv.reshape(j.size, points).all(axis=1)
             th[side] = x[0].reshape(j.size, points)
             w[side] = arm.reshape(j.size, points)
