@@ -39,6 +39,17 @@ from ..solvers import Opti
 Z95 = NormalDist().inv_cdf(0.95)
 CLEARANCE = 0.1  # mm between the cam's envelope and the bearing (as cam.run)
 SHARED = ("r0", "r3")  # the bearing: one part for both loops
+# The profile's shape (curvature, envelope) is held at PROFILE_SAMPLES normal
+# angles, with the radius of curvature backed off by COARSE_ROC_MARGIN, and
+# the answer is checked at CHECK_SAMPLES (profile_holds); where it fails the
+# stage solves again at FINE_SAMPLES (the cam transcription's grid). On
+# ye2023: 720 samples (30 000 Jacobian entries, most of the KKT system) take
+# 227 iterations and 9.9 s CPU; 180 take 164 and 4.2 s, p95 24.54 against
+# 24.58 um (Monte Carlo, 2 000 builds).
+PROFILE_SAMPLES = 180
+COARSE_ROC_MARGIN = 1.02
+FINE_SAMPLES = 720
+CHECK_SAMPLES = 7200
 
 
 @cache
@@ -88,9 +99,11 @@ class CodesignNLP:
 
 
 def build(problem: Problem, warm: Design, profile: FourierSupport, objective: str | None = None,
-          nodes: int | None = None) -> CodesignNLP:
+          nodes: int | None = None, samples: int | None = None) -> CodesignNLP:
     """The co-design NLP, warm-started at the sequential route (``warm``: its
-    geometry, L its cam's best assembly; ``profile``: its cam)."""
+    geometry, L its cam's best assembly; ``profile``: its cam). ``samples``:
+    normal angles at which the profile's shape is held (default
+    PROFILE_SAMPLES; ``profile_holds`` checks the answer on a fine grid)."""
     objective = objective or problem.robust.objective
     N, K = nodes or problem.robust.nodes, profile.order
     alpha = crank_grid(N)
@@ -122,9 +135,11 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
 
     # --- the profile: convex, smallest radius of curvature, inside the envelope ----
     roc = problem.manufacturing.min_radius_of_curvature
-    phi = np.linspace(0, 2 * np.pi, max(32 * K, 720), endpoint=False)
+    n_phi = samples or max(16 * K, PROFILE_SAMPLES)
+    phi = np.linspace(0, 2 * np.pi, n_phi, endpoint=False)
     H0, H1, H2 = basis(K, phi), basis(K, phi, 1), basis(K, phi, 2)
-    opti.constrain("radius_of_curvature", ca.mtimes(H0 + H2, c), lower=1.001 * roc, scale=0.1)
+    margin = 1.001 if n_phi >= FINE_SAMPLES else COARSE_ROC_MARGIN  # room for the outline between the samples
+    opti.constrain("radius_of_curvature", ca.mtimes(H0 + H2, c), lower=margin * roc, scale=0.1)
     h, dh = ca.mtimes(H0, c), ca.mtimes(H1, c)
     opti.constrain("envelope_inner", h - 0.5 * r1, lower=0.0, scale=0.1)
     reach = d - r0 - r3 - CLEARANCE
@@ -197,3 +212,15 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
     opti.minimize((z + robust) / 100.0 + problem.cam.smoothing * smooth / (r1**2))
     geometry = {"r0": r0, "r1": r1, "r3": r3, "d": d, "L": L}
     return CodesignNLP(opti, geometry, c, X, z, sigma_peak, stroke, sigma_stroke, K, N)
+
+
+def profile_holds(problem: Problem, profile: FourierSupport, design: Design) -> bool:
+    """The profile's shape on a fine grid (CHECK_SAMPLES normal angles): convex
+    with the smallest radius of curvature, inside the envelope (as the NLP holds it)."""
+    K = profile.order
+    phi = np.linspace(0, 2 * np.pi, CHECK_SAMPLES, endpoint=False)
+    c = np.concatenate([np.asarray(profile.a, float), np.asarray(profile.b, float)[1:]])
+    h, dh, h2 = basis(K, phi) @ c, basis(K, phi, 1) @ c, basis(K, phi, 2) @ c
+    reach = design.d - design.r0 - design.r3 - CLEARANCE
+    return bool(np.all(h + h2 >= problem.manufacturing.min_radius_of_curvature) and np.all(h >= 0.5 * c[0])
+                and np.all(h**2 + dh**2 <= reach**2))

@@ -62,9 +62,18 @@ def _judged_route(problem, name, design, profile, samples) -> Route:
     return Route(name, design, profile, 1e3 * k.stuck_slack_peak, float(np.degrees(k.stroke_left)), mc)
 
 
+# The stage's own cam transcriptions (when run-all's cam stage has not made
+# them): at most this many crank nodes. Measured on ye2023's robust geometry
+# (cam Monte Carlo, 2 000 builds, the same part errors): 360 nodes give yield
+# 88.30 %, p95 49.73 um in 13 s; 180 nodes 88.50 %, 49.71 um in 6 s. The
+# judge (forward simulator, Monte Carlo) stays at 360 crank angles.
+CAM_NODES = 180
+
+
 def cam_for(problem: Problem, design: Design, nodes: int | None = None) -> tuple[Design, FourierSupport]:
-    """The cam stage's transcription for ``design`` (its best assembly as L)."""
-    spec = cam_spec(problem, design, nodes)
+    """The cam stage's transcription for ``design`` (its best assembly as L),
+    at ``nodes`` (default: cam.nodes, at most CAM_NODES)."""
+    spec = cam_spec(problem, design, nodes or min(problem.cam.nodes, CAM_NODES))
     sol = synthesise(design, spec, verbose=current().verbose, max_iter=problem.solver.max_iter * 5)
     if not sol.success:
         raise SolveFailed(f"{problem.name}: the cam transcription did not converge (IPOPT {sol.exit_status})")
@@ -78,12 +87,14 @@ def better(a: Route, b: Route) -> bool:
 
 
 def codesign(problem: Problem, robust_design: Design | None = None, samples: int | None = None,
-             article: bool = True, sequential: tuple | None = None) -> CodesignResult:
+             article: bool | tuple = True, sequential: tuple | None = None) -> CodesignResult:
     """The robust co-design of geometry and cam (issue 13 item 5).
     ``robust_design``: the robust geometry the sequential route starts from
     (default: found here, by the design search and the robust search);
     ``sequential``: (design with its cam's best L, profile) when its cam is
-    already made (else the cam stage's transcription is run here)."""
+    already made (else the cam stage's transcription is run here);
+    ``article``: also judge Table 2 with its cam; a (design with its cam's
+    best L, profile) pair when run-all's cam stage made that cam (cam-baseline)."""
     t0 = time.perf_counter()
     n = samples or problem.robust.samples
     if robust_design is None and sequential is None:
@@ -93,10 +104,7 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
     sequential = _judged_route(problem, "sequential", seq_design, seq_profile, n)
     t2 = time.perf_counter()
 
-    nl = codesign_nlp.build(problem, seq_design, seq_profile)
-    # expanded (SX) graph: 2.4x faster iterations at 72 nodes; adaptive barrier: 143 instead of 569 iterations on ye2023
-    sol = nl.opti.run(verbose=current().verbose, max_iter=problem.solver.max_iter * 5, tol=1e-5, expand=True,
-                      mu_strategy="adaptive")
+    nl, sol, prof = _solve_nlp(problem, seq_design, seq_profile)
     t3 = time.perf_counter()
     info = {"success": sol.success, "exit_status": sol.exit_status, "iterations": sol.iterations,
             "time_s": sol.time_s, "nodes": nl.N, "harmonics": nl.K, "objective": problem.robust.objective}
@@ -104,8 +112,6 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
     fell_back = True
     if sol.success:
         g = {k: float(sol.value(v)) for k, v in nl.geometry.items()}
-        cv = np.asarray(sol.value(nl.c), float).ravel()
-        prof = FourierSupport(cv[: nl.K + 1], np.concatenate([[0.0], cv[nl.K + 1 :]]))
         info.update(nominal_peak_nlp_um=float(sol.value(nl.z)), sigma_peak_um=float(sol.value(nl.sigma_peak)),
                     stroke_deg_nlp=float(np.degrees(sol.value(nl.stroke))),
                     sigma_stroke_deg=float(np.degrees(sol.value(nl.sigma_stroke))))
@@ -123,9 +129,8 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
     t4 = time.perf_counter()
     art = None
     if article:
-        base = Design(**problem.design.model_dump())
         try:
-            ad, ap = cam_for(problem, base)
+            ad, ap = article if isinstance(article, tuple) else cam_for(problem, Design(**problem.design.model_dump()))
             art = _judged_route(problem, "article", ad, ap, n)
         except (SolveFailed, ValueError):
             art = None
@@ -133,6 +138,23 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
     timings = {"robust_geometry_s": t1 - t0, "sequential_s": t2 - t1, "nlp_s": t3 - t2, "judge_s": t4 - t3,
                "article_s": t5 - t4, "total_s": t5 - t0}
     return CodesignResult(problem, route, sequential, art, info, fell_back, False, timings)
+
+
+def _solve_nlp(problem: Problem, warm: Design, profile: FourierSupport, samples=None):
+    """The co-design NLP from the sequential route: (nlp, solution, its profile).
+    The profile's shape is held on the coarse grid; an answer whose shape
+    fails the fine check is solved again on the cam transcription's grid."""
+    nl = codesign_nlp.build(problem, warm, profile, samples=samples)
+    # expanded (SX) graph: 2.4x faster iterations at 72 nodes; adaptive barrier: 143 instead of 569 iterations on ye2023
+    sol = nl.opti.run(verbose=current().verbose, max_iter=problem.solver.max_iter * 5, tol=1e-5, expand=True,
+                      mu_strategy="adaptive")
+    cv = np.asarray(sol.value(nl.c), float).ravel()
+    prof = FourierSupport(cv[: nl.K + 1], np.concatenate([[0.0], cv[nl.K + 1 :]]))
+    if samples is None and sol.success:
+        g = Design(**{k: float(sol.value(v)) for k, v in nl.geometry.items()})
+        if not codesign_nlp.profile_holds(problem, prof, g):
+            return _solve_nlp(problem, warm, profile, codesign_nlp.FINE_SAMPLES)
+    return nl, sol, prof
 
 
 def _robust_geometry(problem: Problem) -> Design:
