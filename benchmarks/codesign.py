@@ -48,18 +48,19 @@ def cam_mc_speed():
     a = np.array([1.2, -0.03, 0.012, 0.05, -0.01, -0.0015, -0.001])
     b = np.array([0.0, 0.013, 0.06, -0.022, -0.0055, -0.01, 0.0027])
     cam_monte_carlo(pr, FourierSupport(a, b), Design(1.7, 1.2, 1.9, 10.15, 34.7), 20)  # warm
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     cam_monte_carlo(pr, FourierSupport(a, b), Design(1.7, 1.2, 1.9, 10.15, 34.7), 2000, points=360)
-    dt = time.perf_counter() - t
+    dt, cpu = time.perf_counter() - t, time.process_time() - c
     print("cam Monte Carlo")
-    row("2 000 builds x 360 crank angles", f"{dt:.1f} s", "< 20 s", dt < 20)
+    row("2 000 builds x 360 crank angles", f"{dt:.1f} s (CPU {cpu:.1f} s)", "< 20 s", dt < 20)
+    return dt, cpu
 
 
-def one(name):
+def one(name, reference):
     pr = load_problem(ROOT / "problems" / f"{name}.yaml")
-    t = time.perf_counter()
+    t, cpu = time.perf_counter(), time.process_time()
     r = codesign(pr, robust_geometry(name))
-    dt = time.perf_counter() - t
+    dt, cpu = time.perf_counter() - t, time.process_time() - cpu
     c, s = r.codesign, r.sequential
     print(f"{name}: NLP {r.nlp['exit_status']} in {r.nlp['iterations']} iterations, {r.nlp['time_s']:.1f} s; "
           f"fell back to sequential: {r.fell_back}; timings {', '.join(f'{k} {v:.1f}' for k, v in r.timings.items())}")
@@ -76,13 +77,15 @@ def one(name):
         row("p95 / sequential p95", f"{c.p95():.1f} / {s.p95():.1f} = {c.p95() / s.p95():.2f}", "<= 0.8",
             c.p95() <= 0.8 * s.p95())
         row("p95 stuck/slack", f"{c.p95():.1f} um", "<= 60 um", c.p95() <= 60)
-    row("codesign time", f"{dt:.1f} s", "< 30 s", dt < 30)
+    row("codesign time", f"{dt:.1f} s (CPU {cpu:.1f} s)", "< 30 s", dt < 30)
+    # against the cam Monte Carlo timed in this process: a figure the machine's load cancels from
+    print(f"  codesign CPU / the reference Monte Carlo's CPU (same process): {cpu / reference[1]:.1f}")
 
 
 if __name__ == "__main__":
-    cam_mc_speed()
+    reference = cam_mc_speed()
     for name in sys.argv[1:] or ["ye2023", "nano-hummingbird", "sjtu2022"]:
         try:
-            one(name)
+            one(name, reference)
         except Exception as exc:  # report and go on to the next problem
             print(f"{name}: FAILED: {type(exc).__name__}: {exc}")

@@ -26,3 +26,23 @@ def test_codesign_is_never_worse_than_its_sequential_warm_start():
     se = np.sqrt(0.25 / 1000)
     assert fresh["codesign"].value >= fresh["sequential"].value - 2 * se
     assert p95["codesign"] <= p95["sequential"] * 1.02
+
+
+def test_profile_check_on_the_fine_grid_catches_a_dip_between_coarse_samples():
+    # the coarse NLP holds the radius of curvature at PROFILE_SAMPLES angles; the
+    # fine check must see a dip of the outline between them
+    from optdesign.codesign.nlp import PROFILE_SAMPLES, profile_holds
+    from optdesign.geometry.support import FourierSupport
+
+    pr = load_problem(PROBLEMS / "ye2023.yaml", {})
+    design = Design(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)
+    assert profile_holds(pr, FourierSupport.circle(1.2, 6), design)
+    # h = 1.2 + b sin(K phi), K = PROFILE_SAMPLES / 2: h + h'' = 1.2 - 1.0 sin(K phi) is
+    # 1.2 at every coarse sample and 0.2 (< 0.3) between them
+    K = PROFILE_SAMPLES // 2
+    b = np.zeros(K + 1)
+    b[K] = 1.0 / (K * K - 1)
+    ripple = FourierSupport(np.r_[1.2, np.zeros(K)], b)
+    coarse = np.linspace(0, 2 * np.pi, PROFILE_SAMPLES, endpoint=False)
+    assert np.min(ripple.at(coarse).h + ripple.at(coarse).d2h) > 1.19
+    assert not profile_holds(pr, ripple, design)
