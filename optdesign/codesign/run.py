@@ -68,6 +68,10 @@ def _judged_route(problem, name, design, profile, samples) -> Route:
 # 88.30 %, p95 49.73 um in 13 s; 180 nodes 88.50 %, 49.71 um in 6 s. The
 # judge (forward simulator, Monte Carlo) stays at 360 crank angles.
 CAM_NODES = 180
+# The co-design NLP converges in 160-520 iterations where it has a feasible
+# point (ye2023, nano-hummingbird); sjtu2022's back-offs do not fit its band
+# and it ran to 1 500 (60-80 s) before the stage kept the sequential route.
+NLP_MAX_ITER = 800
 
 
 def cam_for(problem: Problem, design: Design, nodes: int | None = None) -> tuple[Design, FourierSupport]:
@@ -146,8 +150,8 @@ def _solve_nlp(problem: Problem, warm: Design, profile: FourierSupport, samples=
     fails the fine check is solved again on the cam transcription's grid."""
     nl = codesign_nlp.build(problem, warm, profile, samples=samples)
     # expanded (SX) graph: 2.4x faster iterations at 72 nodes; adaptive barrier: 143 instead of 569 iterations on ye2023
-    sol = nl.opti.run(verbose=current().verbose, max_iter=problem.solver.max_iter * 5, tol=1e-5, expand=True,
-                      mu_strategy="adaptive")
+    sol = nl.opti.run(verbose=current().verbose, max_iter=min(problem.solver.max_iter * 5, NLP_MAX_ITER), tol=1e-5,
+                      expand=True, mu_strategy="adaptive")
     cv = np.asarray(sol.value(nl.c), float).ravel()
     prof = FourierSupport(cv[: nl.K + 1], np.concatenate([[0.0], cv[nl.K + 1 :]]))
     if samples is None and sol.success:
