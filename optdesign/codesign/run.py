@@ -62,8 +62,9 @@ def _judged_route(problem, name, design, profile, samples) -> Route:
     return Route(name, design, profile, 1e3 * k.stuck_slack_peak, float(np.degrees(k.stroke_left)), mc)
 
 
-# The stage's own cam transcriptions (when run-all's cam stage has not made
-# them): at most this many crank nodes. Measured on ye2023's robust geometry
+# The article route's cam (when run-all's cam stage has not made it): at most
+# this many crank nodes (the sequential route, the co-design's reference and
+# warm start, keeps the cam stage's cam.nodes). Measured on ye2023's robust geometry
 # (cam Monte Carlo, 2 000 builds, the same part errors): 360 nodes give yield
 # 88.30 %, p95 49.73 um in 13 s; 180 nodes 88.50 %, 49.71 um in 6 s. The
 # judge (forward simulator, Monte Carlo) stays at 360 crank angles.
@@ -104,7 +105,9 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
     if robust_design is None and sequential is None:
         robust_design = _robust_geometry(problem)
     t1 = time.perf_counter()
-    seq_design, seq_profile = sequential if sequential is not None else cam_for(problem, robust_design)
+    # the sequential route is the cam stage's own cam (at cam.nodes): the reference the co-design is judged against
+    seq_design, seq_profile = (sequential if sequential is not None
+                               else cam_for(problem, robust_design, problem.cam.nodes))
     sequential = _judged_route(problem, "sequential", seq_design, seq_profile, n)
     t2 = time.perf_counter()
 
