@@ -41,6 +41,7 @@ CLEARANCE = 0.1  # mm between the cam's envelope and the bearing (as cam.run)
 SHARED = ("r0", "r3")  # the bearing: one part for both loops
 # The profile's shape (curvature, envelope) is held at PROFILE_SAMPLES normal
 # angles, with the radius of curvature backed off by COARSE_ROC_MARGIN, and
+# the inner envelope by COARSE_INNER_MARGIN, and
 # the answer is checked at CHECK_SAMPLES (profile_holds); where it fails the
 # stage solves again at FINE_SAMPLES (the cam transcription's grid). On
 # ye2023: 720 samples (30 000 Jacobian entries, most of the KKT system) take
@@ -48,6 +49,7 @@ SHARED = ("r0", "r3")  # the bearing: one part for both loops
 # 24.58 um (Monte Carlo, 2 000 builds).
 PROFILE_SAMPLES = 180
 COARSE_ROC_MARGIN = 1.02
+COARSE_INNER_MARGIN = 1.0005  # nano-hummingbird's inner envelope dipped 3e-5 (relative) between 180 samples
 FINE_SAMPLES = 720
 CHECK_SAMPLES = 7200
 
@@ -141,7 +143,8 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
     margin = 1.001 if n_phi >= FINE_SAMPLES else COARSE_ROC_MARGIN  # room for the outline between the samples
     opti.constrain("radius_of_curvature", ca.mtimes(H0 + H2, c), lower=margin * roc, scale=0.1)
     h, dh = ca.mtimes(H0, c), ca.mtimes(H1, c)
-    opti.constrain("envelope_inner", h - 0.5 * r1, lower=0.0, scale=0.1)
+    inner = 1.0 if n_phi >= FINE_SAMPLES else COARSE_INNER_MARGIN  # h dips between the samples too
+    opti.constrain("envelope_inner", h - 0.5 * inner * r1, lower=0.0, scale=0.1)
     reach = d - r0 - r3 - CLEARANCE
     opti.constrain("envelope_outer", (0.995 * reach) ** 2 - (h**2 + dh**2), lower=0.0, scale=0.1)
 
