@@ -69,7 +69,7 @@ def _judged_route(problem, name, design, profile, samples) -> Route:
 # 88.30 %, p95 49.73 um in 13 s; 180 nodes 88.50 %, 49.71 um in 6 s. The
 # judge (forward simulator, Monte Carlo) stays at 360 crank angles.
 CAM_NODES = 180
-# The co-design NLP converges in 160-520 iterations where it has a feasible
+# The co-design NLP converges in 160-600 iterations where it has a feasible
 # point (ye2023, nano-hummingbird); sjtu2022's back-offs do not fit its band
 # and it ran to 1 500 (60-80 s) before the stage kept the sequential route.
 NLP_MAX_ITER = 800
