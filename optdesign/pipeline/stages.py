@@ -177,19 +177,11 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
     ``article`` in place of True: (design with its cam's best L, profile) when
     that cam is already made (run-all's cam step), so no cam is made twice."""
     from ..codesign import codesign as run_codesign
-    from ..codesign.run import _judged_route as judged_route  # the routes' one judge (cam Monte Carlo)
 
     if robust_design is None and sequential is None and upstream is not None:
         robust_design = design_for(problem, "robust", upstream)
-    made = isinstance(article, tuple)
-    result = run_codesign(problem, robust_design=robust_design, samples=samples, article=article is True,
-                          sequential=sequential)
-    if made:
-        try:
-            result.article = judged_route(problem, "article", *article, samples or problem.robust.samples)
-        except ValueError:  # the forward simulator cannot run it: no article route, as codesign says then
-            result.article = None
-    return result
+    return run_codesign(problem, robust_design=robust_design, samples=samples, article=article,
+                        sequential=sequential)
 
 
 def made_cam(cam: "CamResult | None") -> tuple | None:
