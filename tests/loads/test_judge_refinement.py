@@ -1,5 +1,5 @@
 """Where the loads judge disagrees, the stage solves again at more nodes
-(docs/notes-loads2.md): the O(h^4) transcription's error, not the limits, moves."""
+(docs/methods.md (Loads)): the O(h^4) transcription's error, not the limits, moves."""
 
 from pathlib import Path
 from types import SimpleNamespace
