@@ -26,13 +26,12 @@ def record(result: CodesignResult) -> dict:
         **c,
         "fell_back_to_sequential": result.fell_back,
         "two_bodies": result.two_bodies,
-        "nlp": result.nlp,
+        "nlp": {k: v for k, v in result.nlp.items() if k != "time_s"},  # no clocks: two runs, the same bytes
         "judged_by": (f"cam Monte Carlo: {result.codesign.mc.samples} builds, forward simulator at 360 crank angles, "
                       f"parts {tol.parts}, assembly {tol.assembly}, {tol.distribution} errors"),
         "tolerances": tol.model_dump(by_alias=True),
         "sequential": result.sequential.record(),
         "article": result.article.record() if result.article else None,
-        "timings_s": result.timings,
     }
 
 

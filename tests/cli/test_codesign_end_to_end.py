@@ -38,6 +38,18 @@ def test_codesign_writes_its_folder_and_is_never_worse_than_the_sequential_route
                                                     "profile.svg", "sequential"]
     rec = json.loads((out / "codesign.json").read_text())
     y, seq = rec["yield"], rec["sequential"]
+
+    def keys(node):  # every key of the record, nested
+        if isinstance(node, dict):
+            for k, v in node.items():
+                yield k
+                yield from keys(v)
+        elif isinstance(node, list):
+            for v in node:
+                yield from keys(v)
+
+    # No clock in the record: two runs give the same bytes (solver times go to stdout only).
+    assert not [k for k in keys(rec) if "time" in k], [k for k in keys(rec) if "time" in k]
     assert y["samples"] == 200 and seq["yield"]["samples"] == 200
     # The one line says what codesign.json says, and where.
     assert re.fullmatch(rf"ye-codesign codesign: yield {100 * y['yield']:.2f} % .* p95 stuck/slack "
