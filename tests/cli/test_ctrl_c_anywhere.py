@@ -1,18 +1,12 @@
 """Ctrl-C at any moment of loads, yield, cam, animate and run-all: exit 130,
 one line, nothing new on disk (issue 16, defect 4). Real processes and signals."""
 
-import os
 import shutil
-import signal
-import subprocess
-import sys
-import time
 
 import pytest
 
-from tests.conftest import PROBLEMS, ROOT
-
-SOLVING = "iter    objective"  # IPOPT's iteration header (shown with -v)
+from tests.cli.test_signals import interrupt_mid_solve
+from tests.conftest import PROBLEMS
 
 
 def command(name, tmp_path):
@@ -30,20 +24,7 @@ def command(name, tmp_path):
 
 def interrupt(args, after_s, timeout=300):
     """Start `optdesign -v ARGS`; SIGINT ``after_s`` past IPOPT's first iteration header: (rc, stderr)."""
-    p = subprocess.Popen([sys.executable, "-u", "-m", "optdesign", "-v", *args], cwd=ROOT,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        for line in p.stdout:
-            if SOLVING in line:
-                time.sleep(after_s)
-                p.send_signal(signal.SIGINT)
-                break
-        p.stdout.read()
-        err = p.stderr.read()
-        return p.wait(timeout=timeout), err
-    finally:
-        if p.poll() is None:
-            os.kill(p.pid, signal.SIGKILL)
+    return interrupt_mid_solve(args, timeout=timeout, after_s=after_s)
 
 
 @pytest.mark.slow

@@ -20,14 +20,14 @@ def slow_problem(folder, name):
     return problem_file(folder, name, **{"solver.nodes": 600, "solver.starts": 8, "solver.max_iter": 3000})
 
 
-def interrupt_mid_solve(args, timeout=120):
+def interrupt_mid_solve(args, timeout=120, after_s=0.2):
     """Start `optdesign -v ARGS`, send SIGINT once IPOPT iterates; (rc, stderr)."""
     p = subprocess.Popen([sys.executable, "-u", "-m", "optdesign.cli", "-v", *args], cwd=ROOT,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         for line in p.stdout:
             if SOLVING in line:
-                time.sleep(0.2)  # inside the first solve, which lasts about a second
+                time.sleep(after_s)  # by default inside the first solve, which lasts about a second
                 p.send_signal(signal.SIGINT)
                 break
         p.stdout.read()
