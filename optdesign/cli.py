@@ -354,13 +354,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     from .options import Options, using
-    from .output import COMMITTED, caused_by_interrupt
+    from .output import COMMITTED, INTERRUPTS, caused_by_interrupt, interrupts_noted
 
     args = build_parser().parse_args(argv)
     COMMITTED.clear()  # what this command commits (an interrupt's message lists it)
     try:
-        with using(Options(verbose=args.verbose, progress=True)):
-            return args.run(args)
+        with using(Options(verbose=args.verbose, progress=True)), interrupts_noted():
+            code = args.run(args)
+        return _interrupted() if INTERRUPTS else code  # a Ctrl-C some library caught
     except (UserError, SolveFailed, GeometryError) as exc:
         text = _named(args, exc)
         print(f"optdesign: error: {_relaxing(text) if isinstance(exc, SolveFailed) else text}", file=sys.stderr)

@@ -152,8 +152,9 @@ class OutputDir:
     # --- closing: commit or discard ----------------------------------------
 
     def __exit__(self, exc_type, exc, tb):
+        swallowed = bool(INTERRUPTS) and not isinstance(exc, KeyboardInterrupt)  # a Ctrl-C a library caught
         try:
-            if exc_type is None or self.failed:
+            if not swallowed and (exc_type is None or self.failed):
                 with _no_interrupts(self.target):
                     self._commit()
         except OSError as err:
@@ -165,6 +166,8 @@ class OutputDir:
                 self._unmake()
         if isinstance(exc, OSError) and self._ours(exc.filename):
             raise self._write_error(exc) from None  # a full disk, say: one line, exit 2
+        if swallowed:
+            raise KeyboardInterrupt
         return False
 
     def _ours(self, filename) -> bool:
@@ -344,6 +347,31 @@ class InterruptedAfterCommit(KeyboardInterrupt):
 
 # Every folder this process committed, in order: what an interrupt leaves on disk.
 COMMITTED: list[Path] = []
+
+# The SIGINTs of the run under ``interrupts_noted``. A library may catch the
+# KeyboardInterrupt (CasADi turns one raised inside a Function call into a
+# RuntimeError, which a caller can take for a failed evaluation); noted here,
+# it still stops the run: no folder is committed once one is noted.
+INTERRUPTS: list[int] = []
+
+
+@contextmanager
+def interrupts_noted():
+    """A command's whole run: each SIGINT is noted, then raised as KeyboardInterrupt."""
+    INTERRUPTS.clear()
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def note(signum, frame):
+        INTERRUPTS.append(signum)
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGINT, note)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 @contextmanager

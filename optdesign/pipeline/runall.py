@@ -170,10 +170,11 @@ def _worker_start() -> None:
 
 def _worker_task(path, results_root, stage_names, opts: options.Options):
     """One problem in a worker: (lines, error, folders committed)."""
-    signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
-        with options.using(opts):
+        with options.using(opts), output.interrupts_noted():
             lines, exc = _one(path, results_root, steps_named(stage_names))
+        if output.INTERRUPTS:  # a Ctrl-C some library caught: this problem committed nothing
+            raise KeyboardInterrupt
         return lines, exc, [str(p) for p in output.COMMITTED]
     except SystemError as err:  # its cause would not survive the pickle back to the parent
         if output.caused_by_interrupt(err):

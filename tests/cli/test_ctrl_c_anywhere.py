@@ -15,7 +15,7 @@ def command(name, tmp_path):
     out = ["-o", str(tmp_path / "out")]
     return {
         "loads": ["loads", str(f), *out],
-        "yield": ["yield", str(f), "--design", "optimum", "--samples", "2000", *out],
+        "yield": ["yield", str(f), "--design", "optimum", "--samples", "200000", *out],  # still running 2.5 s in
         "cam": ["cam", str(f), *out],
         "animate": ["animate", str(f), "--roller", "cam", *out],
         "run-all": ["run-all", str(tmp_path), "--results", str(tmp_path / "out")],
