@@ -10,9 +10,9 @@ from optdesign.codesign import CodesignResult, Route
 from optdesign.design.yield_ import cam_monte_carlo
 from optdesign.geometry.support import FourierSupport
 from optdesign.model import Design
+from optdesign.output import OutputDir
 from optdesign.problem.load import parse_problem
 from optdesign.report.codesign_report import write_codesign
-from optdesign.report.output import OutputDir
 from tests.conftest import TABLE2
 
 A = np.array([1.2, -0.03, 0.012, 0.05, -0.01, -0.0015, -0.001])
