@@ -5,17 +5,18 @@ side, crossed strand, and the part wound on the roller), both rollers (circles
 or cams) and both wings, frame by frame. Every pose comes from the closure
 code: model.closure.drive_loop for circular rollers, cam.simulate.solve_taut
 (the cam closure) for cams; nothing here re-derives a tangent. Plain Figure
-objects and matplotlib's Pillow writer: the same input gives the same bytes.
+objects drawn once; each frame redraws only what moves (blitting), and Pillow
+writes the GIF: the same input gives the same bytes.
 """
 
 from dataclasses import dataclass
 
 import numpy as np
 from matplotlib import cm
-from matplotlib.animation import PillowWriter
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import Normalize
 from matplotlib.patches import Circle
+from PIL import Image
 
 from ..cam.simulate import simulate_cam, solve_taut
 from ..geometry.support import FourierSupport
@@ -132,6 +133,17 @@ class MechanismPlot:
         self.label = ax.set_title("", fontsize=9, family="monospace")
         self.wing_label = wing_ax.set_title("", fontsize=9, family="monospace")
 
+    def moving(self) -> list:
+        """The artists that draw_frame moves (everything else is drawn once),
+        in the order a full draw paints them: by zorder, then as added."""
+        per_side = [self.spars, self.rollers, self.anchors, self.strings, self.wings]
+        mine = {id(a) for a in [self.arm, self.bearing, *(a[s] for a in per_side for s in SIDES)]}
+        out = []
+        for ax, title in ((self.ax, self.label), (self.wing_ax, self.wing_label)):
+            kids = [a for a in ax.get_children() if id(a) in mine]
+            out += sorted(kids, key=lambda a: a.get_zorder()) + [title]
+        return out
+
     def draw_frame(self, i: int) -> None:
         f, d = self.f, self.f.design.d
         a = f.alpha[i]
@@ -176,9 +188,20 @@ def write_animation(path, f: MechanismFrames, title: str, tension=None) -> int:
     plot = MechanismPlot(ax, wing_ax, f, tension)
     if plot.norm is not None:
         fig.colorbar(cm.ScalarMappable(norm=plot.norm, cmap="viridis"), ax=ax, label="string tension [N]", shrink=0.8)
-    writer = PillowWriter(fps=FPS)
-    with writer.saving(fig, str(path), DPI):
-        for i in range(f.alpha.size):
-            plot.draw_frame(i)
-            writer.grab_frame()
+    fig.set_dpi(DPI)
+    moving = plot.moving()
+    for a in moving:
+        a.set_animated(True)  # left out of the still picture
+    canvas = fig.canvas
+    canvas.draw()
+    still = canvas.copy_from_bbox(fig.bbox)
+    frames = []
+    for i in range(f.alpha.size):
+        plot.draw_frame(i)
+        canvas.restore_region(still)
+        for a in moving:
+            fig.draw_artist(a)
+        rgba = Image.frombuffer("RGBA", canvas.get_width_height(), bytes(canvas.buffer_rgba()), "raw", "RGBA", 0, 1)
+        frames.append(rgba.convert("RGB"))
+    frames[0].save(str(path), format="GIF", save_all=True, append_images=frames[1:], duration=int(1000 / FPS), loop=0)
     return f.alpha.size
