@@ -18,6 +18,10 @@ PROBLEMS = ROOT / "problems"
 # Table 2 of Ye et al. 2023, with the string length of its Section 4.
 TABLE2 = dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)
 
+# Monte Carlo builds of a test variant (the shipped files: 20000; the robust
+# search judges its rounds on a quarter, at least 1000).
+TEST_SAMPLES = 4000
+
 # The cam of a quick ye2023 variant: a small transcription and march.
 FAST_CAM = {"cam.nodes": 72, "cam.harmonics": 3, "cam.march_steps": 90}
 
@@ -25,7 +29,7 @@ FAST_CAM = {"cam.nodes": 72, "cam.harmonics": 3, "cam.march_steps": 90}
 # The session's expensive results: under pytest-xdist (make test, make quick:
 # -n 2 --dist loadgroup) every test that reads them runs on one worker, so
 # they are computed once, not once per worker.
-SHARED = {"ye_fast", "run_all_folder", "optimized", "record"}
+SHARED = {"ye_fast", "run_all_folder", "record"}
 
 
 def pytest_configure(config):
@@ -39,12 +43,15 @@ def pytest_collection_modifyitems(items):
 
 
 def problem_file(folder, name="ye-fast", base="ye2023.yaml", **changes) -> Path:
-    """Write FOLDER/NAME.yaml: problems/BASE renamed NAME, two starts, and
-    ``changes`` by dotted path (``**{"cam.nodes": 72}``; a missing section is
-    made). The one way tests write a variant of a problem file."""
+    """Write FOLDER/NAME.yaml: problems/BASE renamed NAME, two starts, a
+    Monte Carlo of TEST_SAMPLES builds, and ``changes`` by dotted path
+    (``**{"cam.nodes": 72}``; a missing section is made). The one way tests
+    write a variant of a problem file."""
     data = yaml.safe_load((PROBLEMS / base).read_text())
     data["name"] = name
     data.setdefault("solver", {})["starts"] = 2
+    if "tolerances" in data:
+        data["tolerances"]["samples"] = TEST_SAMPLES
     for path, value in changes.items():
         node = data
         *parents, last = path.split(".")

@@ -1,12 +1,13 @@
 import json
 import re
+import shutil
 import subprocess
 import sys
 
 import pytest
 
 from optdesign.cli import main
-from tests.conftest import PROBLEMS, assert_same_outputs, problem_file  # noqa: F401 (problem_file: imported from here too)
+from tests.conftest import PROBLEMS, TEST_SAMPLES, assert_same_outputs, problem_file  # noqa: F401 (problem_file: imported from here too)
 
 
 @pytest.fixture(scope="module")
@@ -15,16 +16,6 @@ def record(ye_fast):
     from optdesign.report.design_report import design_record
 
     return json.loads(json.dumps(design_record(ye_fast[1]), default=lambda a: a.tolist()))
-
-
-@pytest.fixture(scope="module")
-def optimized(tmp_path_factory, ye_fast):
-    """A real `optimize` run of ye-fast (its PDFs drawn): for the slow tests."""
-    tmp = tmp_path_factory.mktemp("opt")
-    f = tmp / "ye-fast.yaml"
-    f.write_bytes(ye_fast[0].read_bytes())
-    assert main(["optimize", str(f), "--results", str(tmp / "results")]) == 0
-    return tmp, f, tmp / "results" / "ye-fast"
 
 
 def test_optimize_writes_the_design_record(record):
@@ -42,8 +33,8 @@ def test_optimize_writes_the_design_record(record):
 
 
 @pytest.mark.slow
-def test_optimize_writes_report_regions_and_kinematics(optimized):
-    _, _, out = optimized
+def test_optimize_writes_report_regions_and_kinematics(run_all_folder):
+    _, out, _ = run_all_folder  # run-all's optimize step: the optimize command's writer (below: its bytes)
     names = {p.name for p in out.iterdir()}
     assert {"design.json", "tradeoff.csv", "report.pdf", "kinematics.csv", "kinematics.pdf", "summary.json", "figure5_replica.pdf",
             "region_r1_r3.pdf", "region_r0_r1.pdf", "region_r0_d.pdf", "baseline"} <= names
@@ -61,7 +52,7 @@ def test_optimize_writes_the_robust_design_and_its_tradeoff(record, ye_fast):
 
     rob = record["robust"]
     assert rob["success"] is True and rob["yield"]["yield"] >= rob["target_yield"] == 0.95
-    assert rob["yield"]["samples"] == 20000 and rob["backoff_k"] > 0
+    assert rob["yield"]["samples"] == TEST_SAMPLES and rob["backoff_k"] > 0
     assert rob["nominal_optimum_yield"]["yield"] < 0.5 < rob["baseline_yield"]["yield"] < rob["yield"]["yield"]
     cols = tradeoff_columns(ye_fast[1].robust)  # what tradeoff.csv holds, one row per target
     rows = [dict(zip(cols, map(float, row))) for row in zip(*cols.values())]
@@ -74,11 +65,14 @@ def test_optimize_writes_the_robust_design_and_its_tradeoff(record, ye_fast):
 
 
 @pytest.mark.slow
-def test_two_runs_give_identical_bytes_and_a_success_clears_a_stale_failure(optimized, tmp_path):
-    _, f, out = optimized
-    (tmp_path / "ye-fast").mkdir()
+def test_two_runs_give_identical_bytes_and_a_success_clears_a_stale_failure(run_all_folder, tmp_path):
+    """A second run (the optimize command over the session's run-all folder)
+    rewrites optimize's files byte for byte, keeps cam-*/ and loads-*/ as
+    they were, and a success clears the failure.json of a failed run."""
+    problems, out, _ = run_all_folder
+    shutil.copytree(out, tmp_path / "ye-fast")
     (tmp_path / "ye-fast" / "failure.json").write_text("{}\n")  # what a failed run left
-    assert main(["optimize", str(f), "--results", str(tmp_path)]) == 0
+    assert main(["optimize", str(problems / "ye-fast.yaml"), "--results", str(tmp_path)]) == 0
     assert not (tmp_path / "ye-fast" / "failure.json").exists()
     assert_same_outputs(out, tmp_path / "ye-fast")
 
