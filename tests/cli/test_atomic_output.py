@@ -104,7 +104,7 @@ def test_a_failure_record_is_committed_over_the_old_set(tmp_path):
     assert json.loads((target / "failure.json").read_text()) == {"run": 2}
 
 
-STAGES = ["--stages", "optimize,cam,loads"]  # the co-design (minutes) is not what this is about
+STAGES = ["--stages", "optimize,cam"]  # the design and its cam: what must not mix (loads, co-design: their own tests)
 
 
 @pytest.mark.slow

@@ -1,5 +1,13 @@
 """Ctrl-C at any moment of loads, yield, cam, animate and run-all: exit 130,
-one line, nothing new on disk (issue 16, defect 4). Real processes and signals."""
+one line, nothing new on disk (issue 16, defect 4). Real processes and signals.
+
+The moments, past IPOPT's first iteration header: 0.05 s (inside the first
+solve), 0.6 s (a later solve) and 2.5 s (the judging, Monte Carlo, frames or
+plots after it). Every command is interrupted at 2.5 s, where each does
+different work; the first solve, where every command is inside the one Ctrl-C
+guard of solvers/, at 0.05 s for loads and run-all (the run-all that once
+exited 0) and at 0.6 s for yield and cam. The guard inside a solve,
+in-process: tests/solvers/test_solver_path.py."""
 
 import shutil
 
@@ -27,9 +35,12 @@ def interrupt(args, after_s, timeout=300):
     return interrupt_mid_solve(args, timeout=timeout, after_s=after_s)
 
 
+MOMENTS = [("loads", 0.05), ("loads", 2.5), ("yield", 0.6), ("yield", 2.5), ("cam", 0.6), ("cam", 2.5),
+           ("animate", 2.5), ("run-all", 0.05), ("run-all", 2.5)]
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("after_s", [0.05, 0.6, 2.5])
-@pytest.mark.parametrize("name", ["loads", "yield", "cam", "animate", "run-all"])
+@pytest.mark.parametrize(("name", "after_s"), MOMENTS)
 def test_ctrl_c_gives_exit_130_one_line_and_nothing_new(tmp_path, name, after_s):
     args = command(name, tmp_path)
     rc, err = interrupt(args, after_s)
