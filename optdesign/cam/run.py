@@ -79,12 +79,12 @@ class CamOutcome:
                               "(cam.waveform_tolerance_deg or --waveform-tolerance)")
 
 
-def run_cam(problem: Problem, design: Design, spec: CamSpec, verbose=False,
+def run_cam(problem: Problem, design: Design, spec: CamSpec,
             waveform_tolerance_deg: float | None = None) -> CamOutcome:
     """Transcription, march and circle, each judged by the forward simulator.
     Under a prescribed waveform, also its tracking error, against
     ``waveform_tolerance_deg`` (default: the problem's cam.waveform_tolerance_deg)."""
-    sol = synthesise(design, spec, verbose=verbose, max_iter=problem.solver.max_iter * 5)
+    sol = synthesise(design, spec, max_iter=problem.solver.max_iter * 5)
     if not sol.success:
         raise SolveFailed(f"{problem.name}: the cam transcription did not converge "
                           f"(IPOPT {sol.exit_status}){what_broke(sol.violations)}")

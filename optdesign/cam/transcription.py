@@ -84,7 +84,7 @@ def basis(order: int, phi, derivative: int = 0) -> np.ndarray:
     return np.hstack([const, dcos(kp) * scale, dsin(kp) * scale])
 
 
-def synthesise(design: Design, spec: CamSpec, verbose=False, max_iter=500) -> CamSolution:
+def synthesise(design: Design, spec: CamSpec, max_iter=500) -> CamSolution:
     N, K = spec.nodes, spec.harmonics
     if N % 2 or N < 16:
         raise ValueError(f"nodes must be even and >= 16, got {N}")
@@ -160,7 +160,7 @@ def synthesise(design: Design, spec: CamSpec, verbose=False, max_iter=500) -> Ca
     off_circle = ca.sumsqr(ca.mtimes(H0[free], c) - r1) / max(int(free.sum()), 1)
     opti.minimize(z / 100.0 + spec.smoothing * smooth / r1**2 + spec.roundness * off_circle / r1**2)
 
-    sol = opti.run(verbose=verbose, max_iter=max_iter, tol=spec.tolerance, expand=EXPAND)
+    sol = opti.run(max_iter=max_iter, tol=spec.tolerance, expand=EXPAND)
     cv = np.asarray(sol.value(c), dtype=float).ravel()
     profile = FourierSupport(cv[: K + 1], np.concatenate([[0.0], cv[K + 1 :]]))
     Xv = np.asarray(sol.value(X), dtype=float).reshape(3, N)

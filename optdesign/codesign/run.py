@@ -16,7 +16,6 @@ from ..design.yield_ import CamYield, cam_monte_carlo
 from ..errors import SolveFailed
 from ..geometry.support import FourierSupport
 from ..model import Design
-from ..options import current
 from ..problem.schema import Problem
 from . import nlp as codesign_nlp
 
@@ -79,7 +78,7 @@ def cam_for(problem: Problem, design: Design, nodes: int | None = None) -> tuple
     """The cam stage's transcription for ``design`` (its best assembly as L),
     at ``nodes`` (default: cam.nodes, at most CAM_NODES)."""
     spec = cam_spec(problem, design, nodes or min(problem.cam.nodes, CAM_NODES))
-    sol = synthesise(design, spec, verbose=current().verbose, max_iter=problem.solver.max_iter * 5)
+    sol = synthesise(design, spec, max_iter=problem.solver.max_iter * 5)
     if not sol.success:
         raise SolveFailed(f"{problem.name}: the cam transcription did not converge (IPOPT {sol.exit_status})")
     return design.with_(L=best_length(sol.profile, design)), sol.profile
@@ -153,7 +152,7 @@ def _solve_nlp(problem: Problem, warm: Design, profile: FourierSupport, samples=
     fails the fine check is solved again on the cam transcription's grid."""
     nl = codesign_nlp.build(problem, warm, profile, samples=samples)
     # expanded (SX) graph: 2.4x faster iterations at 72 nodes; adaptive barrier: 143 instead of 569 iterations on ye2023
-    sol = nl.opti.run(verbose=current().verbose, max_iter=min(problem.solver.max_iter * 5, NLP_MAX_ITER), tol=1e-5,
+    sol = nl.opti.run(max_iter=min(problem.solver.max_iter * 5, NLP_MAX_ITER), tol=1e-5,
                       expand=True, mu_strategy="adaptive")
     cv = np.asarray(sol.value(nl.c), float).ravel()
     prof = FourierSupport(cv[: nl.K + 1], np.concatenate([[0.0], cv[nl.K + 1 :]]))
@@ -168,7 +167,7 @@ def _robust_geometry(problem: Problem) -> Design:
     result = design_search(problem)
     if not result.success:
         raise SolveFailed(f"{problem.name}: no optimum: {result.message}")
-    found = robust_search(problem, result.design, verbose=current().verbose)
+    found = robust_search(problem, result.design)
     if not found.success:
         raise SolveFailed(f"{problem.name}: no robust design: {found.message}")
     return found.point.design

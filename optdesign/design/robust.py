@@ -73,8 +73,8 @@ class RobustSearch:
     """The back-off NLP, built once; robust optima by k, each judged by a
     quick Monte Carlo and kept, so several targets share the work."""
 
-    def __init__(self, problem: Problem, nominal: Design, verbose=False):
-        self.problem, self.nominal, self.verbose = problem, nominal, verbose
+    def __init__(self, problem: Problem, nominal: Design):
+        self.problem, self.nominal = problem, nominal
         row = get_objective(problem.objective, "optimize")
         self.objective = row.searched_as or row.name  # the robust NLP optimises what the search does
         self.nlp = build(problem, self.objective, nlp_string_length(problem), robust=True)
@@ -129,7 +129,7 @@ class RobustSearch:
         """Best exact-feasible optimum at back-offs ``ks`` over ``starts``, or None."""
         self.nlp.opti.set_value(self.nlp.backoff, ks)
         points = [{n: getattr(s, n) for n in VARIABLES} for s in starts]
-        found = multi_start(self.problem, self.nlp, self.objective, points, self.verbose)
+        found = multi_start(self.problem, self.nlp, self.objective, points)
         self.iterations += found.iterations
         return (found.best.design, found.best.value) if found.best else None
 
@@ -184,13 +184,13 @@ class RobustSearch:
         return sorted((q for q in self.points.values() if q is not None), key=lambda q: q.k)
 
 
-def robust_search(problem: Problem, nominal: Design, target: float | None = None, verbose=False,
+def robust_search(problem: Problem, nominal: Design, target: float | None = None,
                   searcher: RobustSearch | None = None) -> Robust:
     """The robust design at ``target`` (default tolerances.yield): the smallest
     back-off whose optimum's Monte Carlo yield, on every sample, meets it."""
     tol = problem.tolerances
     target = tol.target_yield if target is None else target
-    rs = searcher or RobustSearch(problem, nominal, verbose)
+    rs = searcher or RobustSearch(problem, nominal)
     for _ in range(MAX_ROUNDS):
         point, k = rs.smallest_k(target)
         if point is None:
@@ -240,8 +240,8 @@ class Robustness:
     free: dict  # constraint -> the fixed k of a free back-off
 
 
-def robustness(problem: Problem, nominal: Design, verbose=False, progress=iter) -> Robustness:
-    rs = RobustSearch(problem, nominal, verbose)
+def robustness(problem: Problem, nominal: Design, progress=iter) -> Robustness:
+    rs = RobustSearch(problem, nominal)
     found = robust_search(problem, nominal, searcher=rs)
     curve = tradeoff(rs, progress=progress)
     return Robustness(found, curve, monte_carlo(problem, baseline_design(problem)),

@@ -12,9 +12,9 @@ from .objectives import objective as get_objective
 from .objectives import objective_value
 
 
-def solve_from(problem: Problem, nlp: DesignNLP, start: dict, verbose=False) -> tuple[OptiSolution, Design | None]:
+def solve_from(problem: Problem, nlp: DesignNLP, start: dict) -> tuple[OptiSolution, Design | None]:
     nlp.start_from(start)
-    sol = nlp.opti.run(verbose=verbose, max_iter=problem.solver.max_iter)
+    sol = nlp.opti.run(max_iter=problem.solver.max_iter)
     x = {n: float(sol.value(nlp.x[n])) for n in VARIABLES}
     return sol, design_from(problem, x)
 
@@ -39,7 +39,7 @@ class MultiStart:
     last_failed: OptiSolution | None = None  # the last start IPOPT did not solve
 
 
-def multi_start(problem: Problem, nlp: DesignNLP, objective: str, points, verbose=False) -> MultiStart:
+def multi_start(problem: Problem, nlp: DesignNLP, objective: str, points) -> MultiStart:
     """Solve ``nlp`` from each start in ``points`` (dicts r0, r1, r3, d); keep
     the best optimum the exact model judges feasible. An optimum the model
     cannot simulate (GeometryError: beyond its validity) or that breaks a
@@ -47,7 +47,7 @@ def multi_start(problem: Problem, nlp: DesignNLP, objective: str, points, verbos
     row = get_objective(objective)
     out = MultiStart()
     for start in points:
-        sol, design = solve_from(problem, nlp, start, verbose)
+        sol, design = solve_from(problem, nlp, start)
         out.tried += 1
         out.iterations += sol.iterations
         out.time_s += sol.time_s
@@ -68,14 +68,14 @@ def multi_start(problem: Problem, nlp: DesignNLP, objective: str, points, verbos
     return out
 
 
-def search(problem: Problem, objective: str | None = None, progress=iter, verbose=False) -> SolveResult:
+def search(problem: Problem, objective: str | None = None, progress=iter) -> SolveResult:
     """Best exact-feasible optimum over the starts, or an honest failure."""
     objective = objective or problem.objective
     row = get_objective(objective, "search")
     nlp = build(problem, objective, nlp_string_length(problem))
-    ms = multi_start(problem, nlp, objective, progress(starts(problem)), verbose)
+    ms = multi_start(problem, nlp, objective, progress(starts(problem)))
     if ms.best is None:
-        return diagnose(problem, objective, ms.statuses, ms.iterations, ms.time_s, ms.tried, verbose, ms.last_failed)
+        return diagnose(problem, objective, ms.statuses, ms.iterations, ms.time_s, ms.tried, ms.last_failed)
     best, status = ms.best, ms.best.solution.exit_status
     return SolveResult(
         success=True,
@@ -90,10 +90,10 @@ def search(problem: Problem, objective: str | None = None, progress=iter, verbos
     )
 
 
-def diagnose(problem, objective, statuses, iters, elapsed, tried, verbose=False, last_failed=None) -> SolveResult:
+def diagnose(problem, objective, statuses, iters, elapsed, tried, last_failed=None) -> SolveResult:
     """No start gave a feasible optimum: find the least-violating design."""
     nlp = build(problem, objective, nlp_string_length(problem), elastic=True)
-    sol, design = solve_from(problem, nlp, starts(problem)[0], verbose)
+    sol, design = solve_from(problem, nlp, starts(problem)[0])
     rows = evaluate(problem, design, objective) if design is not None else []
     broken = [r for r in rows if r["violated"]]
     if broken:

@@ -109,7 +109,7 @@ def _transcription(drive: str, N: int) -> ParametricNLP:
     return ParametricNLP("loads_periodic", ca.vec(xs), p, ca.vec(gap / ca.repmat(scale * h, 1, N)), **SOLVE)
 
 
-def collocation(roller, m: LoadModel, nodes: int = 360, x0=None, verbose=False) -> PeriodicState:
+def collocation(roller, m: LoadModel, nodes: int = 360, x0=None) -> PeriodicState:
     """The periodic state: every collocation gap closed (a square system; IPOPT
     with a zero objective). The voltage drive keeps omega above 5 % of its start."""
     N = nodes
@@ -125,7 +125,7 @@ def collocation(roller, m: LoadModel, nodes: int = 360, x0=None, verbose=False) 
         lbx[2] = 0.05 * X0[2].min() / sc[2]
     sol = _transcription(m.drive, N).solve(
         x0=(X0 / sc[:, None]).ravel(order="F"), p=np.concatenate([sc, jk.ravel(order="F"), jm.ravel(order="F"), Pv]),
-        lbx=lbx.ravel(order="F"), verbose=verbose)
+        lbx=lbx.ravel(order="F"))
     Xv = sol.x.reshape(n, N, order="F") * sc[:, None]
     out = np.asarray(loads_node_function(m.drive).map(N)(Xv, jk, Pv)[1], float)
     return PeriodicState(success=sol.success, exit_status=sol.exit_status, iterations=sol.iterations,
@@ -233,9 +233,9 @@ def judge(roller, m: LoadModel, p: PeriodicState, turns: int = 4) -> LoadsJudgem
     )
 
 
-def solve_periodic(roller, m: LoadModel, nodes=360, verbose=False, turns=4):
+def solve_periodic(roller, m: LoadModel, nodes=360, turns=4):
     t0 = time.perf_counter()
-    p = collocation(roller, m, nodes, verbose=verbose)
+    p = collocation(roller, m, nodes)
     j = judge(roller, m, p, turns)
     return p, j, time.perf_counter() - t0
 
@@ -261,11 +261,11 @@ def quasi_static(roller, m: LoadModel, alpha, iters: int = 30):
     return beta, np.asarray(T), np.asarray(tau).ravel()
 
 
-def robust_collocation(roller, m: LoadModel, nodes: int = 360, x0=None, verbose=False, turns: int = 4) -> PeriodicState:
+def robust_collocation(roller, m: LoadModel, nodes: int = 360, x0=None, turns: int = 4) -> PeriodicState:
     """collocation from x0 (or the kinematic start); if IPOPT fails, from the
     ODE's own state after ``turns`` turns from that start (the attracting
     orbit, when damping makes one)."""
-    p = collocation(roller, m, nodes, x0=x0, verbose=verbose)
+    p = collocation(roller, m, nodes, x0=x0)
     if p.success:
         return p
     alpha = crank_grid(nodes)
@@ -274,4 +274,4 @@ def robust_collocation(roller, m: LoadModel, nodes: int = 360, x0=None, verbose=
         res, _ = integrate(roller, m, start, turns, alpha, rtol=1e-6, atol=1e-9)
     except RuntimeError:
         return p
-    return collocation(roller, m, nodes, x0=res.y[: start.size], verbose=verbose)
+    return collocation(roller, m, nodes, x0=res.y[: start.size])

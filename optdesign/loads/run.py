@@ -41,7 +41,7 @@ RESONANCE_BAND = 0.15  # a crank harmonic within 15 % of the mode is near resona
 HARMONICS = 4  # the crank harmonics that count
 
 
-def make_roller(problem: Problem, design: Design, kind: str, verbose=False, where="", cam_outcome=None):
+def make_roller(problem: Problem, design: Design, kind: str, where="", cam_outcome=None):
     """The circle, or the transcription cam that `optdesign cam` designs for
     ``design`` (``cam_outcome``: the cam stage's run_cam result, if at hand)."""
     if kind == "circle":
@@ -56,7 +56,7 @@ def make_roller(problem: Problem, design: Design, kind: str, verbose=False, wher
     from ..cam.simulate import best_length
     from ..cam.transcription import synthesise
 
-    sol = synthesise(design, cam_spec(problem, design, where=where), verbose, problem.solver.max_iter * 5)
+    sol = synthesise(design, cam_spec(problem, design, where=where), max_iter=problem.solver.max_iter * 5)
     if not sol.success:
         raise SolveFailed(f"{problem.name}: the cam transcription did not converge (IPOPT {sol.exit_status})")
     return CamRoller(sol.profile, sol.design, best_length(sol.profile, sol.design))
@@ -254,7 +254,7 @@ def attracted_start(roller, m: LoadModel, nodes: int):
 
 
 def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", nodes=None, x0=None,
-                verbose=False, enforce=True) -> LoadsResult:
+                enforce=True) -> LoadsResult:
     """Collocation, then its judge; a failed solve is SolveFailed. Where the judge
     disagrees (near the string-wing mode the O(h^4) transcription's error grows
     over the judge's turns), the collocation is solved again at twice the nodes,
@@ -270,8 +270,7 @@ def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", no
         x0 = attracted_start(roller, model, nodes)
     p, j = None, None
     for level in range(JUDGE_REFINE + 1):
-        finer = robust_collocation(roller, model, nodes, x0=None if x0 is None else resample(x0, nodes),
-                                   verbose=verbose)
+        finer = robust_collocation(roller, model, nodes, x0=None if x0 is None else resample(x0, nodes))
         if not finer.success:
             if p is not None:  # the refined NLP failed: the coarser, judged answer stands
                 break
@@ -290,28 +289,28 @@ def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", no
 
 
 def loads(problem: Problem, design: Design, which="baseline", roller="circle", frequency=None,
-          voltage=None, verbose=False, where="", cam_outcome=None) -> LoadsResult:
+          voltage=None, where="", cam_outcome=None) -> LoadsResult:
     if frequency is not None and voltage is not None:
         raise UserError("--frequency and --voltage: give one")
     drive = "frequency" if frequency is not None else ("voltage" if voltage is not None else None)
     m = load_model(problem, drive, frequency, voltage)
-    rol = make_roller(problem, design, roller, verbose, where, cam_outcome)
-    return solve_loads(problem, rol, m, which, verbose=verbose)
+    rol = make_roller(problem, design, roller, where, cam_outcome)
+    return solve_loads(problem, rol, m, which)
 
 
 def sweep_frequency(problem: Problem, design: Design, freqs, which="baseline", roller="circle",
-                    progress=iter, verbose=False, where="") -> list[LoadsResult]:
+                    progress=iter, where="") -> list[LoadsResult]:
     """One periodic solution per frequency, each warm-started from the last.
     Every point is kept: one whose judge still disagrees after refinement has
     ``judged_ok`` false (the writer marks it; the command then exits 3)."""
-    rol = make_roller(problem, design, roller, verbose, where)
+    rol = make_roller(problem, design, roller, where)
     out, x0, prev = [], None, None
     for f in progress(list(freqs)):
         m = load_model(problem, "frequency", float(f))
         if x0 is not None:
             x0 = x0.copy()
             x0[1] *= f / prev
-        r = solve_loads(problem, rol, m, which, x0=x0, verbose=verbose, enforce=False)
+        r = solve_loads(problem, rol, m, which, x0=x0, enforce=False)
         x0, prev = r.periodic.x, f
         out.append(r)
     return out

@@ -27,10 +27,6 @@ def bar(desc: str):
     return lambda items: options.progress(items, desc)
 
 
-def _verbose() -> bool:
-    return options.current().verbose
-
-
 def simulate(problem: Problem, design: Design | None = None, points: int = DEFAULT_SIMULATE_POINTS) -> Kinematics:
     """Kinematics of ``design`` (default: the problem's baseline)."""
     from ..model import simulate as simulate_design
@@ -47,12 +43,12 @@ def sweep(problem: Problem, param: str, values, points: int = DEFAULT_SWEEP_POIN
 
 def design_search(problem: Problem):
     """The multi-start search of the problem's objective (a SolveResult)."""
-    return _design_search(problem, bar(f"{problem.name}: starts"), _verbose())
+    return _design_search(problem, bar(f"{problem.name}: starts"))
 
 
 def optimize(problem: Problem) -> Outcome:
     """The design search, then the exact model's judgement of optimum and baseline."""
-    return _optimize(problem, bar(f"{problem.name}: starts"), _verbose())
+    return _optimize(problem, bar(f"{problem.name}: starts"))
 
 
 @dataclass
@@ -81,7 +77,7 @@ def design_for(problem: Problem, which: str, upstream: Outcome | None = None) ->
         raise SolveFailed(f"{problem.name}: no optimum: {result.message}")
     if which == "optimum":
         return result.design
-    found = upstream.robust.search if upstream is not None else robust_search(problem, result.design, verbose=_verbose())
+    found = upstream.robust.search if upstream is not None else robust_search(problem, result.design)
     if not found.success:
         raise SolveFailed(f"{problem.name}: no robust design: {found.message}")
     return found.point.design
@@ -107,7 +103,7 @@ def synthesise_cam(problem: Problem, which: str = "baseline", upstream: Outcome 
 
     design = design_for(problem, which, upstream)
     spec = cam_spec(problem, design, nodes, point_bearing, waveform)
-    return CamResult(problem, which, method, run_cam(problem, design, spec, _verbose(), waveform_tolerance))
+    return CamResult(problem, which, method, run_cam(problem, design, spec, waveform_tolerance))
 
 
 def with_settings(problem: Problem, **sections) -> Problem:
@@ -141,10 +137,8 @@ def loads(problem: Problem, which: str = "baseline", roller: str = "circle", ups
 
     design = design_for(problem, which, upstream)
     if sweep is not None:
-        return sweep_frequency(problem, design, sweep, which, roller, bar(f"{problem.name}: loads"),
-                               verbose=_verbose())
-    return run_loads(problem, design, which, roller, frequency, voltage, verbose=_verbose(),
-                     cam_outcome=cam_outcome)
+        return sweep_frequency(problem, design, sweep, which, roller, bar(f"{problem.name}: loads"))
+    return run_loads(problem, design, which, roller, frequency, voltage, cam_outcome=cam_outcome)
 
 
 @dataclass
@@ -165,7 +159,7 @@ def animate(problem: Problem, which: str = "baseline", roller: str = "circle",
     from ..report.animate import animation_frames
 
     design = design_for(problem, which, upstream)
-    return AnimationResult(problem, which, roller, animation_frames(problem, design, roller, _verbose()))
+    return AnimationResult(problem, which, roller, animation_frames(problem, design, roller))
 
 
 def codesign(problem: Problem, robust_design: Design | None = None, samples: int | None = None,

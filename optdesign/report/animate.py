@@ -61,14 +61,14 @@ def mechanism_frames(design: Design, wing_length: float, profile: FourierSupport
                            {"left": ck.flap_left, "right": ck.flap_right}, ck.stuck_slack, wing_length)
 
 
-def animation_frames(problem, design: Design, roller: str = "circle", verbose=False) -> MechanismFrames:
+def animation_frames(problem, design: Design, roller: str = "circle") -> MechanismFrames:
     """The stage: frames of ``design`` with circular rollers, or with the
     cam the transcription makes for it (cam stage settings from ``problem``)."""
     if roller == "circle":
         return mechanism_frames(design, problem.wing.length)
     from ..cam.run import cam_spec, run_cam
 
-    o = run_cam(problem, design, cam_spec(problem, design), verbose)
+    o = run_cam(problem, design, cam_spec(problem, design))
     return mechanism_frames(o.design, problem.wing.length, o.solution.profile)
 
 

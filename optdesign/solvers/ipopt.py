@@ -33,17 +33,17 @@ class Header:
                     iterations=int(stats.get("iter_count", 0)), time_s=float(time_s))
 
 
-def ipopt_options(max_iter: int = 300, tol: float = 1e-10, expand: bool = True, verbose: bool = False,
+def ipopt_options(max_iter: int = 300, tol: float = 1e-10, expand: bool = True, verbose: bool | None = None,
                   **ipopt) -> dict:
     """The nlpsol options of one solve: the package's defaults, the current
     run options (``optdesign.options.current()``: IPOPT's log when verbose, its
     wall-clock limit ``max_wall_time`` from ``time_limit_s``) and the
     problem's own IPOPT keywords (``ipopt``, without the ``ipopt.`` prefix).
-    ``verbose`` (for callers that still pass one) can only switch the log on."""
+    ``verbose`` None (the default) reads the log switch from the run options."""
     run = options.current()
     opts = {"print_time": False, "ipopt.max_iter": max_iter, "ipopt.sb": "yes", "ipopt.tol": tol}
     opts["ipopt.bound_relax_factor"] = 0.0  # optima sit on bounds, not 1e-8 past them
-    verbose = bool(verbose or run.verbose)
+    verbose = run.verbose if verbose is None else bool(verbose)
     opts["ipopt.print_level"] = 5 if verbose else 0
     opts["show_eval_warnings"] = verbose  # NaN trial points are IPOPT's business
     opts["expand"] = expand  # MX graph -> SX: cheaper Hessians for small graphs

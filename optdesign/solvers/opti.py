@@ -93,7 +93,7 @@ class Opti(ca.Opti):
 
     def run(self, verbose=None, max_iter=300, tol=1e-10, expand=True, **ipopt) -> OptiSolution:
         """Solve from the current initial values, with ``ipopt_options`` (IPOPT's
-        log as the current run options say, or when ``verbose``)."""
+        log as the current run options say, unless ``verbose`` is given)."""
         opts = ipopt_options(max_iter=max_iter, tol=tol, expand=expand, verbose=verbose,
                              **{**self.preferred, **ipopt})
         if self._configured != opts:  # re-solves from new starts reuse the solver

@@ -26,7 +26,7 @@ class ParametricNLP:
 
     ``solve_keywords`` are this problem's own ``ipopt_options`` keywords
     (max_iter, tol, expand and IPOPT options); the solver is rebuilt only when
-    the options differ (verbose or a time limit set between solves)."""
+    the options differ (the run options' verbose or time limit changed between solves)."""
 
     def __init__(self, name: str, x, p, g, f=0, **solve_keywords):
         self.name = name
@@ -34,14 +34,14 @@ class ParametricNLP:
         self.keywords = solve_keywords
         self._solver, self._opts = None, None
 
-    def solver(self, verbose=False):
-        opts = ipopt_options(**self.keywords, verbose=verbose)
+    def solver(self):
+        opts = ipopt_options(**self.keywords)
         if opts != self._opts:
             self._solver, self._opts = ca.nlpsol(self.name, "ipopt", self.nlp, opts), opts
         return self._solver
 
-    def solve(self, x0, p, lbg=0.0, ubg=0.0, lbx=-np.inf, ubx=np.inf, verbose=False) -> ParametricSolution:
-        solver = self.solver(verbose)
+    def solve(self, x0, p, lbg=0.0, ubg=0.0, lbx=-np.inf, ubx=np.inf) -> ParametricSolution:
+        solver = self.solver()
         t0 = time.perf_counter()
         with interrupts_raised():
             r = solver(x0=x0, p=p, lbg=lbg, ubg=ubg, lbx=lbx, ubx=ubx)

@@ -32,7 +32,7 @@ def fake_stage(monkeypatch, beta_error_at):
     """robust_collocation and judge replaced: the judge's beta error is a function of the node count."""
     calls = []
 
-    def collocation(roller, m, nodes, x0=None, verbose=False):
+    def collocation(roller, m, nodes, x0=None):
         calls.append((nodes, None if x0 is None else x0.shape[1]))
         return SimpleNamespace(success=nodes in beta_error_at, exit_status="x", alpha=np.zeros(nodes),
                                x=np.zeros((2, nodes)))
