@@ -60,21 +60,21 @@ class Outcome:
     robust: Robustness | None = None  # None when there is no nominal optimum
 
 
-def design_search(problem: Problem, progress=iter) -> SolveResult:
+def design_search(problem: Problem) -> SolveResult:
     """The optimum of the problem's objective: the multi-start search of the
     objective (or of the one it is ``searched_as``), then its ``refine``."""
     row = get_objective(problem.objective, "optimize")
-    result = search(problem, row.searched_as or row.name, progress)
+    result = search(problem, row.searched_as or row.name)
     if result.success and row.refine is not None:
         result = row.refine(problem, result)
     return result
 
 
-def optimize(problem: Problem, progress=iter, result: SolveResult | None = None) -> Outcome:
+def optimize(problem: Problem, result: SolveResult | None = None) -> Outcome:
     """The design stage: the design search (unless ``result`` is given), then
     the exact model's judgement of the optimum and of the baseline."""
     objective = problem.objective
-    result = result or design_search(problem, progress)
+    result = result or design_search(problem)
     baseline = assess(problem, baseline_design(problem), objective)
     optimum = assess(problem, result.design, objective) if result.success else None
     robust = robustness(problem, result.design) if result.success else None

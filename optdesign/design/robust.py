@@ -220,12 +220,12 @@ def _why_not(rs: RobustSearch, target: float, k: float) -> str:
             "backed-off constraint")
 
 
-def tradeoff(rs: RobustSearch, yields=TRADEOFF_YIELDS, progress=iter) -> list[tuple[float, Point | None]]:
+def tradeoff(rs: RobustSearch, yields=TRADEOFF_YIELDS) -> list[tuple[float, Point | None]]:
     """(target, robust optimum of smallest k that meets it on the quick
     sample, or None) for each target yield: objective against yield. No
     objective tolerance here: where the objective is flat in k, each point
     still lands near its own target yield."""
-    return [(y, rs.smallest_k(y, obj_tol=0.0)[0]) for y in progress(yields)]
+    return [(y, rs.smallest_k(y, obj_tol=0.0)[0]) for y in yields]
 
 
 @dataclass
@@ -240,10 +240,10 @@ class Robustness:
     free: dict  # constraint -> the fixed k of a free back-off
 
 
-def robustness(problem: Problem, nominal: Design, progress=iter) -> Robustness:
+def robustness(problem: Problem, nominal: Design) -> Robustness:
     rs = RobustSearch(problem, nominal)
     found = robust_search(problem, nominal, searcher=rs)
-    curve = tradeoff(rs, progress=progress)
+    curve = tradeoff(rs)
     return Robustness(found, curve, monte_carlo(problem, baseline_design(problem)),
                       monte_carlo(problem, nominal), {n: K_FREE for n in rs.free})
 

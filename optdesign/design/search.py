@@ -2,6 +2,7 @@
 
 from dataclasses import dataclass, field
 
+from .. import options
 from ..model import JUDGE_POINTS, Design, GeometryError, simulate
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import OptiSolution, SolveResult, what_broke
@@ -68,12 +69,12 @@ def multi_start(problem: Problem, nlp: DesignNLP, objective: str, points) -> Mul
     return out
 
 
-def search(problem: Problem, objective: str | None = None, progress=iter) -> SolveResult:
+def search(problem: Problem, objective: str | None = None) -> SolveResult:
     """Best exact-feasible optimum over the starts, or an honest failure."""
     objective = objective or problem.objective
     row = get_objective(objective, "search")
     nlp = build(problem, objective, nlp_string_length(problem))
-    ms = multi_start(problem, nlp, objective, progress(starts(problem)))
+    ms = multi_start(problem, nlp, objective, options.progress(starts(problem), f"{problem.name}: starts"))
     if ms.best is None:
         return diagnose(problem, objective, ms.statuses, ms.iterations, ms.time_s, ms.tried, ms.last_failed)
     best, status = ms.best, ms.best.solution.exit_status

@@ -12,6 +12,7 @@ from statistics import NormalDist
 
 import numpy as np
 
+from .. import options
 from ..model import PARAMS, Design, simulate
 from ..model.batch import pair_figures
 from ..model.dimensions import closes_mask
@@ -103,13 +104,14 @@ class Builds:
         return ok
 
 
-def judge_builds(problem: Problem, P: np.ndarray, objective=None, points=MC_POINTS, progress=iter,
-                 PR: np.ndarray | None = None, centre: float | None = None) -> Builds:
+def judge_builds(problem: Problem, P: np.ndarray, objective=None, points=MC_POINTS,
+                 PR: np.ndarray | None = None, centre: float | None = None, bar: str | None = None) -> Builds:
     """Both wings' strokes, the peak stuck/slack and every judged margin of
     each build (always the exact stroke, also when the search used Eq. 14).
     The left roller from P, the right from PR (default P: twins); each sizing
     rule on both sides (a build passes when both do). ``centre``: the pair
-    sum S of a fixed assembly (tolerances.assembly = fixed); None: adjusted."""
+    sum S of a fixed assembly (tolerances.assembly = fixed); None: adjusted.
+    ``bar``: the description of a progress bar over the chunks (None: none)."""
     P = np.asarray(P, dtype=float)
     PR = P if PR is None else np.asarray(PR, dtype=float)
     n = P.shape[1]
@@ -117,7 +119,8 @@ def judge_builds(problem: Problem, P: np.ndarray, objective=None, points=MC_POIN
     stroke, stroke_r, peak = np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan)
     idx = np.flatnonzero(closes)
     step = max(1, CHUNK // points)
-    for i in progress(range(0, idx.size, step)):
+    chunks = range(0, idx.size, step)
+    for i in chunks if bar is None else options.progress(chunks, bar):
         j = idx[i : i + step]
         f = pair_figures(P[:, j], PR[:, j], points)
         stroke[j], stroke_r[j], peak[j] = np.degrees(f.stroke_left), np.degrees(f.stroke_right), 1e3 * f.peak(centre)
@@ -200,12 +203,12 @@ class YieldResult:
 
 
 def monte_carlo(problem: Problem, design: Design, samples: int | None = None, seed: int | None = None,
-                objective=None, points=MC_POINTS, progress=iter) -> YieldResult:
-    """Yield of ``design`` under the problem's tolerances."""
+                objective=None, points=MC_POINTS, bar: str | None = None) -> YieldResult:
+    """Yield of ``design`` under the problem's tolerances (``bar``: as judge_builds')."""
     n = samples or problem.tolerances.samples
     PL, PR = draw_parts(design, problem, n, seed)
-    builds = judge_builds(problem, PL, objective, points, progress, PR=PR,
-                          centre=assembly_centre(problem, design, points))
+    builds = judge_builds(problem, PL, objective, points, PR=PR,
+                          centre=assembly_centre(problem, design, points), bar=bar)
     return YieldResult(design, builds, n, int(builds.passed.sum()))
 
 
@@ -278,8 +281,8 @@ class YieldStudy:
         return sorted(shares, key=lambda n: -shares[n])[:count]
 
 
-def yield_study(problem: Problem, design: Design, which: str, samples=None, progress=iter) -> YieldStudy:
-    mc = monte_carlo(problem, design, samples, progress=progress)
+def yield_study(problem: Problem, design: Design, which: str, samples=None) -> YieldStudy:
+    mc = monte_carlo(problem, design, samples, bar=problem.name)  # the one Monte Carlo that shows a bar
     b = mc.builds
     shares = {"stroke": regression_shares(b, b.stroke_deg, design),
               "stuck_slack_peak": regression_shares(b, b.peak_um, design)}

@@ -11,7 +11,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .. import limits
+from .. import limits, options
 from ..errors import SolveFailed, UserError
 from ..model import Design
 from ..problem.schema import Problem
@@ -299,13 +299,13 @@ def loads(problem: Problem, design: Design, which="baseline", roller="circle", f
 
 
 def sweep_frequency(problem: Problem, design: Design, freqs, which="baseline", roller="circle",
-                    progress=iter, where="") -> list[LoadsResult]:
+                    where="") -> list[LoadsResult]:
     """One periodic solution per frequency, each warm-started from the last.
     Every point is kept: one whose judge still disagrees after refinement has
     ``judged_ok`` false (the writer marks it; the command then exits 3)."""
     rol = make_roller(problem, design, roller, where)
     out, x0, prev = [], None, None
-    for f in progress(list(freqs)):
+    for f in options.progress(list(freqs), f"{problem.name}: loads"):
         m = load_model(problem, "frequency", float(f))
         if x0 is not None:
             x0 = x0.copy()

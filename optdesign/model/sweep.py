@@ -4,6 +4,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import options
 from .dimensions import PARAMS, Design, GeometryError
 from .kinematics import Kinematics, simulate
 
@@ -32,7 +33,7 @@ class Sweep:
         return self.column(lambda k: k.stroke_left)
 
 
-def sweep(design: Design, param: str, values, points: int = 720, progress=iter) -> Sweep:
+def sweep(design: Design, param: str, values, points: int = 720) -> Sweep:
     """Simulate every value; a value with impossible geometry names itself."""
     values = np.asarray(values, dtype=float)
     designs = []
@@ -42,7 +43,7 @@ def sweep(design: Design, param: str, values, points: int = 720, progress=iter) 
         except GeometryError as exc:
             raise GeometryError(f"{param} = {v:g}: {exc}") from None
     runs = []
-    for v, d in zip(values, progress(designs)):
+    for v, d in zip(values, options.progress(designs, f"sweep {param}")):
         try:
             runs.append(simulate(d, points))
         except GeometryError as exc:  # beyond the model's validity

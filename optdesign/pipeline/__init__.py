@@ -10,7 +10,6 @@ from .stages import (
     AnimationResult,
     CamResult,
     animate,
-    bar,
     codesign,
     design_for,
     design_search,
@@ -27,7 +26,7 @@ from .stages import (
 __all__ = [
     "KEEPS", "MARKERS", "UNITS", "WRITES", "default_folder", "failing_with_record", "owns", "results_folder",
     "RUN_ALL", "STAGE_NAMES", "STEPS", "Run", "Step", "run_all", "run_problem", "steps_named",
-    "DEFAULT_SIMULATE_POINTS", "DEFAULT_SWEEP_POINTS", "AnimationResult", "CamResult", "animate", "bar", "codesign",
+    "DEFAULT_SIMULATE_POINTS", "DEFAULT_SWEEP_POINTS", "AnimationResult", "CamResult", "animate", "codesign",
     "design_for", "design_search", "loads", "optimize", "plot_kinematics", "simulate", "sweep", "synthesise_cam",
     "with_settings", "yield_of",
 ]

@@ -10,21 +10,15 @@ a notebook's ``with using(Options(verbose=True)):``), not arguments.
 
 from dataclasses import dataclass
 
-from .. import options
 from ..design.optimize import Outcome
-from ..design.optimize import design_search as _design_search
-from ..design.optimize import optimize as _optimize
+from ..design.optimize import design_search as design_search  # the design search and optimize stages, as they are
+from ..design.optimize import optimize as optimize
 from ..errors import SolveFailed, UserError
 from ..model import Design, Kinematics
 from ..problem import Problem, design_of
 
 DEFAULT_SIMULATE_POINTS = 3600  # crank angles of simulate's default turn (and of every judged design)
 DEFAULT_SWEEP_POINTS = 720  # crank angles per run of a sweep
-
-
-def bar(desc: str):
-    """``items -> items`` behind a progress bar when the options ask for one."""
-    return lambda items: options.progress(items, desc)
 
 
 def simulate(problem: Problem, design: Design | None = None, points: int = DEFAULT_SIMULATE_POINTS) -> Kinematics:
@@ -38,17 +32,7 @@ def sweep(problem: Problem, param: str, values, points: int = DEFAULT_SWEEP_POIN
     """Simulate the design (default: the baseline) over values of one parameter."""
     from ..model.sweep import sweep as sweep_design
 
-    return sweep_design(design or design_of(problem), param, values, points, bar(f"sweep {param}"))
-
-
-def design_search(problem: Problem):
-    """The multi-start search of the problem's objective (a SolveResult)."""
-    return _design_search(problem, bar(f"{problem.name}: starts"))
-
-
-def optimize(problem: Problem) -> Outcome:
-    """The design search, then the exact model's judgement of optimum and baseline."""
-    return _optimize(problem, bar(f"{problem.name}: starts"))
+    return sweep_design(design or design_of(problem), param, values, points)
 
 
 @dataclass
@@ -89,7 +73,7 @@ def yield_of(problem: Problem, which: str = "optimum", samples: int | None = Non
     from ..design.yield_ import yield_study
 
     design = design_for(problem, which, upstream)
-    return yield_study(problem, design, which, samples, bar(problem.name))
+    return yield_study(problem, design, which, samples)
 
 
 def synthesise_cam(problem: Problem, which: str = "baseline", upstream: Outcome | None = None, *,
@@ -137,7 +121,7 @@ def loads(problem: Problem, which: str = "baseline", roller: str = "circle", ups
 
     design = design_for(problem, which, upstream)
     if sweep is not None:
-        return sweep_frequency(problem, design, sweep, which, roller, bar(f"{problem.name}: loads"))
+        return sweep_frequency(problem, design, sweep, which, roller)
     return run_loads(problem, design, which, roller, frequency, voltage, cam_outcome=cam_outcome)
 
 
