@@ -21,29 +21,28 @@ MARCH_HARMONICS = 24  # the march's profile has a corner: more harmonics than th
 CLEARANCE = 0.1  # mm between the cam's envelope and the bearing's closest approach
 
 
-def cam_spec(problem: Problem, design: Design, nodes=None, point_bearing=False, waveform=None,
-             where: str = "") -> CamSpec:
+def cam_spec(problem: Problem, design: Design, nodes=None, point_bearing=False, waveform=None) -> CamSpec:
     """The transcription's settings; an envelope that cannot hold a profile is
-    one UserError line naming ``where`` (the problem file) and the field."""
-    c, source = problem.cam, f"{where}: cam" if where else "cam"
+    one UserError line naming the field (the CLI puts the problem file before it)."""
+    c = problem.cam
     r3 = 0.0 if point_bearing else design.r3
     reach = design.d - design.r0 - r3 - CLEARANCE
     rmin = c.min_radius if c.min_radius is not None else 0.5 * design.r1
     rmax = c.max_radius if c.max_radius is not None else min(1.5 * design.r1, reach)
     roc = problem.manufacturing.min_radius_of_curvature
     if rmax > reach:
-        raise UserError(f"{source}.max_radius: {rmax:g} mm reaches the bearing (d - r0 - r3 - {CLEARANCE:g} = {reach:.4g} mm)")
+        raise UserError(f"cam.max_radius: {rmax:g} mm reaches the bearing (d - r0 - r3 - {CLEARANCE:g} = {reach:.4g} mm)")
     if rmax <= rmin:
-        raise UserError(f"{source}.max_radius: envelope too small for any profile: max_radius {rmax:g} <= min_radius {rmin:g} mm")
+        raise UserError(f"cam.max_radius: envelope too small for any profile: max_radius {rmax:g} <= min_radius {rmin:g} mm")
     if rmax < roc:
-        raise UserError(f"{source}.max_radius: envelope too small for any profile: "
+        raise UserError("cam.max_radius: envelope too small for any profile: "
                         f"{rmax:g} mm < the minimum radius of curvature {roc:g} mm")
     if not rmin <= design.r1 <= rmax:
-        raise UserError(f"{source}: envelope [{rmin:g}, {rmax:g}] mm does not hold "
+        raise UserError(f"cam: envelope [{rmin:g}, {rmax:g}] mm does not hold "
                         f"the roller (r1 = {design.r1:g} mm), the cam's warm start")
     N = nodes or c.nodes
     if N % 2 or N < 16:
-        raise UserError(f"{where + ': ' if where else ''}--nodes: must be even and >= 16, got {N}")
+        raise UserError(f"--nodes: must be even and >= 16, got {N}")
     wave = None if waveform is None else at_nodes(*waveform, crank_grid(N))
     return CamSpec(nodes=N, harmonics=c.harmonics, min_radius_of_curvature=roc, min_radius=rmin,
                    max_radius=rmax, stroke_tolerance=np.radians(c.stroke_tolerance_deg),

@@ -41,7 +41,7 @@ RESONANCE_BAND = 0.15  # a crank harmonic within 15 % of the mode is near resona
 HARMONICS = 4  # the crank harmonics that count
 
 
-def make_roller(problem: Problem, design: Design, kind: str, where="", cam_outcome=None):
+def make_roller(problem: Problem, design: Design, kind: str, cam_outcome=None):
     """The circle, or the transcription cam that `optdesign cam` designs for
     ``design`` (``cam_outcome``: the cam stage's run_cam result, if at hand)."""
     if kind == "circle":
@@ -56,7 +56,7 @@ def make_roller(problem: Problem, design: Design, kind: str, where="", cam_outco
     from ..cam.simulate import best_length
     from ..cam.transcription import synthesise
 
-    sol = synthesise(design, cam_spec(problem, design, where=where), max_iter=problem.solver.max_iter * 5)
+    sol = synthesise(design, cam_spec(problem, design), max_iter=problem.solver.max_iter * 5)
     if not sol.success:
         raise SolveFailed(f"{problem.name}: the cam transcription did not converge (IPOPT {sol.exit_status})")
     return CamRoller(sol.profile, sol.design, best_length(sol.profile, sol.design))
@@ -289,21 +289,20 @@ def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", no
 
 
 def loads(problem: Problem, design: Design, which="baseline", roller="circle", frequency=None,
-          voltage=None, where="", cam_outcome=None) -> LoadsResult:
+          voltage=None, cam_outcome=None) -> LoadsResult:
     if frequency is not None and voltage is not None:
         raise UserError("--frequency and --voltage: give one")
     drive = "frequency" if frequency is not None else ("voltage" if voltage is not None else None)
     m = load_model(problem, drive, frequency, voltage)
-    rol = make_roller(problem, design, roller, where, cam_outcome)
+    rol = make_roller(problem, design, roller, cam_outcome)
     return solve_loads(problem, rol, m, which)
 
 
-def sweep_frequency(problem: Problem, design: Design, freqs, which="baseline", roller="circle",
-                    where="") -> list[LoadsResult]:
+def sweep_frequency(problem: Problem, design: Design, freqs, which="baseline", roller="circle") -> list[LoadsResult]:
     """One periodic solution per frequency, each warm-started from the last.
     Every point is kept: one whose judge still disagrees after refinement has
     ``judged_ok`` false (the writer marks it; the command then exits 3)."""
-    rol = make_roller(problem, design, roller, where)
+    rol = make_roller(problem, design, roller)
     out, x0, prev = [], None, None
     for f in options.progress(list(freqs), f"{problem.name}: loads"):
         m = load_model(problem, "frequency", float(f))
