@@ -37,9 +37,14 @@ def pytest_configure(config):
 
 
 def pytest_collection_modifyitems(items):
+    """The readers of SHARED go to one worker; so do the tests of a module
+    with a module-scoped fixture (a cam synthesis, a robust search), which
+    each worker would otherwise compute again."""
     for item in items:
         if SHARED & set(item.fixturenames):
             item.add_marker(pytest.mark.xdist_group("ye-fast"))
+        elif any(defs[-1].scope == "module" for defs in item._fixtureinfo.name2fixturedefs.values()):
+            item.add_marker(pytest.mark.xdist_group(item.module.__name__))
 
 
 def problem_file(folder, name="ye-fast", base="ye2023.yaml", **changes) -> Path:
