@@ -17,7 +17,8 @@
 # Load the article's prototype (Ye et al. 2023), simulate its baseline,
 # search a better design, make a cam for it, and look at a figure. Open it
 # as a notebook with `jupytext --to notebook examples/quickstart.py`, or run
-# it as a script. `QUICK=1` (what the tests set) uses fewer starts and nodes.
+# it as a script. `QUICK=1` (what the tests set) uses fewer starts, nodes and
+# Monte Carlo builds.
 
 # %%
 import os
@@ -31,7 +32,8 @@ quick = os.environ.get("QUICK") == "1"
 here = Path(__file__).resolve().parent if "__file__" in globals() else Path.cwd()
 problem = od.load_problem(here.parent / "problems" / "ye2023.yaml")
 if quick:
-    problem = od.with_settings(problem, solver={"starts": 2}, cam={"nodes": 72, "harmonics": 3, "march_steps": 90})
+    problem = od.with_settings(problem, solver={"starts": 2}, cam={"nodes": 72, "harmonics": 3, "march_steps": 90},
+                               tolerances={"samples": 4000})
 
 # %% [markdown]
 # ## The baseline: the article's Table 2
