@@ -197,10 +197,12 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     dx, out = f(y[:n], jet, ca.DM(as_vector(m)))
     dt = out[OUTPUTS.index("dt_dalpha")]
     dy = ca.vertcat(dx, out[2], out[4] * dt, dt, *(out[i] * dt for i in split))
-    F = ca.Function("aug", [y, jet if numeric else a], [dy, ca.jacobian(dy, y)])
+    arg = jet if numeric else a
+    F = ca.Function("aug", [y, arg], [dy])  # the step's calls: no Jacobian made with each
+    J = ca.Function("aug_jac", [y, arg], [ca.jacobian(dy, y)])
     at = (lambda t: jetf(t)[:, 0]) if numeric else (lambda t: t)  # noqa: E731
-    rhs = lambda t, z: np.asarray(F(z, at(t))[0]).ravel()  # noqa: E731
-    jac = lambda t, z: np.asarray(F(z, at(t))[1])  # noqa: E731
+    rhs = lambda t, z: np.asarray(F(z, at(t))).ravel()  # noqa: E731
+    jac = lambda t, z: np.asarray(J(z, at(t)))  # noqa: E731
     start = 2 * np.pi * (turns - 1)
     t_eval = None if alpha is None else start + alpha
     y0 = np.concatenate([np.asarray(x0, float), np.zeros(3 + len(split))])
