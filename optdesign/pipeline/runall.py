@@ -180,8 +180,7 @@ def _worker_task(path, results_root, stage_names, opts: options.Options):
         if output.caused_by_interrupt(err):
             raise KeyboardInterrupt from None
         raise
-    finally:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    finally:  # interrupts_noted has put back the idle worker's SIG_IGN
         output.COMMITTED.clear()
 
 
