@@ -19,14 +19,10 @@ import numpy as np
 from ..geometry.support import FourierSupport
 from ..model import JUDGE_POINTS, Design, simulate
 from ..model.kinematics import crank_grid
-from ..solvers import Opti
+from ..solvers import DERIVATIVES, Opti
 from .closure import node_function
 from .simulate import circle_start
 
-# Every node depends on every coefficient, so an expanded (SX) Hessian grows
-# like N K^2 to build; the MX graph with a mapped node function builds in a
-# blink and its exact Hessian costs O(N K) per iteration.
-EXPAND = False
 STROKE_MARGIN = 0.9  # of cam.stroke_tolerance_deg: room for what the parabolas leave
 # The cam keeps the design's stroke centre (issue 13 item 6): a robust design
 # centred its stroke in the band, and a cam that drifts within
@@ -160,7 +156,11 @@ def synthesise(design: Design, spec: CamSpec, max_iter=500) -> CamSolution:
     off_circle = ca.sumsqr(ca.mtimes(H0[free], c) - r1) / max(int(free.sum()), 1)
     opti.minimize(z / 100.0 + spec.smoothing * smooth / r1**2 + spec.roundness * off_circle / r1**2)
 
-    sol = opti.run(max_iter=max_iter, tol=spec.tolerance, expand=EXPAND)
+    # Every node depends on every coefficient: the SX Hessian of the whole graph
+    # is slow to build (6.5 s of ye2023's 9.7 s at 360 nodes) and the MX graph's
+    # derivatives slow to evaluate (9.6 s of 13.5 s); derivatives taken on the
+    # MX graph, then made SX, cost 5 s to build and 1 s to evaluate.
+    sol = opti.run(max_iter=max_iter, tol=spec.tolerance, expand=DERIVATIVES)
     cv = np.asarray(sol.value(c), dtype=float).ravel()
     profile = FourierSupport(cv[: K + 1], np.concatenate([[0.0], cv[K + 1 :]]))
     Xv = np.asarray(sol.value(X), dtype=float).reshape(3, N)

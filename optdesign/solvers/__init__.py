@@ -5,9 +5,9 @@ Ctrl-C guard (``interrupts_raised``); the design search and the cam on
 they share in ``collocation``."""
 
 from .ipopt import Header, interrupts_raised, ipopt_options
-from .opti import Opti, OptiSolution, Violation, what_broke
+from .opti import DERIVATIVES, Opti, OptiSolution, Violation, what_broke
 from .parametric import ParametricNLP, ParametricSolution
 from .result import SolveResult
 
-__all__ = ["Header", "Opti", "OptiSolution", "ParametricNLP", "ParametricSolution", "SolveResult",
+__all__ = ["DERIVATIVES", "Header", "Opti", "OptiSolution", "ParametricNLP", "ParametricSolution", "SolveResult",
            "Violation", "interrupts_raised", "ipopt_options", "what_broke"]

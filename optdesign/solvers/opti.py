@@ -10,6 +10,8 @@ import numpy as np
 
 from .ipopt import Header, interrupts_raised, ipopt_options
 
+DERIVATIVES = "derivatives"  # Opti.run's expand: differentiate as MX, evaluate as SX
+
 
 @dataclass
 class Named:
@@ -53,6 +55,7 @@ class Opti(ca.Opti):
         self.named: list[Named] = []
         self._scaled: list[tuple] = []  # (x, xs, scale) of every variable
         self._configured = None
+        self._derivatives = None  # see _expanded_derivatives
         self.preferred: dict = {}  # this problem's own IPOPT options (see prefer)
 
     def variable(self, init, scale=None, lower=None, upper=None, n=1):
@@ -93,9 +96,14 @@ class Opti(ca.Opti):
 
     def run(self, verbose=None, max_iter=300, tol=1e-10, expand=True, **ipopt) -> OptiSolution:
         """Solve from the current initial values, with ``ipopt_options`` (IPOPT's
-        log as the current run options say, unless ``verbose`` is given)."""
-        opts = ipopt_options(max_iter=max_iter, tol=tol, expand=expand, verbose=verbose,
+        log as the current run options say, unless ``verbose`` is given).
+        ``expand``: True, the graph is made SX and differentiated there; False,
+        the MX graph and its derivatives are evaluated as MX; DERIVATIVES, the
+        derivatives are taken on the MX graph, then each made SX."""
+        opts = ipopt_options(max_iter=max_iter, tol=tol, expand=expand is True, verbose=verbose,
                              **{**self.preferred, **ipopt})
+        if expand == DERIVATIVES:
+            opts.update(self._expanded_derivatives())
         if self._configured != opts:  # re-solves from new starts reuse the solver
             self.solver("ipopt", opts)
             self._configured = opts
@@ -110,6 +118,22 @@ class Opti(ca.Opti):
         header = Header.of(stats, time.perf_counter() - t0)
         violations = [] if header["success"] else self.violations(value)
         return OptiSolution(**header, value=value, stats=stats, violations=violations)
+
+    def _expanded_derivatives(self) -> dict:
+        """nlpsol's grad_f, jac_g and hess_lag, differentiated as MX and made SX
+        (once per Opti). For a graph whose every node shares a few variables
+        (a cam's Fourier coefficients), SX differentiation of the whole graph
+        is slow to build and MX derivatives are slow to evaluate."""
+        if self._derivatives is None:
+            x, p, f, g = self.x, self.p, self.f, self.g
+            sigma, lam = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
+            hess = ca.triu(ca.hessian(sigma * f + ca.dot(lam, g), x)[0])
+            self._derivatives = {
+                "grad_f": ca.Function("nlp_grad_f", [x, p], [f, ca.gradient(f, x)]).expand(),
+                "jac_g": ca.Function("nlp_jac_g", [x, p], [g, ca.jacobian(g, x)]).expand(),
+                "hess_lag": ca.Function("nlp_hess_l", [x, p, sigma, lam], [hess]).expand(),
+            }
+        return self._derivatives
 
     def violations(self, value, tol: float = 1e-6) -> list:
         """The named constraints broken at the iterate ``value`` gives, worst

@@ -86,3 +86,61 @@ def test_ctrl_c_in_a_loads_solve_raises_and_runs_no_fallback(circle_and_model, m
     assert time.perf_counter() - t0 < 30.0
     assert fallback == []
     assert signal.getsignal(signal.SIGINT) is handler  # the guard puts the handler back
+
+
+def test_each_way_of_expanding_gives_the_same_optimum():
+    """expand True (SX graph), False (MX) and DERIVATIVES (MX derivatives made
+    SX, the cam's) solve one NLP with a parameter, a vector constraint and a
+    shared variable to the same point and multipliers."""
+    import casadi as ca
+    import numpy as np
+
+    from optdesign.solvers import DERIVATIVES, Opti
+
+    found = {}
+    for expand in (True, False, DERIVATIVES):
+        opti = Opti()
+        c = opti.variable(init=[0.5, 0.5], n=2)
+        x = opti.variable(init=np.ones(6), n=6)
+        p = opti.parameter()
+        opti.set_value(p, 1.3)
+        opti.constrain("ring", x**2 + c[0] * ca.sin(x) - p * c[1], upper=0.0)
+        opti.minimize(ca.sumsqr(x - 2.0) + (1 - c[0]) ** 2 + 100 * (c[1] - c[0] ** 2) ** 2)
+        sol = opti.run(expand=expand, tol=1e-12)
+        assert sol.success, (expand, sol.exit_status)
+        found[expand] = np.concatenate([np.ravel(sol.value(c)), np.ravel(sol.value(x)), np.ravel(sol.value(opti.lam_g))])
+    assert np.allclose(found[True], found[False], atol=1e-9)
+    assert np.allclose(found[True], found[DERIVATIVES], atol=1e-9)
+
+
+def test_the_expanded_derivatives_match_finite_differences():
+    """DERIVATIVES' grad_f, jac_g and hess_lag against central differences of
+    the objective, the constraints and the Lagrangian's gradient."""
+    import casadi as ca
+    import numpy as np
+
+    from optdesign.solvers import Opti
+
+    opti = Opti()
+    c = opti.variable(init=[0.5, 0.5], n=2)
+    x = opti.variable(init=np.ones(4), n=4)
+    p = opti.parameter()
+    opti.set_value(p, 1.3)
+    opti.constrain("ring", x**2 + c[0] * ca.sin(x) - p * c[1], upper=0.0)
+    opti.minimize(ca.sumsqr(x - 2.0) * c[1] + (1 - c[0]) ** 2 + ca.exp(c[0] * x[0]))
+    d = opti._expanded_derivatives()
+    rng = np.random.default_rng(3)
+    w, lam = rng.uniform(0.2, 1.5, opti.nx), rng.uniform(-1, 1, opti.ng)
+    f = ca.Function("f", [opti.x, opti.p], [opti.f, opti.g])
+    grad_lag = lambda w: d["grad_f"](w, 1.3)[1].full().ravel() + d["jac_g"](w, 1.3)[1].full().T @ lam  # noqa: E731
+    h = 1e-6
+    for i in range(opti.nx):
+        e = np.zeros(opti.nx)
+        e[i] = h
+        (fp, gp), (fm, gm) = f(w + e, 1.3), f(w - e, 1.3)
+        assert float(d["grad_f"](w, 1.3)[1][i]) == pytest.approx(float(fp - fm) / (2 * h), rel=1e-6, abs=1e-8)
+        jac = d["jac_g"](w, 1.3)[1].full()[:, i]
+        assert np.allclose(jac, (gp - gm).full().ravel() / (2 * h), rtol=1e-6, atol=1e-8)
+        U = d["hess_lag"](w, 1.3, 1.0, lam).full()
+        H = U + U.T - np.diag(np.diag(U))
+        assert np.allclose(H[:, i], (grad_lag(w + e) - grad_lag(w - e)) / (2 * h), rtol=1e-5, atol=1e-6)
