@@ -88,24 +88,36 @@ def test_ctrl_c_in_a_loads_solve_raises_and_runs_no_fallback(circle_and_model, m
     assert signal.getsignal(signal.SIGINT) is handler  # the guard puts the handler back
 
 
-def test_each_way_of_expanding_gives_the_same_optimum():
-    """expand True (SX graph), False (MX) and DERIVATIVES (MX derivatives made
-    SX, the cam's) solve one NLP with a parameter, a vector constraint and a
-    shared variable to the same point and multipliers."""
+
+def small_nlp(objective):
+    """(opti, c, x): a parameter p = 1.3, two shared variables c and a vector x
+    under one vector constraint, and ``objective(c, x)``."""
     import casadi as ca
     import numpy as np
 
-    from optdesign.solvers import DERIVATIVES, Opti
+    from optdesign.solvers import Opti
+
+    opti = Opti()
+    c = opti.variable(init=[0.5, 0.5], n=2)
+    x = opti.variable(init=np.ones(6), n=6)
+    p = opti.parameter()
+    opti.set_value(p, 1.3)
+    opti.constrain("ring", x**2 + c[0] * ca.sin(x) - p * c[1], upper=0.0)
+    opti.minimize(objective(c, x))
+    return opti, c, x
+
+
+def test_each_way_of_expanding_gives_the_same_optimum():
+    """expand True (SX graph), False (MX) and DERIVATIVES (MX derivatives made
+    SX, the cam's) solve one NLP to the same point and multipliers."""
+    import casadi as ca
+    import numpy as np
+
+    from optdesign.solvers import DERIVATIVES
 
     found = {}
     for expand in (True, False, DERIVATIVES):
-        opti = Opti()
-        c = opti.variable(init=[0.5, 0.5], n=2)
-        x = opti.variable(init=np.ones(6), n=6)
-        p = opti.parameter()
-        opti.set_value(p, 1.3)
-        opti.constrain("ring", x**2 + c[0] * ca.sin(x) - p * c[1], upper=0.0)
-        opti.minimize(ca.sumsqr(x - 2.0) + (1 - c[0]) ** 2 + 100 * (c[1] - c[0] ** 2) ** 2)
+        opti, c, x = small_nlp(lambda c, x: ca.sumsqr(x - 2.0) + (1 - c[0]) ** 2 + 100 * (c[1] - c[0] ** 2) ** 2)
         sol = opti.run(expand=expand, tol=1e-12)
         assert sol.success, (expand, sol.exit_status)
         found[expand] = np.concatenate([np.ravel(sol.value(c)), np.ravel(sol.value(x)), np.ravel(sol.value(opti.lam_g))])
@@ -119,15 +131,7 @@ def test_the_expanded_derivatives_match_finite_differences():
     import casadi as ca
     import numpy as np
 
-    from optdesign.solvers import Opti
-
-    opti = Opti()
-    c = opti.variable(init=[0.5, 0.5], n=2)
-    x = opti.variable(init=np.ones(4), n=4)
-    p = opti.parameter()
-    opti.set_value(p, 1.3)
-    opti.constrain("ring", x**2 + c[0] * ca.sin(x) - p * c[1], upper=0.0)
-    opti.minimize(ca.sumsqr(x - 2.0) * c[1] + (1 - c[0]) ** 2 + ca.exp(c[0] * x[0]))
+    opti, _, _ = small_nlp(lambda c, x: ca.sumsqr(x - 2.0) * c[1] + (1 - c[0]) ** 2 + ca.exp(c[0] * x[0]))
     d = opti._expanded_derivatives()
     rng = np.random.default_rng(3)
     w, lam = rng.uniform(0.2, 1.5, opti.nx), rng.uniform(-1, 1, opti.ng)
