@@ -175,7 +175,7 @@ def best_length(profile: FourierSupport, design: Design) -> float:
     counts as an infinite peak."""
     def peak(L, points=360):
         try:
-            return _simulate(profile, design, points, L).stuck_slack_peak
+            return _simulate(profile, design, points, L, mirrored=True).stuck_slack_peak
         except ValueError:  # the loop does not close at that length
             return np.inf
 
@@ -202,19 +202,27 @@ def best_length(profile: FourierSupport, design: Design) -> float:
     return float(res.x) if res.fun <= fb else float(b)
 
 
-def _simulate(profile, design, points, L, right_profile=None, right_d=None, right_L=None, offset=None):
+def _simulate(profile, design, points, L, right_profile=None, right_d=None, right_L=None, offset=None,
+              mirrored=False):
+    """Both rollers solved on their own parts; ``mirrored`` (a twin only, for
+    best_length's search): the right roller from the left by point symmetry,
+    its state half a turn later plus pi (they agree to 1e-15; the judged
+    simulation solves both, so a test of the symmetry can still fail)."""
     alpha = crank_grid(points)
     r0, r3, d = design.r0, design.r3, design.d
     rprof = profile if right_profile is None else right_profile
     rd, rL = (d if right_d is None else right_d), (L if right_L is None else right_L)
     xl = solve_taut(profile, alpha, "left", r0, r3, d, L)
-    # Point symmetry: the right roller's angle at alpha is the left's at
-    # alpha - pi, plus pi, for a twin; a built copy is solved on its own part.
-    xr = solve_taut(rprof, alpha, "right", r0, r3, rd, rL)
+    arm_l = arms(profile, xl, "left", alpha, r0, r3, d, L)
+    if mirrored and right_profile is None and right_d is None and right_L is None:
+        xr, arm_r = np.roll(xl, points // 2, axis=1) + np.pi, np.roll(arm_l, points // 2)
+    else:
+        xr = solve_taut(rprof, alpha, "right", r0, r3, rd, rL)
+        arm_r = arms(rprof, xr, "right", alpha, r0, r3, rd, rL)
     th_l, th_r = xl[0], xr[0]
     flap_l = -(th_l - 0.5 * (th_l.max() + th_l.min()))
     raw = flap_l - th_r
-    w = 0.5 * (arms(profile, xl, "left", alpha, r0, r3, d, L) + arms(rprof, xr, "right", alpha, r0, r3, rd, rL))
+    w = 0.5 * (arm_l + arm_r)
     c = _best_offset(raw, w) if offset is None else offset
     mismatch = raw - c
     flap_r = th_r + c

@@ -29,6 +29,21 @@ def test_right_roller_is_the_point_symmetric_copy(table2):
     assert ck.stroke_right == pytest.approx(ck.stroke_left, abs=3e-15)
 
 
+def test_best_lengths_mirrored_shortcut_is_the_two_sided_solve(table2):
+    """best_length's search takes a twin's right roller from the left by point
+    symmetry (half the Newton work); it must give what solving both gives."""
+    from optdesign.cam.simulate import _simulate
+
+    a, b = np.zeros(7), np.zeros(7)
+    a[0], a[2], b[3] = 1.2, 0.05, 0.02
+    for L in (table2.L, table2.L + 0.4):
+        both = _simulate(FourierSupport(a, b), table2, 360, L)
+        mirror = _simulate(FourierSupport(a, b), table2, 360, L, mirrored=True)
+        np.testing.assert_allclose(mirror.theta_right, both.theta_right, rtol=0, atol=2e-14)
+        np.testing.assert_allclose(mirror.arm, both.arm, rtol=0, atol=1e-14)
+        assert mirror.stuck_slack_peak == pytest.approx(both.stuck_slack_peak, rel=1e-11)
+
+
 def test_a_polyline_circle_simulates_as_the_circle(table2):
     t = np.linspace(0, 2 * np.pi, 720, endpoint=False)
     prof = fit_support(1.2 * np.cos(t), 1.2 * np.sin(t), 24)
