@@ -112,7 +112,10 @@ def fit_support_convex(x, y, order: int, min_radius_of_curvature: float = 0.0,
     R = np.hstack([C * (1 - k**2), S * (1 - k[1:] ** 2)])  # h + h''
     c = cp.Variable(2 * order + 1)
     h = support_of_points(np.asarray(x, float), np.asarray(y, float), phi)
-    prob = cp.Problem(cp.Minimize(cp.sum_squares(A @ c - h) / samples),
+    # |A c - h|^2 / samples as its normal equations' quadratic (2K+1 square, not
+    # 4096 residuals for the solver): the same minimiser, a sixth of the time
+    G, q = A.T @ A / samples, A.T @ h / samples
+    prob = cp.Problem(cp.Minimize(cp.quad_form(c, cp.psd_wrap(G)) - 2 * q @ c),
                       [R @ c >= min_radius_of_curvature * (1 + 1e-3)])  # 0.1% for between the samples
     prob.solve(solver=cp.CLARABEL)
     if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
