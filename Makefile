@@ -13,8 +13,13 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[test]'
 	touch $@
 
+# One worker per problem, up to twice the cores: with three problems on two
+# cores the default (min(cores, problems)) leaves a core idle while the last
+# problem runs alone (2 min 27 s against 2 min 00 s here; the same bytes).
+JOBS ?= $(shell n=$$(ls problems/*.yaml | wc -l); c=$$((2 * $$(nproc))); echo $$((n < c ? n : c)))
+
 optimize: $(STAMP)
-	$(BIN)/optdesign run-all problems --results results
+	$(BIN)/optdesign run-all problems --results results -j $(JOBS)
 
 # What CI runs: lint, then the whole suite on two workers (pytest-xdist).
 test: $(STAMP)
