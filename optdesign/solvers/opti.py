@@ -121,19 +121,20 @@ class Opti(ca.Opti):
 
     def _expanded_derivatives(self) -> dict:
         """nlpsol's grad_f, jac_g and hess_lag, differentiated as MX and made SX
-        (once per Opti). For a graph whose every node shares a few variables
-        (a cam's Fourier coefficients), SX differentiation of the whole graph
-        is slow to build and MX derivatives are slow to evaluate."""
-        if self._derivatives is None:
-            x, p, f, g = self.x, self.p, self.f, self.g
+        (again only when the NLP changed since). For a graph whose every node
+        shares a few variables (a cam's Fourier coefficients), SX differentiation
+        of the whole graph is slow to build and MX derivatives are slow to evaluate."""
+        x, p, f, g = self.x, self.p, self.f, self.g
+        made = self._derivatives
+        if made is None or not all(ca.is_equal(a, b, 0) for a, b in zip(made[0], (x, p, f, g))):
             sigma, lam = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
             hess = ca.triu(ca.hessian(sigma * f + ca.dot(lam, g), x)[0])
-            self._derivatives = {
+            self._derivatives = (x, p, f, g), {
                 "grad_f": ca.Function("nlp_grad_f", [x, p], [f, ca.gradient(f, x)]).expand(),
                 "jac_g": ca.Function("nlp_jac_g", [x, p], [g, ca.jacobian(g, x)]).expand(),
                 "hess_lag": ca.Function("nlp_hess_l", [x, p, sigma, lam], [hess]).expand(),
             }
-        return self._derivatives
+        return self._derivatives[1]
 
     def violations(self, value, tol: float = 1e-6) -> list:
         """The named constraints broken at the iterate ``value`` gives, worst

@@ -148,3 +148,19 @@ def test_the_expanded_derivatives_match_finite_differences():
         U = d["hess_lag"](w, 1.3, 1.0, lam).full()
         H = U + U.T - np.diag(np.diag(U))
         assert np.allclose(H[:, i], (grad_lag(w + e) - grad_lag(w - e)) / (2 * h), rtol=1e-5, atol=1e-6)
+
+
+def test_the_expanded_derivatives_follow_a_changed_nlp():
+    """A constraint or objective added after a DERIVATIVES run is in the next one's derivatives."""
+    import casadi as ca
+
+    from optdesign.solvers import DERIVATIVES
+
+    opti, c, x = small_nlp(lambda c, x: ca.sumsqr(x - 2.0) + ca.sumsqr(c))
+    first = opti.run(expand=DERIVATIVES, tol=1e-12)
+    opti.constrain("cap", x[0], upper=0.5)
+    opti.minimize(ca.sumsqr(x - 2.0) + ca.sumsqr(c - 1.0))
+    again = opti.run(expand=DERIVATIVES, tol=1e-12)
+    assert first.success and again.success
+    assert float(first.value(x[0])) > 0.6
+    assert float(again.value(x[0])) == pytest.approx(0.5, abs=1e-8)
