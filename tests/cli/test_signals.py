@@ -68,7 +68,7 @@ def test_sigint_during_the_commit_waits_for_it_and_leaves_a_complete_set(tmp_pat
     assert subprocess.run([sys.executable, "-m", "optdesign.cli", *args, "--set", "r0=1.6"], cwd=ROOT).returncode == 0
     p = subprocess.Popen([sys.executable, "-u", "-m", "optdesign.cli", *args], cwd=ROOT, text=True,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         env={**os.environ, "OPTDESIGN_TEST_SLOW_COMMIT": "1"})
+                         env={**os.environ, "OPTDESIGN_TEST_SLOW_COMMIT": "0.3"})  # as kill_at
     try:
         for line in p.stderr:
             if line.strip() == "optdesign-test: old-moved-aside":
