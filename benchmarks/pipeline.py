@@ -8,7 +8,10 @@ target's measure; a busy machine slows both). CPU time is shown for the
 baseline only: run-all's process-pool workers are not children this script
 can account for.
 
-    .venv/bin/python benchmarks/pipeline.py [--baseline REV]
+    .venv/bin/python benchmarks/pipeline.py [--baseline REV] [--jobs N ...]
+
+``--jobs``: this tree's run-all -j, one run each (default: run-all's own
+default, min(cores, problems)); the baseline has no -j and runs once.
 """
 
 import argparse
@@ -41,7 +44,9 @@ def timed_run(code_root: Path, args: list[str]) -> tuple[float, float]:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", default=BASELINE)
+    ap.add_argument("--jobs", type=int, nargs="*", default=[None], help="this tree's -j, each (default: run-all's)")
     a = ap.parse_args()
+    stages = ["--stages", "optimize,cam,loads"]
     with tempfile.TemporaryDirectory(prefix="optdesign-bench-") as tmp:
         old = Path(tmp) / "baseline"
         old.mkdir()
@@ -49,12 +54,17 @@ def main() -> int:
         subprocess.run(["tar", "-x", "-C", str(old)], input=archive, check=True)
         # each tree runs its own problems/ (the problem file's loads section changed in between)
         base = timed_run(old, ["run-all", str(old / "problems"), "--results", str(Path(tmp) / "old")])
-        new = timed_run(ROOT, ["run-all", str(ROOT / "problems"), "--results", str(Path(tmp) / "new"),
-                               "--stages", "optimize,cam,loads"])
+        new = {}
+        for jobs in a.jobs:
+            j = [] if jobs is None else ["-j", str(jobs)]
+            new[jobs] = timed_run(ROOT, ["run-all", str(ROOT / "problems"), "--results", str(Path(tmp) / f"new{jobs}"),
+                                         *stages, *j])
     print(f"baseline {a.baseline}: run-all {base[0]:.1f} s wall, {base[1]:.1f} s CPU")
-    print(f"this tree: run-all --stages optimize,cam,loads {new[0]:.1f} s wall")
-    ratio = new[0] / base[0]
-    print(f"ratio (wall): {ratio:.2f}  target <= {TARGET}: {'met' if ratio <= TARGET else 'NOT MET'}")
+    for jobs, (wall, _) in new.items():
+        ratio = wall / base[0]
+        how = "default -j" if jobs is None else f"-j {jobs}"
+        print(f"this tree: run-all --stages optimize,cam,loads ({how}) {wall:.1f} s wall; "
+              f"ratio (wall) {ratio:.2f}, target <= {TARGET}: {'met' if ratio <= TARGET else 'NOT MET'}")
     return 0
 
 
