@@ -41,9 +41,10 @@ def pytest_collection_modifyitems(items):
     with a module-scoped fixture (a cam synthesis, a robust search), which
     each worker would otherwise compute again."""
     for item in items:
+        defs = getattr(getattr(item, "_fixtureinfo", None), "name2fixturedefs", {})  # pytest's, not public API
         if SHARED & set(item.fixturenames):
             item.add_marker(pytest.mark.xdist_group("ye-fast"))
-        elif any(defs[-1].scope == "module" for defs in item._fixtureinfo.name2fixturedefs.values()):
+        elif any(d[-1].scope == "module" for d in defs.values()):
             item.add_marker(pytest.mark.xdist_group(item.module.__name__))
 
 
