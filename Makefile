@@ -16,7 +16,7 @@ $(STAMP): pyproject.toml
 # One worker per problem, up to twice the cores: with three problems on two
 # cores the default (min(cores, problems)) leaves a core idle while the last
 # problem runs alone (2 min 27 s against 2 min 00 s here; the same bytes).
-JOBS ?= $(shell $(PYTHON) -c "import glob, os; print(max(1, min(len(glob.glob('problems/*.yaml')), 2 * (os.cpu_count() or 1))))")
+JOBS ?= $(shell $(BIN)/python -c "import glob, os; print(max(1, min(len(glob.glob('problems/*.yaml')), 2 * (os.cpu_count() or 1))))")
 
 optimize: $(STAMP)
 	$(BIN)/optdesign run-all problems --results results -j $(JOBS)

@@ -11,7 +11,8 @@ can account for.
     .venv/bin/python benchmarks/pipeline.py [--baseline REV] [--jobs N ...]
 
 ``--jobs``: this tree's run-all -j, one run each (default: run-all's own
-default, min(cores, problems)); the baseline has no -j and runs once.
+default, min(cores, problems)); the baseline has no -j (its run-all runs the
+problems one after another) and runs once.
 """
 
 import argparse
@@ -44,7 +45,7 @@ def timed_run(code_root: Path, args: list[str]) -> tuple[float, float]:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", default=BASELINE)
-    ap.add_argument("--jobs", type=int, nargs="*", default=[None], help="this tree's -j, each (default: run-all's)")
+    ap.add_argument("--jobs", type=int, nargs="+", default=[None], help="this tree's -j, each (default: run-all's)")
     a = ap.parse_args()
     stages = ["--stages", "optimize,cam,loads"]
     with tempfile.TemporaryDirectory(prefix="optdesign-bench-") as tmp:

@@ -208,6 +208,8 @@ def _simulate(profile, design, points, L, right_profile=None, right_d=None, righ
     best_length's search): the right roller from the left by point symmetry,
     its state half a turn later plus pi (they agree to 1e-15; the judged
     simulation solves both, so a test of the symmetry can still fail)."""
+    if mirrored and points % 2:
+        raise ValueError("points must be even to read the right roller half a turn later")
     alpha = crank_grid(points)
     r0, r3, d = design.r0, design.r3, design.d
     rprof = profile if right_profile is None else right_profile

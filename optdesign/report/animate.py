@@ -135,7 +135,9 @@ class MechanismPlot:
 
     def moving(self) -> list:
         """The artists that draw_frame moves (everything else is drawn once),
-        in the order a full draw paints them: by zorder, then as added."""
+        among themselves in the order a full draw paints them (by zorder, then
+        as added), all over the still ones (the dotted mirror plane and the
+        spines lie under the wings now, not over them)."""
         per_side = [self.spars, self.rollers, self.anchors, self.strings, self.wings]
         mine = {id(a) for a in [self.arm, self.bearing, *(a[s] for a in per_side for s in SIDES)]}
         out = []

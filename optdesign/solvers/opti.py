@@ -55,7 +55,8 @@ class Opti(ca.Opti):
         self.named: list[Named] = []
         self._scaled: list[tuple] = []  # (x, xs, scale) of every variable
         self._configured = None
-        self._derivatives = None  # see _expanded_derivatives
+        self._derivatives = None  # (NLP version, functions): see _expanded_derivatives
+        self._version = 0  # bumped by every change to the NLP
         self.preferred: dict = {}  # this problem's own IPOPT options (see prefer)
 
     def variable(self, init, scale=None, lower=None, upper=None, n=1):
@@ -63,6 +64,7 @@ class Opti(ca.Opti):
         init = np.broadcast_to(np.asarray(init, dtype=float), (n,)).copy()
         if scale is None:
             scale = max(float(np.max(np.abs(init))), 1e-3)
+        self._version += 1
         xs = super().variable(n)
         x = scale * xs
         self._scaled.append((x, xs, scale))
@@ -83,11 +85,24 @@ class Opti(ca.Opti):
 
     def constrain(self, name, expr, lower=-np.inf, upper=np.inf, scale=1.0):
         """Named lower <= expr <= upper, scaled by ``scale`` for IPOPT."""
+        self._version += 1
         self.named.append(Named(name, expr, lower, upper, scale))
         if lower == upper:
             super().subject_to(expr / scale == lower / scale)
         else:
             super().subject_to(self.bounded(lower / scale, expr / scale, upper / scale))
+
+    def subject_to(self, *args):
+        self._version += 1
+        return super().subject_to(*args)
+
+    def minimize(self, *args):
+        self._version += 1
+        return super().minimize(*args)
+
+    def parameter(self, *args):
+        self._version += 1
+        return super().parameter(*args)
 
     def prefer(self, **ipopt) -> None:
         """IPOPT options this problem wants on every run (a part of the NLP that
@@ -120,16 +135,16 @@ class Opti(ca.Opti):
         return OptiSolution(**header, value=value, stats=stats, violations=violations)
 
     def _expanded_derivatives(self) -> dict:
-        """nlpsol's grad_f, jac_g and hess_lag, differentiated as MX and made SX
-        (again only when the NLP changed since). For a graph whose every node
-        shares a few variables (a cam's Fourier coefficients), SX differentiation
-        of the whole graph is slow to build and MX derivatives are slow to evaluate."""
-        x, p, f, g = self.x, self.p, self.f, self.g
-        made = self._derivatives
-        if made is None or not all(ca.is_equal(a, b, 0) for a, b in zip(made[0], (x, p, f, g))):
+        """nlpsol's grad_f, jac_g and hess_lag, differentiated as MX and made SX;
+        made again only when the NLP changed since (a re-solve from a new start
+        reuses them, and so the solver). For a graph whose every node shares a
+        few variables (a cam's Fourier coefficients), SX differentiation of the
+        whole graph is slow to build and MX derivatives are slow to evaluate."""
+        if self._derivatives is None or self._derivatives[0] != self._version:
+            x, p, f, g = self.x, self.p, self.f, self.g
             sigma, lam = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
             hess = ca.triu(ca.hessian(sigma * f + ca.dot(lam, g), x)[0])
-            self._derivatives = (x, p, f, g), {
+            self._derivatives = self._version, {
                 "grad_f": ca.Function("nlp_grad_f", [x, p], [f, ca.gradient(f, x)]).expand(),
                 "jac_g": ca.Function("nlp_jac_g", [x, p], [g, ca.jacobian(g, x)]).expand(),
                 "hess_lag": ca.Function("nlp_hess_l", [x, p, sigma, lam], [hess]).expand(),

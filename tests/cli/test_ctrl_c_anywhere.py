@@ -1,13 +1,13 @@
 """Ctrl-C at any moment of loads, yield, cam, animate and run-all: exit 130,
 one line, nothing new on disk (issue 16, defect 4). Real processes and signals.
 
-The moments, past IPOPT's first iteration header: 0.05 s (inside the first
-solve), 0.6 s (a later solve) and 2.5 s (the judging, Monte Carlo, frames or
-plots after it). Every command is interrupted at 2.5 s, where each does
-different work; the first solve, where every command is inside the one Ctrl-C
-guard of solvers/, at 0.05 s for loads and run-all (the run-all that once
-exited 0) and at 0.6 s for yield and cam. The guard inside a solve,
-in-process: tests/solvers/test_solver_path.py."""
+The moments, past IPOPT's first iteration header: 0.05 s and 0.6 s (early in
+the command's solves) and 2.5 s (deeper: later solves, the judging, the Monte
+Carlo; for animate --roller cam still the cam's work, not the frames). Every
+command is interrupted at 2.5 s, where each does different work; early, where
+every command is inside the one Ctrl-C guard of solvers/, at 0.05 s for loads
+and run-all (the run-all that once exited 0) and at 0.6 s for yield and cam.
+The guard inside a solve, in-process: tests/solvers/test_solver_path.py."""
 
 import shutil
 

@@ -151,14 +151,22 @@ def test_the_expanded_derivatives_match_finite_differences():
 
 
 def test_the_expanded_derivatives_follow_a_changed_nlp():
-    """A constraint or objective added after a DERIVATIVES run is in the next one's derivatives."""
+    """A re-solve from a new start reuses the derivatives (and so the solver);
+    a constraint or objective added after a DERIVATIVES run is in the next
+    one's derivatives."""
     import casadi as ca
+    import numpy as np
 
     from optdesign.solvers import DERIVATIVES
 
     opti, c, x = small_nlp(lambda c, x: ca.sumsqr(x - 2.0) + ca.sumsqr(c))
     first = opti.run(expand=DERIVATIVES, tol=1e-12)
+    made = opti._expanded_derivatives()["hess_lag"]
+    opti.start_at(x, 0.5 * np.ones(6))
+    assert opti.run(expand=DERIVATIVES, tol=1e-12).success
+    assert opti._expanded_derivatives()["hess_lag"] is made
     opti.constrain("cap", x[0], upper=0.5)
+    assert opti._expanded_derivatives()["hess_lag"] is not made
     opti.minimize(ca.sumsqr(x - 2.0) + ca.sumsqr(c - 1.0))
     again = opti.run(expand=DERIVATIVES, tol=1e-12)
     assert first.success and again.success
