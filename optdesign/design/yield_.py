@@ -13,7 +13,7 @@ from statistics import NormalDist
 import numpy as np
 
 from .. import options
-from ..model import PARAMS, Design, simulate
+from ..model import JUDGE_POINTS, PARAMS, Design, simulate
 from ..model.batch import pair_figures
 from ..model.dimensions import closes_mask
 from ..model.symbolic import peak_parts_gradient_function
@@ -238,7 +238,7 @@ def peak_first_order(problem: Problem, design: Design, kinematics=None) -> dict:
     part's error (model.symbolic.peak_parts_gradient_function, at the nominal
     extremes of S: envelope theorem), under the problem's tolerances.parts.
     For the best assembly per build (tolerances.assembly = adjusted)."""
-    k = kinematics or simulate(design, 720)
+    k = kinematics or simulate(design, JUDGE_POINTS)
     p = design.as_vector()
     a_hi, a_lo = k.pair_sum_extremes
     peak, g = peak_parts_gradient_function()(p, p, a_hi, a_lo)

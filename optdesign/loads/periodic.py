@@ -167,8 +167,8 @@ class Outputs:
     """OUTPUTS of the model at numeric crank angles and states: the node
     function fed the roller's exact jet at each angle."""
 
-    def __init__(self, roller, m: LoadModel):
-        self.jet = numeric_jet(roller)
+    def __init__(self, roller, m: LoadModel, jet=None):
+        self.jet = numeric_jet(roller) if jet is None else jet  # jet: numeric_jet(roller), if made already
         self.f = loads_node_function(m.drive)
         self.P = np.asarray(as_vector(m), float)
 
@@ -199,19 +199,21 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     dy = ca.vertcat(dx, out[2], out[4] * dt, dt, *(out[i] * dt for i in split))
     arg = jet if numeric else a
     F = ca.Function("aug", [y, arg], [dy])  # the step's calls: no Jacobian made with each
-    J = ca.Function("aug_jac", [y, arg], [ca.jacobian(dy, y)])
     at = (lambda t: jetf(t)[:, 0]) if numeric else (lambda t: t)  # noqa: E731
     rhs = lambda t, z: np.asarray(F(z, at(t))).ravel()  # noqa: E731
-    jac = lambda t, z: np.asarray(J(z, at(t)))  # noqa: E731
+    if m.drive == "frequency" and not stiff(m):
+        kw = {"method": "DOP853"}
+    else:  # Radau, with the exact Jacobian (made only here)
+        J = ca.Function("aug_jac", [y, arg], [ca.jacobian(dy, y)])
+        kw = {"method": "Radau", "jac": lambda t, z: np.asarray(J(z, at(t)))}
     start = 2 * np.pi * (turns - 1)
     t_eval = None if alpha is None else start + alpha
     y0 = np.concatenate([np.asarray(x0, float), np.zeros(3 + len(split))])
-    kw = {"method": "DOP853"} if m.drive == "frequency" and not stiff(m) else {"method": "Radau", "jac": jac}
     res = solve_ivp(rhs, (0.0, 2 * np.pi * turns), y0, rtol=rtol, atol=atol, t_eval=t_eval,
                     dense_output=True, **kw)
     if not res.success:
         raise RuntimeError(f"solve_ivp failed: {res.message}")
-    return res, Outputs(roller, m)
+    return res, Outputs(roller, m, jetf)
 
 
 def judge(roller, m: LoadModel, p: PeriodicState, turns: int = 4) -> LoadsJudgement:
