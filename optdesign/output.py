@@ -199,11 +199,7 @@ class OutputDir:
             _pause("old-removed")
 
     def _unmake(self) -> None:
-        for d in reversed(self._made):
-            try:
-                d.rmdir()
-            except OSError:
-                break
+        _remove_empty(self._made)
 
 
 class SubDir(OutputDir):
@@ -273,6 +269,28 @@ def _make_parents(parent: Path, target: Path) -> list[Path]:
             p.rmdir()
         raise UserError(f"{target}: cannot make the output folder: {_reason(exc)}") from None
     return made
+
+
+def _remove_empty(made: list[Path]) -> None:
+    """Remove the folders ``made`` (outermost first in the list) that are empty, innermost first."""
+    for d in reversed(made):
+        try:
+            d.rmdir()
+        except OSError:
+            break
+
+
+@contextmanager
+def folder_made(folder) -> None:
+    """``folder`` (and its missing parents) made for a run whose writers share
+    it, and removed on the way out if still empty: run-all's workers each
+    unmake only what they made, so when they stop together an interrupted
+    run would leave the results root behind, empty."""
+    made = _make_parents(Path(folder), Path(folder))
+    try:
+        yield
+    finally:
+        _remove_empty(made)
 
 
 def _reason(exc: OSError) -> str:

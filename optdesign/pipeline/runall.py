@@ -208,11 +208,17 @@ def run_all(folder, results_root, echo=print, *, jobs: int | None = None, stages
                 echo(line)
             outcomes.append((path, exc))
         return outcomes
+    with output.folder_made(results_root):  # the workers share it: none of them removes it
+        return _pool_run(files, results_root, steps, jobs, echo)
+
+
+def _pool_run(files, results_root, steps, jobs, echo) -> list:
     names = [s.name for s in steps]
     context = multiprocessing.get_context("forkserver" if "forkserver" in multiprocessing.get_all_start_methods()
                                           else "spawn")
     pool = ProcessPoolExecutor(min(jobs, len(files)), mp_context=context, initializer=_worker_start)
     futures = [pool.submit(_worker_task, str(p), str(results_root), names, options.current()) for p in files]
+    outcomes = []
     try:
         for path, future in zip(files, futures, strict=True):
             lines, exc, committed = _result(future)

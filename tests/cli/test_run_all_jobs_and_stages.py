@@ -89,4 +89,4 @@ def test_ctrl_c_during_a_pool_run_gives_130_and_nothing_new(tmp_path):
         if p.poll() is None:
             p.kill()
     assert len(err.strip().splitlines()) == 1 and "interrupted" in err, err
-    assert not results.exists() or list(results.iterdir()) == [], sorted(results.rglob("*"))
+    assert not results.exists(), sorted(results.rglob("*"))  # not even the results root it made
