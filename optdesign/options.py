@@ -10,6 +10,8 @@ from contextlib import contextmanager
 from contextvars import ContextVar
 from dataclasses import dataclass, replace
 
+from .output import stop_if_interrupted
+
 
 @dataclass(frozen=True)
 class Options:
@@ -37,8 +39,15 @@ def using(options: Options | None = None, **changes):
 
 def progress(items: Iterable, desc: str, total: int | None = None) -> Iterable:
     """``items``, behind a tqdm bar when the current options ask for one."""
-    if not current().progress:
-        return items
-    from tqdm import tqdm  # only a run that shows a bar pays for the import
+    if current().progress:
+        from tqdm import tqdm  # only a run that shows a bar pays for the import
 
-    return tqdm(items, desc=desc, total=total, unit="run", leave=False, disable=None)
+        items = tqdm(items, desc=desc, total=total, unit="run", leave=False, disable=None)
+    return _stopping(items)
+
+
+def _stopping(items: Iterable) -> Iterable:
+    """``items``; a Ctrl-C that something caught stops the loop at its next step."""
+    for item in items:
+        stop_if_interrupted()
+        yield item

@@ -385,11 +385,26 @@ def interrupts_noted():
         INTERRUPTS.append(signum)
         raise KeyboardInterrupt
 
-    previous = signal.signal(signal.SIGINT, note)
+    def unraisable(info):  # raised in a destructor or weakref callback: noted, so not reported
+        if not (INTERRUPTS and isinstance(info.exc_value, KeyboardInterrupt)):
+            hook(info)
+
+    previous, hook = signal.signal(signal.SIGINT, note), sys.unraisablehook
+    sys.unraisablehook = unraisable
     try:
         yield
     finally:
         signal.signal(signal.SIGINT, previous)
+        sys.unraisablehook = hook
+
+
+def stop_if_interrupted() -> None:
+    """Raise KeyboardInterrupt if a Ctrl-C was noted that something caught
+    (a library's ``except``, a destructor): called before each solve and at
+    each step of a long loop, so such a Ctrl-C stops the run within a step
+    instead of letting it go on to the end and commit nothing."""
+    if INTERRUPTS:
+        raise KeyboardInterrupt
 
 
 @contextmanager

@@ -14,6 +14,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 
 from .. import options
+from ..output import stop_if_interrupted
 
 
 @dataclass
@@ -64,6 +65,7 @@ def interrupts_raised():
     re-solve runs). CasADi's warnings after the interrupt are kept off stderr
     (the CLI says it in one line). Off the main thread, signals go elsewhere:
     the block runs unguarded."""
+    stop_if_interrupted()  # a Ctrl-C something caught since the last solve
     if threading.current_thread() is not threading.main_thread():
         yield
         return

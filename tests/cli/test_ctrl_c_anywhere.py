@@ -3,8 +3,10 @@ one line, nothing new on disk (issue 16, defect 4). Real processes and signals.
 
 The moments, past IPOPT's first iteration header: 0.05 s and 0.6 s (early in
 the command's solves) and 2.5 s (deeper: later solves, the judging, the Monte
-Carlo; for animate --roller cam still the cam's work, not the frames). Every
-command is interrupted at 2.5 s, where each does different work; early, where
+Carlo; for animate --roller cam still the cam's work, not the frames), but
+1.5 s for loads, which ends about 2.8 s past its first header here (at 2.5 s a
+loaded machine's Ctrl-C could land after the command had finished and
+committed). Every command is interrupted deep in its work; early, where
 every command is inside the one Ctrl-C guard of solvers/, at 0.05 s for loads
 and run-all (the run-all that once exited 0) and at 0.6 s for yield and cam.
 The guard inside a solve, in-process: tests/solvers/test_solver_path.py."""
@@ -35,7 +37,7 @@ def interrupt(args, after_s, timeout=300):
     return interrupt_mid_solve(args, timeout=timeout, after_s=after_s)
 
 
-MOMENTS = [("loads", 0.05), ("loads", 2.5), ("yield", 0.6), ("yield", 2.5), ("cam", 0.6), ("cam", 2.5),
+MOMENTS = [("loads", 0.05), ("loads", 1.5), ("yield", 0.6), ("yield", 2.5), ("cam", 0.6), ("cam", 2.5),
            ("animate", 2.5), ("run-all", 0.05), ("run-all", 2.5)]
 
 

@@ -5,6 +5,7 @@ search, and run-all going on to exit 0). Once noted, no folder is committed."""
 
 import os
 import signal
+import sys
 
 import pytest
 
@@ -41,3 +42,45 @@ def test_the_command_exits_130_when_a_library_swallowed_the_ctrl_c(tmp_path, mon
     monkeypatch.setattr(args, "run", run, raising=False)
     assert cli.main(["schema"]) == 130
     assert "interrupted" in capsys.readouterr().err
+
+
+def test_a_swallowed_ctrl_c_stops_the_next_solve_and_the_next_loop_step(capsys):
+    """Not at the end of the run (seen: run-all went on for 78 s before exiting 130)."""
+    from optdesign import options
+    from optdesign.solvers.opti import Opti
+
+    opti = Opti()
+    x = opti.variable(1.0)
+    opti.minimize((x - 2) ** 2)
+    steps = []
+    with interrupts_noted():
+        assert opti.run().success  # before any Ctrl-C
+        swallowed_ctrl_c()
+        with pytest.raises(KeyboardInterrupt):
+            opti.run()
+        with pytest.raises(KeyboardInterrupt):
+            for i in options.progress(range(3), "loop"):
+                steps.append(i)
+    assert steps == []
+
+
+def test_a_ctrl_c_raised_in_a_destructor_is_not_reported(monkeypatch):
+    """Python reports an exception it cannot raise ('Exception ignored in ...'
+    with a traceback, on stderr); the noted Ctrl-C stops the run anyway, so
+    its report goes. Other such exceptions are still reported."""
+    class Finalised:
+        def __init__(self, error):
+            self.error = error
+
+        def __del__(self):
+            if self.error:
+                raise ValueError("a real bug")
+            os.kill(os.getpid(), signal.SIGINT)  # the handler raises here, inside __del__
+
+    reported = []
+    monkeypatch.setattr(sys, "unraisablehook", reported.append)
+    with interrupts_noted():
+        Finalised(error=False)  # collected at once
+        assert INTERRUPTS and reported == []
+        Finalised(error=True)
+    assert [type(r.exc_value) for r in reported] == [ValueError]
