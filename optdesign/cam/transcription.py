@@ -12,6 +12,7 @@ at node k is the left's at node k + N/2 (plus pi). Warm start: the circle.
 """
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import casadi as ca
 import numpy as np
@@ -84,92 +85,159 @@ def synthesise(design: Design, spec: CamSpec, max_iter=500) -> CamSolution:
     N, K = spec.nodes, spec.harmonics
     if N % 2 or N < 16:
         raise ValueError(f"nodes must be even and >= 16, got {N}")
-    r0, r1, d, L = design.r0, design.r1, design.d, design.L
-    r3 = 0.0 if spec.point_bearing else design.r3
-    base = design.with_(r3=r3)
+    base = design.with_(r3=0.0 if spec.point_bearing else design.r3)
     alpha = crank_grid(N)
     X0 = circle_nodes(base, alpha)
     circle = simulate(base, JUDGE_POINTS)
     stroke = circle.stroke_left if spec.stroke is None else spec.stroke
-
-    opti = Opti()
-    # --- the profile: h = a0 + sum a_k cos k phi + b_k sin k phi ----------------
-    c0 = np.zeros(2 * K + 1)
-    c0[0] = r1
-    scale = np.full(2 * K + 1, 0.05 * r1)
-    scale[0] = r1
-    c = opti.variable(init=c0, scale=scale, n=2 * K + 1)
-
-    # --- the nodes: X = [theta; psi_e; psi_c] at every crank angle --------------
-    Xs = [opti.variable(init=X0[i], scale=float(np.max(np.abs(X0[i]))), n=N) for i in range(3)]
-    X = ca.horzcat(*Xs).T  # 3 x N
-    theta = X[0, :]
-
-    # --- close the loop at every node -----------------------------------------
-    F, arm = node_function("left", K).map(N)(X, alpha.reshape(1, -1), c, [r0, r3, d, L])
-    opti.constrain("closure", ca.vec(F), lower=0.0, upper=0.0, scale=0.01)
-
-    # --- manufacturable: convex, min radius of curvature, inside the envelope ---
-    phi = np.linspace(0, 2 * np.pi, max(32 * K, 720), endpoint=False)
-    H0, H2 = basis(K, phi), basis(K, phi, 2)
-    # 1.001: room for the outline between the sampled angles
-    opti.constrain("radius_of_curvature", ca.mtimes(H0 + H2, c), lower=1.001 * spec.min_radius_of_curvature, scale=0.1)
-    h = ca.mtimes(H0, c)
-    opti.constrain("envelope_inner", h, lower=spec.min_radius, scale=0.1)
-    dh = ca.mtimes(basis(K, phi, 1), c)
-    # held at sampled normal angles; the 0.5% margin covers the outline between them
-    opti.constrain("envelope_outer", h**2 + dh**2, upper=(0.995 * spec.max_radius) ** 2, scale=0.1)
-
-    # --- objective ----------------------------------------------------------------
-    half = N // 2
-    z = opti.variable(init=1e3 * circle.stuck_slack_peak, scale=100.0, lower=0.0)
-    if spec.waveform is None:
-        k_max = int(np.argmax(X0[0]))
-        k_min = int(np.argmin(X0[0]))
-        tol = min(STROKE_MARGIN * spec.stroke_tolerance, STROKE_HOLD)
-        # The nodes miss the true turning points by O(h^2): the stroke is taken
-        # at the vertices of the parabolas through the turning nodes and their
-        # neighbours, as the forward simulator refines its own extremes; what
-        # the parabolas still miss on the circle is added back (defect correction).
-        stroke = stroke - (circle.stroke_left - (vertex(X0[0], k_max) - vertex(X0[0], k_min)))
-        opti.constrain("stroke_at_turning_nodes", vertex(theta, k_max) - vertex(theta, k_min),
-                       lower=stroke - tol, upper=stroke + tol, scale=0.1)
-        lo = opti.variable(init=X0[0].min(), scale=abs(X0[0].min()) + 1.0)
-        hi = opti.variable(init=X0[0].max(), scale=abs(X0[0].max()) + 1.0)
-        opti.constrain("stroke_window_lo", (theta - lo).T, lower=0.0, scale=0.1)
-        opti.constrain("stroke_window_hi", (hi - theta).T, lower=0.0, scale=0.1)
-        opti.constrain("stroke_window", hi - lo, upper=stroke + tol, scale=0.1)
-        pair = theta[:half] + theta[half:]  # S = theta(a) + theta(a - pi)
-        w = 0.5 * (arm[:half] + arm[half:])
-        S0 = X0[0][:half] + X0[0][half:]
-        offset = opti.variable(init=0.5 * (S0.max() + S0.min()), scale=abs(S0.mean()) + 1.0)
-        err = 1e3 * w * (pair - offset)  # string length [um]
-    else:
-        th0 = opti.variable(init=float(np.mean(X0[0] + spec.waveform)), scale=abs(X0[0].mean()) + 1.0)
-        err = 1e3 * 2 * r1 * (theta - (th0 - spec.waveform.reshape(1, -1)))
-    opti.constrain("peak_epigraph_hi", (z - err).T, lower=0.0, scale=10.0)
-    opti.constrain("peak_epigraph_lo", (z + err).T, lower=0.0, scale=10.0)
-    k = np.arange(1, K + 1) ** 2 / K**2
-    smooth = ca.sumsqr(np.concatenate([k, k]) * c[1:])
-    # Where no string ever lies, only convexity matters: keep the roller there.
-    free = untouched(X0, phi)
-    off_circle = ca.sumsqr(ca.mtimes(H0[free], c) - r1) / max(int(free.sum()), 1)
-    opti.minimize(z / 100.0 + spec.smoothing * smooth / r1**2 + spec.roundness * off_circle / r1**2)
+    # The nodes are numbered from the circle's top turning node, so that the
+    # NLP's shape (and its costly derivatives: Transcription) is the same for
+    # every design whose bottom turning node lies as far on (half a turn, as a rule).
+    top = int(np.argmax(X0[0]))
+    turn = np.roll(np.arange(N), -top)  # NLP node j is crank node turn[j]
+    alpha, X0 = alpha[turn], X0[:, turn]
+    bottom = int(np.argmin(X0[0])) if spec.waveform is None else None
+    nlp = _transcription(N, K, bottom)
+    nlp.set(design=base, spec=spec, alpha=alpha, X0=X0, circle=circle, stroke=stroke,
+            waveform=None if spec.waveform is None else np.asarray(spec.waveform, float)[turn])
 
     # Every node depends on every coefficient: the SX Hessian of the whole graph
     # is slow to build (6.5 s of ye2023's 9.7 s at 360 nodes) and the MX graph's
     # derivatives slow to evaluate (9.6 s of 13.5 s); derivatives taken on the
-    # MX graph, then made SX, cost 5 s to build and 1 s to evaluate.
-    sol = opti.run(max_iter=max_iter, tol=spec.tolerance, expand=DERIVATIVES)
-    cv = np.asarray(sol.value(c), dtype=float).ravel()
+    # MX graph, then made SX, cost 5 s to build (once per shape) and 1 s to evaluate.
+    sol = nlp.opti.run(max_iter=max_iter, tol=spec.tolerance, expand=DERIVATIVES)
+    cv = np.asarray(sol.value(nlp.c), dtype=float).ravel()
     profile = FourierSupport(cv[: K + 1], np.concatenate([[0.0], cv[K + 1 :]]))
-    Xv = np.asarray(sol.value(X), dtype=float).reshape(3, N)
+    Xv = np.empty((3, N))
+    Xv[:, turn] = np.asarray(sol.value(nlp.X), dtype=float).reshape(3, N)  # back to crank order
     return CamSolution(
         profile=profile, success=sol.success, exit_status=sol.exit_status,
         iterations=sol.iterations, time_s=sol.time_s, theta=Xv[0], contact=Xv[1] - Xv[0],
-        peak_nlp_um=float(sol.value(z)), retreat_nodes=retreat_nodes(Xv), design=base,
+        peak_nlp_um=float(sol.value(nlp.z)), retreat_nodes=retreat_nodes(Xv), design=base,
         violations=tuple(sol.violations),
     )
+
+
+@lru_cache(maxsize=4)
+def _transcription(N: int, K: int, bottom: int | None) -> "Transcription":
+    """The NLP of one shape (nodes, harmonics, where the bottom turning node
+    lies; None: a waveform to track), made once per process: every number of
+    a design and its spec is a parameter, so a second cam of this shape reuses
+    the NLP, its derivatives made SX (about 5 s of a 360-node cam's 8 s) and
+    its solver."""
+    return Transcription(N, K, bottom)
+
+
+class Transcription:
+    """The cam NLP, read top to bottom; ``set`` gives it a design, a spec and a start."""
+
+    def __init__(self, N: int, K: int, bottom: int | None):
+        self.N, self.K = N, K
+        opti = self.opti = Opti()
+        par = self.par = {}
+
+        def parameter(name, n=1, m=1):
+            par[name] = opti.parameter(n, m)
+            return par[name]
+
+        # --- the profile: h = a0 + sum a_k cos k phi + b_k sin k phi ----------------
+        self.cs = opti.variable(init=np.zeros(2 * K + 1), scale=1.0, n=2 * K + 1)
+        c = self.c = parameter("c_scale", 2 * K + 1) * self.cs
+
+        # --- the nodes: X = [theta; psi_e; psi_c] at every crank angle --------------
+        self.Xs = [opti.variable(init=np.zeros(N), scale=1.0, n=N) for _ in range(3)]
+        X_scale = parameter("X_scale", 3)
+        X = self.X = ca.horzcat(*(X_scale[i] * self.Xs[i] for i in range(3))).T  # 3 x N
+        theta = X[0, :]
+
+        # --- close the loop at every node -----------------------------------------
+        F, arm = node_function("left", K).map(N)(X, parameter("alpha", 1, N), c, parameter("geometry", 4))
+        opti.constrain("closure", ca.vec(F), lower=0.0, upper=0.0, scale=0.01)
+
+        # --- manufacturable: convex, min radius of curvature, inside the envelope ---
+        phi = self.phi = np.linspace(0, 2 * np.pi, max(32 * K, 720), endpoint=False)
+        H0, H2 = basis(K, phi), basis(K, phi, 2)
+        opti.constrain("radius_of_curvature", ca.mtimes(H0 + H2, c), lower=parameter("min_curvature_radius"),
+                       scale=0.1)
+        h = ca.mtimes(H0, c)
+        opti.constrain("envelope_inner", h, lower=parameter("min_radius"), scale=0.1)
+        dh = ca.mtimes(basis(K, phi, 1), c)
+        opti.constrain("envelope_outer", h**2 + dh**2, upper=parameter("max_radius_squared"), scale=0.1)
+
+        # --- objective ----------------------------------------------------------------
+        half = N // 2
+        self.z = opti.variable(init=0.0, scale=100.0, lower=0.0)
+        self.scaled = {}  # name -> (unit-scale variable, its scale parameter)
+
+        def variable(name):
+            xs = opti.variable(init=0.0, scale=1.0)
+            self.scaled[name] = xs, parameter(f"{name}_scale")
+            return self.scaled[name][1] * xs
+
+        r1 = parameter("r1")
+        if bottom is not None:
+            # The nodes miss the true turning points by O(h^2): the stroke is taken
+            # at the vertices of the parabolas through the turning nodes and their
+            # neighbours, as the forward simulator refines its own extremes (the
+            # bounds add back what the parabolas still miss on the circle).
+            opti.constrain("stroke_at_turning_nodes", vertex(theta, 0) - vertex(theta, bottom),
+                           lower=parameter("stroke_lo"), upper=parameter("stroke_hi"), scale=0.1)
+            lo, hi = variable("lo"), variable("hi")
+            opti.constrain("stroke_window_lo", (theta - lo).T, lower=0.0, scale=0.1)
+            opti.constrain("stroke_window_hi", (hi - theta).T, lower=0.0, scale=0.1)
+            opti.constrain("stroke_window", hi - lo, upper=parameter("stroke_window"), scale=0.1)
+            pair = theta[:half] + theta[half:]  # S = theta(a) + theta(a - pi)
+            w = 0.5 * (arm[:half] + arm[half:])
+            err = 1e3 * w * (pair - variable("offset"))  # string length [um]
+        else:
+            err = 1e3 * 2 * r1 * (theta - (variable("th0") - parameter("waveform", 1, N)))
+        opti.constrain("peak_epigraph_hi", (self.z - err).T, lower=0.0, scale=10.0)
+        opti.constrain("peak_epigraph_lo", (self.z + err).T, lower=0.0, scale=10.0)
+        k = np.arange(1, K + 1) ** 2 / K**2
+        smooth = ca.sumsqr(np.concatenate([k, k]) * c[1:])
+        # Where no string ever lies (weight 1, mean over those angles), only convexity matters: keep the roller there.
+        off_circle = ca.dot(parameter("untouched", phi.size), (ca.mtimes(H0, c) - r1) ** 2)
+        opti.minimize(self.z / 100.0 + (parameter("smoothing") * smooth + parameter("roundness") * off_circle) / r1**2)
+
+    def set(self, design: Design, spec: CamSpec, alpha, X0, circle, stroke, waveform=None) -> None:
+        """The numbers of one cam (``alpha``, ``X0``: in the NLP's node order), and the start: the circle."""
+        K, opti, r1 = self.K, self.opti, design.r1
+        c0 = np.zeros(2 * K + 1)
+        c0[0] = r1
+        c_scale = np.full(2 * K + 1, 0.05 * r1)
+        c_scale[0] = r1
+        X_scale = np.max(np.abs(X0), axis=1)
+        free = untouched(X0, self.phi)
+        values = {"c_scale": c_scale, "X_scale": X_scale, "alpha": alpha.reshape(1, -1),
+                  "geometry": [design.r0, design.r3, design.d, design.L], "r1": r1,
+                  "min_curvature_radius": 1.001 * spec.min_radius_of_curvature,  # room between the sampled angles
+                  "min_radius": spec.min_radius,
+                  # held at sampled normal angles; the 0.5% margin covers the outline between them
+                  "max_radius_squared": (0.995 * spec.max_radius) ** 2,
+                  "smoothing": spec.smoothing, "roundness": spec.roundness,
+                  "untouched": free / max(int(free.sum()), 1)}
+        starts = {}
+        if waveform is None:
+            tol = min(STROKE_MARGIN * spec.stroke_tolerance, STROKE_HOLD)
+            bottom = int(np.argmin(X0[0]))
+            target = stroke - (circle.stroke_left - (vertex(X0[0], 0) - vertex(X0[0], bottom)))
+            S0 = X0[0][: self.N // 2] + X0[0][self.N // 2 :]
+            values.update(stroke_lo=target - tol, stroke_hi=target + tol, stroke_window=target + tol)
+            starts.update(lo=(X0[0].min(), abs(X0[0].min()) + 1.0), hi=(X0[0].max(), abs(X0[0].max()) + 1.0),
+                          offset=(0.5 * (S0.max() + S0.min()), abs(S0.mean()) + 1.0))
+        else:
+            values["waveform"] = waveform.reshape(1, -1)
+            starts["th0"] = (float(np.mean(X0[0] + waveform)), abs(X0[0].mean()) + 1.0)
+        for name, (start, scale) in starts.items():
+            xs = self.scaled[name][0]
+            values[f"{name}_scale"] = scale
+            opti.start_at(xs, start / scale)
+        for name, value in values.items():
+            opti.set_value(self.par[name], value)
+        opti.start_at(self.cs, c0 / c_scale)
+        for i in range(3):
+            opti.start_at(self.Xs[i], X0[i] / X_scale[i])
+        opti.start_at(self.z, 1e3 * circle.stuck_slack_peak)
 
 
 def vertex(theta, k):

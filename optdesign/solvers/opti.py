@@ -17,8 +17,8 @@ DERIVATIVES = "derivatives"  # Opti.run's expand: differentiate as MX, evaluate 
 class Named:
     name: str
     expr: object  # g, constrained to lower <= g <= upper (unscaled units)
-    lower: float
-    upper: float
+    lower: object  # a float, or a parameter (MX)
+    upper: object
     scale: float
 
 
@@ -84,10 +84,11 @@ class Opti(ca.Opti):
         raise KeyError("not a variable of this Opti")
 
     def constrain(self, name, expr, lower=-np.inf, upper=np.inf, scale=1.0):
-        """Named lower <= expr <= upper, scaled by ``scale`` for IPOPT."""
+        """Named lower <= expr <= upper, scaled by ``scale`` for IPOPT; a bound
+        may be a parameter (an NLP made once and solved for many numbers)."""
         self._version += 1
         self.named.append(Named(name, expr, lower, upper, scale))
-        if lower == upper:
+        if not isinstance(lower, ca.MX) and not isinstance(upper, ca.MX) and lower == upper:
             super().subject_to(expr / scale == lower / scale)
         else:
             super().subject_to(self.bounded(lower / scale, expr / scale, upper / scale))
@@ -160,7 +161,9 @@ class Opti(ca.Opti):
                 g = np.atleast_1d(np.asarray(value(c.expr), dtype=float)).ravel()
             except RuntimeError:
                 continue
-            amount = np.maximum(c.lower - g, g - c.upper)
+            lower, upper = (np.asarray(value(b), dtype=float).ravel() if isinstance(b, ca.MX) else b
+                            for b in (c.lower, c.upper))
+            amount = np.maximum(lower - g, g - upper)
             amount = np.where(np.isnan(g), np.inf, amount)
             i = int(np.argmax(amount))
             if amount[i] > tol * c.scale:

@@ -99,3 +99,24 @@ def test_roundness_keeps_the_untouched_part_on_the_circle(table2):
         assert sol.success
         devs.append(np.max(np.abs(sol.profile.h(phi[free]) - table2.r1)))
     assert devs[1] < devs[0] / 3
+
+
+def test_a_reused_nlp_gives_a_fresh_ones_numbers():
+    """A cam of a shape already solved reuses that NLP (its numbers are
+    parameters): the same profile, bit for bit, as a freshly made one, and a
+    failed or other design in between leaves nothing behind."""
+    from optdesign.cam import transcription
+
+    a, b = Design(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7), Design(r0=1.65, r1=1.25, r3=1.7, d=10.3, L=34.9)
+    spec = CamSpec(nodes=72, harmonics=3)
+    transcription._transcription.cache_clear()
+    fresh = synthesise(a, spec)
+    synthesise(b, spec)
+    assert not synthesise(a, spec, max_iter=5).success  # stopped early: another solver setting
+    synthesise(a, CamSpec(nodes=72, harmonics=3, max_radius=1.25, smoothing=0.1))  # other bounds and weights
+    reused = synthesise(a, spec)
+    info = transcription._transcription.cache_info()
+    assert info.misses == 1 and info.hits == 4  # one shape, made once
+    assert fresh.success and reused.success
+    assert np.array_equal(fresh.profile.a, reused.profile.a) and np.array_equal(fresh.profile.b, reused.profile.b)
+    assert np.array_equal(fresh.theta, reused.theta) and fresh.peak_nlp_um == reused.peak_nlp_um
