@@ -18,6 +18,7 @@ from scipy.integrate import solve_ivp
 
 from ..model.kinematics import crank_grid
 from ..solvers import Header, ParametricNLP
+from ..solvers.buffered import Buffered
 from ..solvers.collocation import hermite_simpson_periodic
 from .model import (
     FIELDS,
@@ -198,14 +199,15 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     dt = out[OUTPUTS.index("dt_dalpha")]
     dy = ca.vertcat(dx, out[2], out[4] * dt, dt, *(out[i] * dt for i in split))
     arg = jet if numeric else a
-    F = ca.Function("aug", [y, arg], [dy])  # the step's calls: no Jacobian made with each
+    # solve_ivp calls these thousands of times: buffered, not converted to DM and back
+    F = Buffered(ca.Function("aug", [y, arg], [dy]))  # the step's calls: no Jacobian made with each
     at = (lambda t: jetf(t)[:, 0]) if numeric else (lambda t: t)  # noqa: E731
-    rhs = lambda t, z: np.asarray(F(z, at(t))).ravel()  # noqa: E731
+    rhs = lambda t, z: F(z, at(t)).ravel()  # noqa: E731
     if m.drive == "frequency" and not stiff(m):
         kw = {"method": "DOP853"}
     else:  # Radau, with the exact Jacobian (made only here)
-        J = ca.Function("aug_jac", [y, arg], [ca.jacobian(dy, y)])
-        kw = {"method": "Radau", "jac": lambda t, z: np.asarray(J(z, at(t)))}
+        J = Buffered(ca.Function("aug_jac", [y, arg], [ca.jacobian(dy, y)]))
+        kw = {"method": "Radau", "jac": lambda t, z: J(z, at(t))}
     start = 2 * np.pi * (turns - 1)
     t_eval = None if alpha is None else start + alpha
     y0 = np.concatenate([np.asarray(x0, float), np.zeros(3 + len(split))])
