@@ -22,6 +22,10 @@ TABLE2 = dict(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)
 # search judges its rounds on a quarter, at least 1000).
 TEST_SAMPLES = 4000
 
+# The trade-off of a test variant: two targets (the shipped files and the
+# session's ye-fast, whose trade-off tests/cli/test_optimize_cli.py checks: all seven).
+TEST_TRADEOFF = [0.8, 0.99]
+
 # The cam of a quick ye2023 variant: a small transcription and march.
 FAST_CAM = {"cam.nodes": 72, "cam.harmonics": 3, "cam.march_steps": 90}
 
@@ -50,14 +54,15 @@ def pytest_collection_modifyitems(items):
 
 def problem_file(folder, name="ye-fast", base="ye2023.yaml", **changes) -> Path:
     """Write FOLDER/NAME.yaml: problems/BASE renamed NAME, two starts, a
-    Monte Carlo of TEST_SAMPLES builds, and ``changes`` by dotted path
-    (``**{"cam.nodes": 72}``; a missing section is made). The one way tests
-    write a variant of a problem file."""
+    Monte Carlo of TEST_SAMPLES builds, the TEST_TRADEOFF targets, and
+    ``changes`` by dotted path (``**{"cam.nodes": 72}``; a missing section is
+    made). The one way tests write a variant of a problem file."""
     data = yaml.safe_load((PROBLEMS / base).read_text())
     data["name"] = name
     data.setdefault("solver", {})["starts"] = 2
     if "tolerances" in data:
         data["tolerances"]["samples"] = TEST_SAMPLES
+        data["tolerances"]["tradeoff_yields"] = TEST_TRADEOFF
     for path, value in changes.items():
         node = data
         *parents, last = path.split(".")
@@ -94,8 +99,10 @@ def ye_fast(tmp_path_factory):
     (and the quick cam of FAST_CAM, for run-all), in the library: no files."""
     from optdesign import pipeline
     from optdesign.problem import load_problem
+    from optdesign.problem.schema import TRADEOFF_YIELDS
 
-    f = problem_file(tmp_path_factory.mktemp("ye-fast"), **FAST_CAM, **{"cam.designs": ["optimum"]})
+    f = problem_file(tmp_path_factory.mktemp("ye-fast"), **FAST_CAM,
+                     **{"cam.designs": ["optimum"], "tolerances.tradeoff_yields": list(TRADEOFF_YIELDS)})
     return f, pipeline.optimize(load_problem(f))
 
 

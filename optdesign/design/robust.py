@@ -32,7 +32,6 @@ OBJ_TOL = 0.01  # ... or at which the bracket's two objectives differ by this fr
 K_MAX = 8.0
 K_FREE = 4.0  # back-off of a constraint whose back-off costs (next to) nothing
 FREE_COST = 0.005  # relative objective change per unit of k below which a back-off is free
-TRADEOFF_YIELDS = (0.5, 0.7, 0.8, 0.9, 0.95, 0.99, 0.999)
 
 
 def probit(y: float, n: int) -> float:
@@ -220,11 +219,13 @@ def _why_not(rs: RobustSearch, target: float, k: float) -> str:
             "backed-off constraint")
 
 
-def tradeoff(rs: RobustSearch, yields=TRADEOFF_YIELDS) -> list[tuple[float, Point | None]]:
+def tradeoff(rs: RobustSearch, yields=None) -> list[tuple[float, Point | None]]:
     """(target, robust optimum of smallest k that meets it on the quick
-    sample, or None) for each target yield: objective against yield. No
+    sample, or None) for each target yield (default: the problem's
+    tolerances.tradeoff_yields): objective against yield. No
     objective tolerance here: where the objective is flat in k, each point
     still lands near its own target yield."""
+    yields = rs.problem.tolerances.tradeoff_yields if yields is None else yields
     return [(y, rs.smallest_k(y, obj_tol=0.0)[0]) for y in yields]
 
 

@@ -27,6 +27,7 @@ from ..limits import (
 )
 
 VARIABLES = ("r0", "r1", "r3", "d")  # the design search's unknowns
+TRADEOFF_YIELDS = (0.5, 0.7, 0.8, 0.9, 0.95, 0.99, 0.999)  # tolerances.tradeoff_yields' default
 OBJECTIVES = objectives_catalog.NAMES  # the table in objectives_catalog.py
 
 
@@ -321,6 +322,19 @@ class Tolerances(Strict):
                      "of its support function, whose largest normal deviation is uniform in [0, t] [mm]"),
     )
     cam_form_harmonics: int = Field(8, ge=2, le=48, description="highest harmonic K of the cam's form error [-]")
+    tradeoff_yields: tuple[float, ...] = Field(
+        TRADEOFF_YIELDS, min_length=1, max_length=20,
+        description="target yields of tradeoff.csv, rising: the robust optimum that meets each on the quick sample [-]",
+    )
+
+    @field_validator("tradeoff_yields")
+    @classmethod
+    def _rising_yields(cls, v):
+        if any(not 0 < y < 1 for y in v):
+            raise ValueError("each yield must lie strictly between 0 and 1")
+        if any(b <= a for a, b in zip(v, v[1:])):
+            raise ValueError("yields must rise")
+        return v
 
 
 class RobustSettings(Strict):

@@ -32,6 +32,9 @@ def test_minimal_file_loads(tmp_path):
         ("", "top level must be a mapping of keys, got empty"),
         ("name: t\ndesign: [1, 2\n", "YAML syntax error at line"),
         ("name: 't x'\ndesign: {r0: 1.7, r1: 1.2, r3: 1.9, d: 10.15, L: 34.7}\n", "name: String should match"),
+        (GOOD + "tolerances: {tradeoff_yields: [0.9, 0.8]}\n", "tolerances.tradeoff_yields: Value error, yields must rise"),
+        (GOOD + "tolerances: {tradeoff_yields: [0.5, 1.0]}\n", "tradeoff_yields: Value error, each yield must lie"),
+        (GOOD + "tolerances: {tradeoff_yields: []}\n", "tolerances.tradeoff_yields: Tuple should have at least 1"),
     ],
 )
 def test_malformed_files_give_one_line(tmp_path, text, message):
@@ -47,3 +50,20 @@ def test_malformed_files_give_one_line(tmp_path, text, message):
 def test_missing_file(tmp_path):
     with pytest.raises(UserError, match="cannot read problem file: No such file"):
         load_problem(tmp_path / "nope.yaml")
+
+
+def test_the_tradeoff_traces_the_files_targets(tmp_path):
+    """tolerances.tradeoff_yields: the targets of tradeoff.csv, in order (default: seven, 50 to 99.9 %)."""
+    from optdesign.design.robust import tradeoff
+    from optdesign.problem.schema import TRADEOFF_YIELDS
+
+    class Searcher:  # the robust search, answering each target with its own number
+        def __init__(self, problem):
+            self.problem = problem
+
+        def smallest_k(self, target, obj_tol):
+            return target, None
+
+    mine = load_problem(write(tmp_path, GOOD + "tolerances: {tradeoff_yields: [0.6, 0.9, 0.97]}\n"))
+    assert [y for y, _ in tradeoff(Searcher(mine))] == [0.6, 0.9, 0.97]
+    assert [y for y, _ in tradeoff(Searcher(load_problem(write(tmp_path, GOOD))))] == list(TRADEOFF_YIELDS)
