@@ -391,19 +391,26 @@ def interrupts_noted():
 
     previous, hook = signal.signal(signal.SIGINT, note), sys.unraisablehook
     sys.unraisablehook = unraisable
+    _NOTING.append(True)
     try:
         yield
     finally:
+        _NOTING.pop()
         signal.signal(signal.SIGINT, previous)
         sys.unraisablehook = hook
 
 
+_NOTING: list = []  # one entry per interrupts_noted block running now
+
+
 def stop_if_interrupted() -> None:
-    """Raise KeyboardInterrupt if a Ctrl-C was noted that something caught
-    (a library's ``except``, a destructor): called before each solve and at
-    each step of a long loop, so such a Ctrl-C stops the run within a step
-    instead of letting it go on to the end and commit nothing."""
-    if INTERRUPTS:
+    """Raise KeyboardInterrupt if a Ctrl-C was noted, during the command that
+    is running, that something caught (a library's ``except``, a destructor):
+    called before each solve and at each step of a long loop, so such a Ctrl-C
+    stops the run within a step instead of letting it go on to the end and
+    commit nothing. After the command (INTERRUPTS still says what it met),
+    nothing: a notebook's next command runs."""
+    if _NOTING and INTERRUPTS:
         raise KeyboardInterrupt
 
 

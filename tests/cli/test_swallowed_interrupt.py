@@ -62,6 +62,7 @@ def test_a_swallowed_ctrl_c_stops_the_next_solve_and_the_next_loop_step(capsys):
             for i in options.progress(range(3), "loop"):
                 steps.append(i)
     assert steps == []
+    assert INTERRUPTS and opti.run().success  # after the command: a notebook's next one runs
 
 
 def test_a_ctrl_c_raised_in_a_destructor_is_not_reported(monkeypatch):
