@@ -108,12 +108,12 @@ def test_a_reused_nlp_gives_a_fresh_ones_numbers():
     from optdesign.cam import transcription
 
     a, b = Design(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7), Design(r0=1.65, r1=1.25, r3=1.7, d=10.3, L=34.9)
-    spec = CamSpec(nodes=72, harmonics=3)
+    spec = CamSpec(nodes=40, harmonics=3)  # few nodes: the reuse is what is checked
     transcription._transcription.cache_clear()
     fresh = synthesise(a, spec)
     synthesise(b, spec)
     assert not synthesise(a, spec, max_iter=5).success  # stopped early: another solver setting
-    synthesise(a, CamSpec(nodes=72, harmonics=3, max_radius=1.25, smoothing=0.1))  # other bounds and weights
+    synthesise(a, CamSpec(nodes=40, harmonics=3, max_radius=1.25, smoothing=0.1))  # other bounds and weights
     reused = synthesise(a, spec)
     info = transcription._transcription.cache_info()
     assert info.misses == 1 and info.hits == 4  # one shape, made once
