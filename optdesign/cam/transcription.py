@@ -11,7 +11,7 @@ smoothness term. The right roller is the point-symmetric copy, so its angle
 at node k is the left's at node k + N/2 (plus pi). Warm start: the circle.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import casadi as ca
@@ -96,6 +96,8 @@ def synthesise(design: Design, spec: CamSpec, max_iter=500) -> CamSolution:
     top = int(np.argmax(X0[0]))
     turn = np.roll(np.arange(N), -top)  # NLP node j is crank node turn[j]
     alpha, X0 = alpha[turn], X0[:, turn]
+    if spec.waveform is not None and np.size(spec.waveform) != N:
+        raise ValueError(f"the waveform has {np.size(spec.waveform)} values for {N} nodes")
     bottom = int(np.argmin(X0[0])) if spec.waveform is None else None
     nlp = _transcription(N, K, bottom)
     nlp.set(design=base, spec=spec, alpha=alpha, X0=X0, circle=circle, stroke=stroke,
@@ -114,11 +116,23 @@ def synthesise(design: Design, spec: CamSpec, max_iter=500) -> CamSolution:
         profile=profile, success=sol.success, exit_status=sol.exit_status,
         iterations=sol.iterations, time_s=sol.time_s, theta=Xv[0], contact=Xv[1] - Xv[0],
         peak_nlp_um=float(sol.value(nlp.z)), retreat_nodes=retreat_nodes(Xv), design=base,
-        violations=tuple(sol.violations),
+        violations=tuple(_in_crank_order(v, turn) for v in sol.violations),
     )
 
 
-@lru_cache(maxsize=4)
+# The constraints with a row per node (closure: three), whose broken element
+# a failure names: numbered by crank node, not by the NLP's own order.
+PER_NODE = {"closure": 3, "stroke_window_lo": 1, "stroke_window_hi": 1, "peak_epigraph_hi": 1, "peak_epigraph_lo": 1}
+
+
+def _in_crank_order(v, turn):
+    rows = PER_NODE.get(v.name)
+    if rows is None or v.at is None:
+        return v
+    return replace(v, at=rows * int(turn[v.at // rows]) + v.at % rows)
+
+
+@lru_cache(maxsize=3)  # a 360-node, 6-harmonic NLP holds about 190 MB
 def _transcription(N: int, K: int, bottom: int | None) -> "Transcription":
     """The NLP of one shape (nodes, harmonics, where the bottom turning node
     lies; None: a waveform to track), made once per process: every number of

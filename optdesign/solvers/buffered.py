@@ -30,8 +30,12 @@ class Buffered:
             self._shapes.append((sp.size1(), sp.size2(), rows, cols))
 
     def __call__(self, *args):
-        for a, x in zip(self._in, args, strict=True):
-            a[:] = np.ravel(np.asarray(x, dtype=float), order="F")  # CasADi's column-major order
+        for i, (a, x) in enumerate(zip(self._in, args, strict=True)):
+            x = np.asarray(x, dtype=float)
+            if x.ndim == 2 and x.shape != self.f.size_in(i):
+                raise ValueError(f"{self.f.name()}: input {self.f.name_in(i)} is {x.shape}, "
+                                 f"expected {self.f.size_in(i)}")
+            a[:] = np.ravel(x, order="F")  # CasADi's column-major order
         if self._eval():
             raise RuntimeError(f"{self.f.name()}: evaluation failed")
         outs = []

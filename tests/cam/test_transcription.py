@@ -120,3 +120,18 @@ def test_a_reused_nlp_gives_a_fresh_ones_numbers():
     assert fresh.success and reused.success
     assert np.array_equal(fresh.profile.a, reused.profile.a) and np.array_equal(fresh.profile.b, reused.profile.b)
     assert np.array_equal(fresh.theta, reused.theta) and fresh.peak_nlp_um == reused.peak_nlp_um
+
+
+def test_a_failures_node_is_a_crank_node_and_a_waveform_fits_the_nodes():
+    """The NLP numbers its nodes from the circle's top turning node; what a
+    failure names is numbered by crank node (closure: three rows a node)."""
+    from optdesign.cam.transcription import _in_crank_order
+    from optdesign.solvers.opti import Violation
+
+    turn = np.roll(np.arange(10), -7)  # NLP node j is crank node turn[j]
+    assert _in_crank_order(Violation("closure", 0.1, 3 * 2 + 1), turn).at == 3 * 9 + 1
+    assert _in_crank_order(Violation("stroke_window_hi", 0.1, 4), turn).at == 1
+    assert _in_crank_order(Violation("envelope_outer", 0.1, 4), turn).at == 4  # per profile angle: as it was
+    design = Design(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)
+    with pytest.raises(ValueError, match="the waveform has 41 values for 40 nodes"):
+        synthesise(design, CamSpec(nodes=40, harmonics=3, waveform=np.zeros(41)))

@@ -26,6 +26,9 @@ def test_wrong_sizes_and_sparse_inputs_are_refused():
     b = Buffered(ca.Function("g", [x], [2 * x]))
     with pytest.raises(ValueError):
         b(np.ones(4))
+    M = ca.SX.sym("M", 2, 3)
+    with pytest.raises(ValueError, match=r"is \(3, 2\), expected \(2, 3\)"):
+        Buffered(ca.Function("m", [M], [M]))(np.ones((3, 2)))  # a transposed matrix: its numbers would be misread
     s = ca.SX.sym("s", ca.Sparsity.diag(3))
     with pytest.raises(ValueError, match="sparse"):
         Buffered(ca.Function("h", [s], [s]))
