@@ -9,6 +9,8 @@ curvature (linear in the coefficients); the roller's envelope; the stroke.
 Objective: the peak stuck/slack over the turn (epigraph), plus a small
 smoothness term. The right roller is the point-symmetric copy, so its angle
 at node k is the left's at node k + N/2 (plus pi). Warm start: the circle.
+The NLP (Transcription) is made once per shape, its numbers parameters, and
+solved for each design (Transcription.set, then synthesise's solve).
 """
 
 from dataclasses import dataclass, replace
