@@ -148,7 +148,7 @@ class Transcription:
     """The cam NLP, read top to bottom; ``set`` gives it a design, a spec and a start."""
 
     def __init__(self, N: int, K: int, bottom: int | None):
-        self.N, self.K = N, K
+        self.N, self.K, self.bottom = N, K, bottom
         opti = self.opti = Opti()
         par = self.par = {}
 
@@ -183,12 +183,11 @@ class Transcription:
         # --- objective ----------------------------------------------------------------
         half = N // 2
         self.z = opti.variable(init=0.0, scale=100.0, lower=0.0)
-        self.scaled = {}  # name -> (unit-scale variable, its scale parameter)
+        self.scaled = {}  # name -> its unit-scale variable (times the parameter NAME_scale)
 
         def variable(name):
-            xs = opti.variable(init=0.0, scale=1.0)
-            self.scaled[name] = xs, parameter(f"{name}_scale")
-            return self.scaled[name][1] * xs
+            self.scaled[name] = opti.variable(init=0.0, scale=1.0)
+            return parameter(f"{name}_scale") * self.scaled[name]
 
         r1 = parameter("r1")
         if bottom is not None:
@@ -235,8 +234,7 @@ class Transcription:
         starts = {}
         if waveform is None:
             tol = min(STROKE_MARGIN * spec.stroke_tolerance, STROKE_HOLD)
-            bottom = int(np.argmin(X0[0]))
-            target = stroke - (circle.stroke_left - (vertex(X0[0], 0) - vertex(X0[0], bottom)))
+            target = stroke - (circle.stroke_left - (vertex(X0[0], 0) - vertex(X0[0], self.bottom)))
             S0 = X0[0][: self.N // 2] + X0[0][self.N // 2 :]
             values.update(stroke_lo=target - tol, stroke_hi=target + tol, stroke_window=target + tol)
             starts.update(lo=(X0[0].min(), abs(X0[0].min()) + 1.0), hi=(X0[0].max(), abs(X0[0].max()) + 1.0),
@@ -245,9 +243,8 @@ class Transcription:
             values["waveform"] = waveform.reshape(1, -1)
             starts["th0"] = (float(np.mean(X0[0] + waveform)), abs(X0[0].mean()) + 1.0)
         for name, (start, scale) in starts.items():
-            xs = self.scaled[name][0]
             values[f"{name}_scale"] = scale
-            opti.start_at(xs, start / scale)
+            opti.start_at(self.scaled[name], start / scale)
         for name, value in values.items():
             opti.set_value(self.par[name], value)
         opti.start_at(self.cs, c0 / c_scale)
