@@ -272,8 +272,9 @@ class Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from .model.sweep import SWEEP_PARAMS
-    from .pipeline.stages import DEFAULT_SIMULATE_POINTS, DEFAULT_SWEEP_POINTS
+    # the model's constants, not the pipeline's module: --help and a usage error answer without loading the solvers
+    from .model.kinematics import DEFAULT_SIMULATE_POINTS
+    from .model.sweep import DEFAULT_SWEEP_POINTS, SWEEP_PARAMS
 
     parser = Parser(prog="optdesign", description=__doc__)
     parser.add_argument("-v", "--verbose", action="store_true", help="show solver logs")

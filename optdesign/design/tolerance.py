@@ -6,7 +6,6 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import casadi as ca
-import cvxpy as cp
 import numpy as np
 
 from ..errors import NumericalError
@@ -26,6 +25,7 @@ def chebyshev_box(A, b, center=None, lower=None, upper=None, trust=None):
     the Chebyshev centre (within ``lower``/``upper``, and within ``trust``
     of ``center`` when both are given). Returns (t, c, binding row indices).
     """
+    import cvxpy as cp  # heavy (about 1 s): imported where used, so the CLI starts fast
     A = np.atleast_2d(np.asarray(A, dtype=float))
     b = np.asarray(b, dtype=float)
     n = A.shape[1]

@@ -29,6 +29,7 @@ from .symbolic import pair_sum_function, pair_sum_parts_function, theta_function
 # constraint tables, the yield's nominal figures); the extremes are Newton-refined,
 # so it sets their starting grid, not their precision.
 JUDGE_POINTS = 720
+DEFAULT_SIMULATE_POINTS = 3600  # crank angles of simulate's default turn (the simulate command's)
 
 
 def crank_grid(points: int) -> np.ndarray:
@@ -112,7 +113,7 @@ class Kinematics:
         }
 
 
-def simulate(design: Design, points: int = 3600, right: Design | None = None) -> Kinematics:
+def simulate(design: Design, points: int = DEFAULT_SIMULATE_POINTS, right: Design | None = None) -> Kinematics:
     """Both rollers over a turn. ``right``: the right roller's own part
     (its r1, d, L; the bearing's r0, r3 are ``design``'s, one part for both):
     the asymmetric closure of model notes section 8. None: twins."""

@@ -9,6 +9,7 @@ from .dimensions import PARAMS, Design, GeometryError
 from .kinematics import Kinematics, simulate
 
 SWEEP_PARAMS = PARAMS + ("k_r",)  # k_r = r0 / r1, varied through r0 at fixed r1
+DEFAULT_SWEEP_POINTS = 720  # crank angles per run of a sweep
 
 
 def vary(design: Design, param: str, value: float) -> Design:

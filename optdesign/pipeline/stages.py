@@ -15,10 +15,9 @@ from ..design.optimize import design_search as design_search  # the design searc
 from ..design.optimize import optimize as optimize
 from ..errors import SolveFailed, UserError
 from ..model import Design, Kinematics
+from ..model.kinematics import DEFAULT_SIMULATE_POINTS
+from ..model.sweep import DEFAULT_SWEEP_POINTS
 from ..problem import Problem, design_of
-
-DEFAULT_SIMULATE_POINTS = 3600  # crank angles of simulate's default turn (and of every judged design)
-DEFAULT_SWEEP_POINTS = 720  # crank angles per run of a sweep
 
 
 def simulate(problem: Problem, design: Design | None = None, points: int = DEFAULT_SIMULATE_POINTS) -> Kinematics:

@@ -11,15 +11,32 @@ from tests.conftest import ROOT
 pytestmark = pytest.mark.slow  # fresh interpreters
 
 
+def fresh(code: str) -> str:
+    """What a fresh interpreter running ``code`` prints."""
+    return subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+
+
 def test_importing_optdesign_and_its_api_leaves_pyplot_unimported():
     code = ("import sys, optdesign as od\n"
             "[getattr(od, n) for n in od.__all__]\n"
             "import optdesign.cli, optdesign.report.design_report, optdesign.report.cam_report\n"
             "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'\n"
             "print(sorted(n for n in od.__all__))\n")
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    out = fresh(code)
     for name in ("load_problem", "Design", "simulate", "sweep", "optimize", "synthesise_cam"):
         assert f"'{name}'" in out
+
+
+def test_the_cli_and_the_pipeline_load_without_cvxpy_or_scipys_solvers():
+    """They take about 1.2 s to import; the CLI answers --help or a bad file
+    in a fraction of that (and every command, and each run-all worker, starts faster)."""
+    code = ("import sys\n"
+            "from optdesign.cli import build_parser\n"
+            "build_parser()\n"
+            "import optdesign.pipeline, optdesign.report.stages\n"
+            "print(sorted({'cvxpy', 'scipy.optimize', 'scipy.integrate', 'scipy.stats'} & set(sys.modules)))\n")
+    out = fresh(code)
+    assert out.strip() == "[]", out
 
 
 def test_quickstart_runs_and_is_in_jupytext_percent_format(tmp_path):
