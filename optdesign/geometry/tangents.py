@@ -23,6 +23,16 @@ def relative_angle(ux, uy, vx, vy):
     return B.atan2(ux * vy - uy * vx, ux * vx + uy * vy)
 
 
+def _direction(dx, dy, ref_angle):
+    """Distance to (dx, dy) and its direction, measured from ``ref_angle``."""
+    dist = B.sqrt(dx * dx + dy * dy)
+    return dist, ref_angle + relative_angle(B.cos(ref_angle), B.sin(ref_angle), dx, dy)
+
+
+def _tangent(dist, gamma, offset):
+    return Tangent(psi=gamma + B.acos(offset / dist), length=B.sqrt(dist * dist - offset * offset))
+
+
 def common_tangent(dx, dy, r_from, r_to, crossed, ref_angle=0.0):
     """Tangent from a circle at the origin to one at (dx, dy).
 
@@ -30,10 +40,12 @@ def common_tangent(dx, dy, r_from, r_to, crossed, ref_angle=0.0):
     psi stays continuous when (dx, dy) swings through +-pi (it must stay
     within +-pi/2 of ``ref_angle``).
     """
-    dist = B.sqrt(dx * dx + dy * dy)
-    offset = r_from + r_to if crossed else r_from - r_to
-    gamma = ref_angle + relative_angle(B.cos(ref_angle), B.sin(ref_angle), dx, dy)
-    return Tangent(
-        psi=gamma + B.acos(offset / dist),
-        length=B.sqrt(dist * dist - offset * offset),
-    )
+    return _tangent(*_direction(dx, dy, ref_angle), r_from + r_to if crossed else r_from - r_to)
+
+
+def tangent_pair(dx, dy, r_from, r_to, ref_angle=0.0) -> tuple[Tangent, Tangent]:
+    """(external, crossed) common tangents, as common_tangent gives them, from
+    one distance and direction (the model's inner loop: a sqrt and an atan2
+    fewer per crank angle and build)."""
+    dist, gamma = _direction(dx, dy, ref_angle)
+    return _tangent(dist, gamma, r_from - r_to), _tangent(dist, gamma, r_from + r_to)

@@ -11,7 +11,7 @@ underneath). Works on numpy arrays and CasADi symbols alike.
 from dataclasses import dataclass
 
 from ..geometry import backend as B
-from ..geometry import common_tangent
+from ..geometry import tangent_pair
 
 SIDES = ("left", "right")
 
@@ -37,8 +37,7 @@ def drive_loop(alpha, side, r0, r1, r3, d, L) -> Loop:
     home = 0.0 if side == "left" else B.pi  # direction roller -> gear centre
     dx = r0 * B.cos(alpha) - cx
     dy = r0 * B.sin(alpha)
-    ext = common_tangent(dx, dy, r1, r3, crossed=False, ref_angle=home)
-    crossed = common_tangent(dx, dy, r1, r3, crossed=True, ref_angle=home)
+    ext, crossed = tangent_pair(dx, dy, r1, r3, ref_angle=home)
     wrap = B.pi + ext.psi - crossed.psi  # far side of the bearing, > pi
     free = ext.length + crossed.length + r3 * wrap
     theta = 0.5 * (ext.psi + crossed.psi) + (L - free) / (2.0 * r1)

@@ -1,7 +1,8 @@
+import casadi as ca
 import numpy as np
 import pytest
 
-from optdesign.geometry import common_tangent, relative_angle
+from optdesign.geometry import common_tangent, relative_angle, tangent_pair
 
 
 def signed_distance(px, py, psi, x0, y0):
@@ -50,3 +51,23 @@ def test_default_reference_is_the_x_axis():
     not that plus 2 pi."""
     t = common_tangent(10 * np.cos(-2.5), 10 * np.sin(-2.5), 1.0, 0.5, False)
     assert t.psi == pytest.approx(-2.5 + np.arccos(0.5 / 10), abs=1e-15)
+
+
+@pytest.mark.parametrize("ref_angle", [0.0, np.pi])
+def test_the_pair_is_the_two_common_tangents_bit_for_bit_and_symbolically(ref_angle):
+    """tangent_pair shares one distance and direction: the same floats as two
+    common_tangent calls, and the same values through CasADi symbols."""
+    rng = np.random.default_rng(2)
+    a = rng.uniform(-1.2, 1.2, 200) + ref_angle
+    dx, dy = 9 * np.cos(a), 9 * np.sin(a)
+    r_from, r_to = rng.uniform(0.5, 2, 200), rng.uniform(0, 2, 200)
+    ext, crossed = tangent_pair(dx, dy, r_from, r_to, ref_angle)
+    for got, is_crossed in ((ext, False), (crossed, True)):
+        want = common_tangent(dx, dy, r_from, r_to, is_crossed, ref_angle)
+        assert np.array_equal(got.psi, want.psi) and np.array_equal(got.length, want.length)
+    x = ca.SX.sym("x", 4)
+    pair = tangent_pair(x[0], x[1], x[2], x[3], ref_angle)
+    f = ca.Function("f", [x], [ca.vertcat(*(v for t in pair for v in (t.psi, t.length)))])
+    sym = np.asarray(f.map(200)(np.vstack([dx, dy, r_from, r_to])))
+    num = np.vstack([v for t in (ext, crossed) for v in (t.psi, t.length)])
+    np.testing.assert_allclose(sym, num, rtol=0, atol=1e-13)
