@@ -43,7 +43,7 @@ def small_problems(folder):
     folder.mkdir()
     data = yaml.safe_load((PROBLEMS / "ye2023.yaml").read_text())
     data["solver"].update(starts=1, nodes=30)
-    data["tolerances"].update(samples=500)
+    data["tolerances"].update(samples=500, tradeoff_yields=[0.9])  # the bytes, not the curve: one trade-off point
     for name, target in (("a", 150.0), ("b", 155.0)):
         data.update(name=name, plots=[["r1", "r3"]])
         data["stroke"]["target_deg"] = target

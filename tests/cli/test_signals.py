@@ -8,6 +8,7 @@ import time
 
 import pytest
 
+from optdesign.cli import main
 from tests.conftest import ROOT, minimal_file, problem_file
 
 pytestmark = pytest.mark.slow  # real processes, interrupted
@@ -65,7 +66,7 @@ def test_sigint_during_the_commit_waits_for_it_and_leaves_a_complete_set(tmp_pat
     f = minimal_file(tmp_path)
     out = tmp_path / "out"
     args = ["simulate", str(f), "--points", "720", "-o", str(out)]
-    assert subprocess.run([sys.executable, "-m", "optdesign.cli", *args, "--set", "r0=1.6"], cwd=ROOT).returncode == 0
+    assert main([*args, "--set", "r0=1.6"]) == 0  # the old set (in-process: only the interrupted run needs its own)
     p = subprocess.Popen([sys.executable, "-u", "-m", "optdesign.cli", *args], cwd=ROOT, text=True,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          env={**os.environ, "OPTDESIGN_TEST_SLOW_COMMIT": "0.3"})  # as kill_at
@@ -83,5 +84,5 @@ def test_sigint_during_the_commit_waits_for_it_and_leaves_a_complete_set(tmp_pat
     assert sorted(x.name for x in tmp_path.iterdir()) == ["out", "p.yaml"]  # no .old-* or .staging-* left
     assert sorted(x.name for x in out.iterdir()) == ["kinematics.csv", "kinematics.pdf", "summary.json"]
     fresh = tmp_path / "fresh"
-    assert subprocess.run([sys.executable, "-m", "optdesign.cli", *args[:-1], str(fresh)], cwd=ROOT).returncode == 0
+    assert main([*args[:-1], str(fresh)]) == 0
     assert (out / "kinematics.csv").read_bytes() == (fresh / "kinematics.csv").read_bytes()  # the new set
