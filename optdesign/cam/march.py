@@ -31,7 +31,7 @@ class March:
 def ray_meets_ellipse(f, previous, lo, hi):
     """Radius on the ray where f = 0, nearest ``previous``; the ray meets the
     ellipse twice or not at all. Missing it, take the nearest approach."""
-    from scipy.optimize import brentq, minimize_scalar  # heavy (about 1 s): imported where used, so the CLI starts fast
+    from scipy.optimize import brentq, minimize_scalar  # heavy (1-2 s): imported where used, so the CLI starts fast
     best = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
     if best.fun > 0:
         return float(best.x), 1

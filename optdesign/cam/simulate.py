@@ -172,7 +172,7 @@ def best_length(profile: FourierSupport, design: Design) -> float:
     from its best length, a downhill walk by growing steps brackets the
     minimum, and Brent's method closes in. A string too short to close
     counts as an infinite peak."""
-    from scipy.optimize import minimize_scalar  # heavy (about 1 s): imported where used, so the CLI starts fast
+    from scipy.optimize import minimize_scalar  # heavy (1-2 s): imported where used, so the CLI starts fast
     def peak(L, points=360):
         try:
             return _simulate(profile, design, points, L, mirrored=True).stuck_slack_peak

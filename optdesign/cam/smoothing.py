@@ -70,7 +70,7 @@ def smooth_convex(rho, min_radius_of_curvature: float = 0.0, eps: float = 1e-4, 
 
     ``eps`` [1/mm] keeps u + u'' a little above zero: strictly convex, beyond
     the QP solver's tolerance."""
-    import cvxpy as cp  # heavy (about 1 s): imported where used, so the CLI starts fast
+    import cvxpy as cp  # heavy (1-2 s): imported where used, so the CLI starts fast
     rho = np.asarray(rho, float)
     M = rho.size
     dpsi = 2 * np.pi / M
@@ -105,7 +105,7 @@ def fit_support_convex(x, y, order: int, min_radius_of_curvature: float = 0.0,
     h + h'' >= ``min_radius_of_curvature`` at those angles. Unconstrained, it
     is fit_support (the same projection); a denser check between the samples
     raises ValueError if the bound does not hold there."""
-    import cvxpy as cp  # heavy (about 1 s): imported where used, so the CLI starts fast
+    import cvxpy as cp  # heavy (1-2 s): imported where used, so the CLI starts fast
     phi = np.linspace(0, 2 * np.pi, samples, endpoint=False)
     k = np.arange(order + 1)
     C, S = np.cos(np.outer(phi, k)), np.sin(np.outer(phi, k[1:]))

@@ -25,7 +25,7 @@ def chebyshev_box(A, b, center=None, lower=None, upper=None, trust=None):
     the Chebyshev centre (within ``lower``/``upper``, and within ``trust``
     of ``center`` when both are given). Returns (t, c, binding row indices).
     """
-    import cvxpy as cp  # heavy (about 1 s): imported where used, so the CLI starts fast
+    import cvxpy as cp  # heavy (1-2 s): imported where used, so the CLI starts fast
     A = np.atleast_2d(np.asarray(A, dtype=float))
     b = np.asarray(b, dtype=float)
     n = A.shape[1]

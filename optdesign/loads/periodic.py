@@ -186,7 +186,7 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     electrical damping settles the crank speed in microseconds), and so is a
     string whose damping relaxes the wing within a small part of the turn:
     Radau with the exact Jacobian there."""
-    from scipy.integrate import solve_ivp  # heavy (about 1 s): imported where used, so the CLI starts fast
+    from scipy.integrate import solve_ivp  # heavy (1-2 s): imported where used, so the CLI starts fast
     n = len(x0)
     f = loads_node_function(m.drive)
     jetf = numeric_jet(roller)

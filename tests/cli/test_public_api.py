@@ -28,12 +28,12 @@ def test_importing_optdesign_and_its_api_leaves_pyplot_unimported():
 
 
 def test_the_cli_and_the_pipeline_load_without_cvxpy_or_scipys_solvers():
-    """They take about 1.2 s to import; the CLI answers --help or a bad file
+    """They take 1-2 s to import; the CLI answers --help or a bad file
     in a fraction of that (and every command, and each run-all worker, starts faster)."""
     code = ("import sys\n"
             "from optdesign.cli import build_parser\n"
             "build_parser()\n"
-            "import optdesign.pipeline, optdesign.report.stages\n"
+            "import optdesign.pipeline, optdesign.report.stages, optdesign.cam.waveform, optdesign.loads.run\n"
             "print(sorted({'cvxpy', 'scipy.optimize', 'scipy.integrate', 'scipy.stats'} & set(sys.modules)))\n")
     out = fresh(code)
     assert out.strip() == "[]", out

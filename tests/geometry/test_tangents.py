@@ -56,7 +56,8 @@ def test_default_reference_is_the_x_axis():
 @pytest.mark.parametrize("ref_angle", [0.0, np.pi])
 def test_the_pair_is_the_two_common_tangents_bit_for_bit_and_symbolically(ref_angle):
     """tangent_pair shares one distance and direction: the same floats as two
-    common_tangent calls, and the same values through CasADi symbols."""
+    common_tangent calls numerically; through CasADi symbols the same values
+    and the same derivatives (to rounding: the shared nodes sum their adjoints)."""
     rng = np.random.default_rng(2)
     a = rng.uniform(-1.2, 1.2, 200) + ref_angle
     dx, dy = 9 * np.cos(a), 9 * np.sin(a)
@@ -66,8 +67,12 @@ def test_the_pair_is_the_two_common_tangents_bit_for_bit_and_symbolically(ref_an
         want = common_tangent(dx, dy, r_from, r_to, is_crossed, ref_angle)
         assert np.array_equal(got.psi, want.psi) and np.array_equal(got.length, want.length)
     x = ca.SX.sym("x", 4)
-    pair = tangent_pair(x[0], x[1], x[2], x[3], ref_angle)
-    f = ca.Function("f", [x], [ca.vertcat(*(v for t in pair for v in (t.psi, t.length)))])
-    sym = np.asarray(f.map(200)(np.vstack([dx, dy, r_from, r_to])))
+    flat = lambda ts: ca.vertcat(*(v for t in ts for v in (t.psi, t.length)))  # noqa: E731
+    pair = flat(tangent_pair(x[0], x[1], x[2], x[3], ref_angle))
+    two = flat([common_tangent(x[0], x[1], x[2], x[3], c, ref_angle) for c in (False, True)])
+    f = ca.Function("f", [x], [pair, two, ca.jacobian(pair, x), ca.jacobian(two, x)]).map(200)
+    v_pair, v_two, j_pair, j_two = (np.asarray(o) for o in f(np.vstack([dx, dy, r_from, r_to])))
     num = np.vstack([v for t in (ext, crossed) for v in (t.psi, t.length)])
-    np.testing.assert_allclose(sym, num, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(v_pair, num, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(v_two, num, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(j_pair, j_two, rtol=1e-12, atol=1e-14)
