@@ -26,6 +26,11 @@ class _Loader(yaml.SafeLoader):
         return super().construct_mapping(node, deep)
 
 
+# YAML 1.2 floats that YAML 1.1 (PyYAML) reads as text: an exponent without a
+# dot (5e-3, 2E1). Problem files name a JSON Schema, which reads them as numbers.
+_Loader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(r"^[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)[eE][-+]?[0-9]+$"),
+                              list("-+0123456789."))
+
 NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")  # what --set reads: no '1_7', 'nan', 'inf'
 
 

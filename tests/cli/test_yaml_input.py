@@ -64,3 +64,19 @@ def test_set_reads_plain_decimal_numbers(tmp_path):
     from optdesign.problem import parse_overrides
 
     assert parse_overrides(["r0=1.7", "d=1e1", "L=+34.", "r3=.5"]) == {"r0": 1.7, "d": 10.0, "L": 34.0, "r3": 0.5}
+
+
+def test_an_exponent_without_a_dot_is_a_number_as_in_yaml_1_2(tmp_path):
+    """5e-3 and 2E1 are numbers to YAML 1.2 and to the JSON Schema the files
+    name; PyYAML (YAML 1.1) would read them as text and the schema refuse them."""
+    from optdesign.errors import UserError
+    from optdesign.problem import load_problem
+
+    f = tmp_path / "p.yaml"
+    f.write_text("name: p\ndesign: {r0: 17e-1, r1: 1.2, r3: 1.9, d: 1015E-2, L: 34.7}\n"
+                 "tolerances: {r0: 5e-3}\n")
+    p = load_problem(f)
+    assert (p.design.r0, p.design.d, p.tolerances.r0) == (1.7, 10.15, 0.005)
+    f.write_text("name: p\ndesign: {r0: '17e-1', r1: 1.2, r3: 1.9, d: 10.15, L: 34.7}\n")  # quoted: still text
+    with pytest.raises(UserError, match="remove the quotes"):
+        load_problem(f)
