@@ -200,6 +200,7 @@ def run_all(folder, results_root, echo=print, *, jobs: int | None = None, stages
     jobs = default_jobs(len(files)) if jobs is None else jobs
     if jobs < 1:
         raise UserError(f"-j {jobs}: must be at least 1")
+    _one_folder_each(files, results_root)
     outcomes = []
     if jobs == 1 or len(files) == 1:
         for path in files:
@@ -210,6 +211,22 @@ def run_all(folder, results_root, echo=print, *, jobs: int | None = None, stages
         return outcomes
     with output.folder_made(results_root):  # the workers share it: none of them removes it
         return _pool_run(files, results_root, steps, jobs, echo)
+
+
+def _one_folder_each(files, results_root) -> None:
+    """Two problem files of one name would write one folder (the later one
+    over the earlier, or two workers at once): a UserError before any work.
+    A file that does not load is left to its own turn, which reports it."""
+    seen = {}
+    for path in files:
+        try:
+            name = load_problem(path).name
+        except (UserError, GeometryError):
+            continue
+        if name in seen:
+            raise UserError(f"{path}: name {name!r} is also {seen[name]}'s; both would write "
+                            f"{Path(results_root) / name}: give each problem file its own name")
+        seen[name] = path
 
 
 def _pool_run(files, results_root, steps, jobs, echo) -> list:

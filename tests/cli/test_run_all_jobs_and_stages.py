@@ -90,3 +90,22 @@ def test_ctrl_c_during_a_pool_run_gives_130_and_nothing_new(tmp_path):
             p.kill()
     assert len(err.strip().splitlines()) == 1 and "interrupted" in err, err
     assert not results.exists(), sorted(results.rglob("*"))  # not even the results root it made
+
+
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_two_files_of_one_name_are_exit_2_before_any_work(tmp_path, capsys, monkeypatch, jobs):
+    """They would write one folder: -j 1 let the later overwrite the earlier,
+    -j 2 blamed "another run" for the other worker."""
+    folder = tmp_path / "problems"
+    folder.mkdir()
+    text = (PROBLEMS / "ye2023.yaml").read_text()
+    (folder / "a.yaml").write_text(text)
+    (folder / "a2.yaml").write_text(text)
+    (folder / "bad.yaml").write_text("name: [\n")  # reported in its own turn, not here
+    ran = []
+    monkeypatch.setattr(run_all_module, "run_problem", lambda *a: ran.append(a) or [])
+    assert main(["run-all", str(folder), "--results", str(tmp_path / "r"), "-j", jobs]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1, err
+    assert "a2.yaml: name 'ye2023' is also" in err and "a.yaml's" in err and "its own name" in err, err
+    assert ran == [] and not (tmp_path / "r").exists()
