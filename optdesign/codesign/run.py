@@ -53,6 +53,7 @@ class CodesignResult:
     fell_back: bool  # the NLP's design lost to the sequential one in the Monte Carlo: the sequential is kept
     two_bodies: bool = False  # left and right nominal profiles differ (not used: twins)
     timings: dict = field(default_factory=dict)
+    article_failed: str | None = None  # why there is no article route (its cam could not be made or judged)
 
 
 def _judged_route(problem, name, design, profile, samples) -> Route:
@@ -133,17 +134,18 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
         route = Route("codesign", sequential.design, sequential.profile, sequential.nominal_um,
                       sequential.stroke_deg, sequential.mc)
     t4 = time.perf_counter()
-    art = None
+    art, art_failed = None, None
     if article:
         try:
             ad, ap = article if isinstance(article, tuple) else cam_for(problem, Design(**problem.design.model_dump()))
             art = _judged_route(problem, "article", ad, ap, n)
-        except (SolveFailed, ValueError):
-            art = None
+        except (SolveFailed, ValueError) as exc:  # the other routes stand; the record says why this one is missing
+            art_failed = str(exc)
     t5 = time.perf_counter()
     timings = {"robust_geometry_s": t1 - t0, "sequential_s": t2 - t1, "nlp_s": t3 - t2, "judge_s": t4 - t3,
                "article_s": t5 - t4, "total_s": t5 - t0}
-    return CodesignResult(problem, route, sequential, art, info, fell_back, False, timings)
+    return CodesignResult(problem, route, sequential, art, info, fell_back, two_bodies=False, timings=timings,
+                          article_failed=art_failed)
 
 
 def _solve_nlp(problem: Problem, warm: Design, profile: FourierSupport, samples=None):

@@ -14,7 +14,7 @@ from ..design.optimize import Outcome
 from ..design.optimize import design_search as design_search  # the design search and optimize stages, as they are
 from ..design.optimize import optimize as optimize
 from ..errors import SolveFailed, UserError
-from ..model import Design, Kinematics
+from ..model import JUDGE_POINTS, Design, Kinematics
 from ..model.kinematics import DEFAULT_SIMULATE_POINTS
 from ..model.sweep import DEFAULT_SWEEP_POINTS
 from ..problem import Problem, design_of
@@ -155,6 +155,8 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
     that cam is already made (run-all's cam step), so no cam is made twice."""
     from ..codesign import codesign as run_codesign
 
+    if article is True:  # the article's route starts from the problem's design: refused as every command refuses it
+        simulate(problem, points=JUDGE_POINTS)
     if robust_design is None and sequential is None and upstream is not None:
         robust_design = design_for(problem, "robust", upstream)
     return run_codesign(problem, robust_design=robust_design, samples=samples, article=article,

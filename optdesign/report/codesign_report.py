@@ -24,6 +24,8 @@ def record(result: CodesignResult) -> dict:
     return {
         "problem": result.problem.name,
         **c,
+        "target_yield": tol.target_yield,  # tolerances.yield
+        "meets_target": bool(result.codesign.mc.value >= tol.target_yield),  # the Monte Carlo's point estimate
         "fell_back_to_sequential": result.fell_back,
         "two_bodies": result.two_bodies,
         "nlp": {k: v for k, v in result.nlp.items() if k != "time_s"},  # no clocks: two runs, the same bytes
@@ -32,6 +34,7 @@ def record(result: CodesignResult) -> dict:
         "tolerances": tol.model_dump(by_alias=True),
         "sequential": result.sequential.record(),
         "article": result.article.record() if result.article else None,
+        **({"article_failed": result.article_failed} if result.article_failed else {}),
     }
 
 

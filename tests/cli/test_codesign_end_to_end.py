@@ -55,6 +55,7 @@ def test_codesign_writes_its_folder_and_is_never_worse_than_the_sequential_route
     assert re.fullmatch(rf"ye-codesign codesign: yield {100 * y['yield']:.2f} % .* p95 stuck/slack "
                         rf"{rec['stuck_slack_um']['p95']:.1f} um \(sequential {seq['stuck_slack_um']['p95']:.1f} um"
                         rf" at .*-> {re.escape(str(out))}", line), line
+    assert ("below the target yield" in line) == (not rec["meets_target"]), line
     # Never worse than its warm start, as the Monte Carlo judges both.
     assert y["yield"] >= seq["yield"]["yield"] - 0.5 / 200
     assert rec["stuck_slack_um"]["p95"] <= seq["stuck_slack_um"]["p95"]
@@ -68,3 +69,16 @@ def test_codesign_writes_its_folder_and_is_never_worse_than_the_sequential_route
     x, y2 = xy[:, 0], xy[:, 1]
     assert 0.5 * np.sum(x * np.roll(y2, -1) - np.roll(x, -1) * y2) > 0
     assert (out / "sequential" / "profile.csv").is_file()
+
+
+def test_a_design_every_command_refuses_is_exit_2_before_any_work(tmp_path, capsys):
+    """The article's route starts from the problem's design: one beyond the
+    model (a stroke of a full turn) is refused as simulate refuses it, not
+    dropped from the record while the command reports a success."""
+    args = ["--set", "r0=3.0", "--set", "r1=0.6", "--set", "r3=0.1"]
+    outs = {}
+    for cmd in ("simulate", "codesign"):
+        assert main([cmd, str(PROBLEMS / "ye2023.yaml"), *args, "-o", str(tmp_path / cmd)]) == 2
+        outs[cmd] = capsys.readouterr().err
+    assert outs["codesign"] == outs["simulate"] and "full turn" in outs["codesign"], outs
+    assert len(outs["codesign"].strip().splitlines()) == 1 and list(tmp_path.iterdir()) == []

@@ -31,11 +31,15 @@ def test_write_codesign_files(tmp_path):
     pr = parse_problem({"name": "t", "design": dict(TABLE2), "stroke": {"target_deg": 160.0, "tolerance_deg": 1.0},
                         "wing": {"redundancy": 0.85}})
     cam, circle = route(pr, "codesign", FourierSupport(A, B)), route(pr, "sequential", FourierSupport.circle(1.2, 6))
-    result = CodesignResult(pr, cam, circle, None, {"success": True}, False)
+    why = "t: the cam transcription did not converge (IPOPT Maximum_Iterations_Exceeded)"
+    result = CodesignResult(pr, cam, circle, None, {"success": True}, False, article_failed=why)
     with OutputDir(tmp_path / "codesign") as out:
         write_codesign(result, out)
     folder = tmp_path / "codesign"
     rec = json.loads((folder / "codesign.json").read_text())
+    assert rec["article"] is None and rec["article_failed"] == why  # a missing route says why
+    assert rec["target_yield"] == pr.tolerances.target_yield
+    assert rec["meets_target"] == (rec["yield"]["yield"] >= pr.tolerances.target_yield)
     for key in ("design", "support_function", "yield", "stuck_slack_um", "sequential", "article"):
         assert key in rec
     assert set(rec["stuck_slack_um"]) == {"nominal", "p50", "p95", "p99"}
