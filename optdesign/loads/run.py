@@ -73,8 +73,9 @@ class LoadsResult:
 
     @property
     def judged_ok(self) -> bool:
-        """The judge agrees with the NLP within JUDGE_BETA_DEG and JUDGE_TENSION."""
-        return not judge_failure(self.judged)
+        """The judge agrees with the NLP within JUDGE_BETA_DEG and JUDGE_TENSION,
+        and the loaded wing stays within the model (beyond_model)."""
+        return not (judge_failure(self.judged) or beyond_model(self.judged))
 
     @property
     def title(self) -> str:
@@ -213,11 +214,23 @@ def judge_failure(j: LoadsJudgement) -> str:
     return ""
 
 
+def beyond_model(j: LoadsJudgement) -> str:
+    """'' or why the judged turn is beyond the closure model: a loaded wing
+    stroke of a full turn or more (the string would wrap onto itself, as for a
+    kinematic stroke that large; near the string-wing mode the swing grows so)."""
+    stroke = float(np.degrees(np.ptp(j.x[0])))
+    return f"a loaded stroke of {stroke:.1f} deg, a full turn or more, beyond the closure model" if stroke >= 360 else ""
+
+
 def check_judge(problem: Problem, j: LoadsJudgement, nodes: int | None = None):
-    """SolveFailed when the judge disagrees with the NLP beyond the stated limits."""
+    """SolveFailed when the judge disagrees with the NLP beyond the stated
+    limits, or the judged turn is beyond the model."""
     if judge_failure(j):
         raise SolveFailed(f"{problem.name}: the loads judge (solve_ivp) differs from the periodic NLP by "
                           f"{judge_failure(j)}{f' at {nodes} nodes' if nodes else ''}")
+    if beyond_model(j):
+        raise SolveFailed(f"{problem.name}: the judged turn has {beyond_model(j)} (the string-wing mode amplifies "
+                          "the swing: see the warning line; a lower frequency or a stiffer string)")
 
 
 def resample(x, nodes: int) -> np.ndarray:
@@ -320,7 +333,8 @@ def unjudged(results: list[LoadsResult]) -> str:
     bad = [r for r in results if not r.judged_ok]
     if not bad:
         return ""
-    pts = "; ".join(f"{r.model.frequency:.4g} Hz: {judge_failure(r.judged)}" for r in bad[:6])
-    return (f"{results[0].problem.name}: the loads judge (solve_ivp) differs from the periodic NLP at {len(bad)} of "
-            f"{len(results)} sweep frequencies beyond its limits, after refining to "
+    pts = "; ".join(f"{r.model.frequency:.4g} Hz: {judge_failure(r.judged) or beyond_model(r.judged)}"
+                    for r in bad[:6])
+    return (f"{results[0].problem.name}: the loads judge (solve_ivp) differs from the periodic NLP, or the loaded "
+            f"stroke is beyond the model, at {len(bad)} of {len(results)} sweep frequencies, after refining to "
             f"{max(r.periodic.alpha.size for r in bad)} nodes ({pts}{'; ...' if len(bad) > 6 else ''})")

@@ -39,7 +39,7 @@ def fake_stage(monkeypatch, beta_error_at):
 
     monkeypatch.setattr(run, "robust_collocation", collocation)
     monkeypatch.setattr(run, "judge", lambda roller, m, p, turns: SimpleNamespace(
-        beta_error_deg=beta_error_at[p.alpha.size], tension_error=0.0, alpha=p.alpha))
+        beta_error_deg=beta_error_at[p.alpha.size], tension_error=0.0, alpha=p.alpha, x=p.x))
     monkeypatch.setattr(run, "check_stall", lambda *a, **k: None)
     monkeypatch.setattr(run, "attracted_start", lambda *a: None)
     return calls

@@ -73,6 +73,7 @@ def test_the_judge_is_enforced(ye2023):
 
     class J:
         beta_error_deg, tension_error = 0.2, 0.001
+        x = np.array([[0.0, np.radians(170.0)]])  # a loaded stroke within the model
 
     with pytest.raises(SolveFailed, match=r"0.2 deg of beta \(limit 0.1 deg\)"):
         check_judge(ye2023, J)
@@ -81,6 +82,27 @@ def test_the_judge_is_enforced(ye2023):
         check_judge(ye2023, J)
     J.tension_error = 0.005
     check_judge(ye2023, J)
+
+
+def test_a_loaded_stroke_of_a_full_turn_is_beyond_the_model(ye2023):
+    """The judge may agree with the NLP while the wing swings a full turn
+    (near the string-wing mode): SolveFailed for one point, not judged ok in a sweep."""
+
+    class J:
+        beta_error_deg, tension_error = 0.001, 0.001
+        x = np.array([[-np.radians(200.0), np.radians(160.0)]])
+
+    with pytest.raises(SolveFailed, match=r"a loaded stroke of 360.0 deg, a full turn or more, beyond the closure"):
+        check_judge(ye2023, J)
+    J.x = np.array([[-np.radians(200.0), np.radians(159.9)]])
+    check_judge(ye2023, J)
+
+
+@pytest.mark.slow
+def test_ye2023_at_62_hz_is_beyond_the_model(ye2023):
+    """Found by a hostile user: 62 Hz judged fine at a 506 deg loaded stroke and exit 0."""
+    with pytest.raises(SolveFailed, match=r"loaded stroke of 5\d\d\.\d deg, a full turn"):
+        solve_loads(ye2023, CircleRoller(design_of(ye2023)), load_model(ye2023, frequency=62.0))
 
 
 @pytest.mark.parametrize("field, limit", [
