@@ -102,9 +102,12 @@ def yield_pages(pages, problem: Problem, study: YieldStudy, shown: int | None = 
     x0 = mc.design.as_vector()
     fig, ax = new_figure(figsize=(8.27, 6.5))
     first = np.arange(ok.size) < (ok.size if shown is None else shown)  # the builds samples.csv holds
-    for mask, colour, label in ((ok, "C2", "passes"), (~ok, "C3", "fails")):
+    for mask, colour, label in ((ok, "C2", "passes"), (~ok, "C3", "fails")):  # counts of the dots drawn
         ax.plot(1e3 * (b.P[i, mask & first] - x0[i]), 1e3 * (b.P[j, mask & first] - x0[j]), ".", ms=2,
-                color=colour, label=f"{label} ({int(mask.sum())})", rasterized=True)  # thousands of dots: one image
+                color=colour, label=f"{label} ({int((mask & first).sum())})", rasterized=True)  # one image
+    if not first.all():
+        ax.text(0.01, 0.01, f"the first {int(first.sum())} of {ok.size} builds: the rows of samples.csv "
+                "(--keep-samples)", transform=ax.transAxes, fontsize=8)
     share = study.first_order["constraints"].get(mc.limiting()[0], study.first_order["stroke"])["share"]
     ax.set_xlabel(f"error of {x} [µm] (first-order variance share {100 * share[x]:.0f} %)")
     ax.set_ylabel(f"error of {y} [µm] (first-order variance share {100 * share[y]:.0f} %)")

@@ -112,10 +112,10 @@ def write_codesign_result(out, result) -> str:
     rec = write_codesign(result, out)
     y, seq = rec["yield"], rec["sequential"]
     lo, hi = y["interval_95"]
-    kept = "; the NLP lost to the sequential route, which is kept" if rec["fell_back_to_sequential"] else ""
+    notes = "; the NLP lost to the sequential route, which is kept" if rec["fell_back_to_sequential"] else ""
     if not rec["meets_target"]:
-        kept += f"; below the target yield of {100 * rec['target_yield']:g} %"
+        notes += f"; below the target yield of {100 * rec['target_yield']:g} %"
     return (f"{result.problem.name} codesign: yield {100 * y['yield']:.2f} % [{100 * lo:.2f}, {100 * hi:.2f}] "
             f"of {y['samples']} builds, p95 stuck/slack {rec['stuck_slack_um']['p95']:.1f} um "
-            f"(sequential {seq['stuck_slack_um']['p95']:.1f} um at {100 * seq['yield']['yield']:.2f} %){kept} "
+            f"(sequential {seq['stuck_slack_um']['p95']:.1f} um at {100 * seq['yield']['yield']:.2f} %){notes} "
             f"-> {out.target}")

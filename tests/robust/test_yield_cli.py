@@ -63,3 +63,29 @@ def test_bad_tolerances_are_one_line_exit_2(tmp_path, capsys, change, message):
 def test_too_few_samples_on_the_command_line_is_exit_2(tmp_path, capsys):
     assert main(["yield", str(problem_file(tmp_path)), "--samples", "5", "-o", str(tmp_path / "o")]) == 2
     assert "--samples" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("kept", [None, 500, 0])
+def test_the_scatter_counts_the_builds_it_draws(ye2023, kept):
+    """--keep-samples N: the scatter draws the N builds samples.csv holds, and
+    its legend counts those (it counted every build: 'passes (97)' over an
+    empty plot at --keep-samples 0), saying so when it is not all of them."""
+    from optdesign.pipeline import yield_of
+    from optdesign.report.robust_report import yield_pages
+
+    study = yield_of(ye2023, "baseline", 1000)
+    figs = []
+
+    class Pages:
+        def savefig(self, fig):
+            figs.append(fig)
+
+    yield_pages(Pages(), ye2023, study, kept)
+    ax = figs[1].axes[0]
+    ok = study.mc.builds.passed[: 1000 if kept is None else kept]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels == [f"passes ({int(ok.sum())})", f"fails ({int((~ok).sum())})"]
+    drawn = sum(len(line.get_xdata()) for line in ax.get_lines())
+    assert drawn == ok.size
+    note = [t.get_text() for t in ax.texts]
+    assert note == ([] if kept is None else [f"the first {kept} of 1000 builds: the rows of samples.csv (--keep-samples)"])
