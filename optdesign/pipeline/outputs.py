@@ -53,7 +53,10 @@ UNITS = tuple(sorted({w.folder.split("{")[0] + "*" if "{" in w.folder else w.fol
 
 # What each command carries over from its old folder (the rest of the old set goes).
 KEEPS = {
-    "simulate": keep_all_but(*WRITES["simulate"].files),  # it shares the folder: only its own files are new
+    # it shares a problem's folder (optimize's files, every command's subfolder): those stay, its own are new;
+    # anything else (a results root's problem folders, a codesign/ folder's files) is not a problem's folder: refused
+    "simulate": lambda name: keep_all_but(*WRITES["simulate"].files)(name) and keep_matching(
+        *UNITS, *WRITES["optimize"].files)(name),
     "optimize": keep_matching(*UNITS),
     "run-all": keep_matching(*UNITS),  # what run-all does not write this time stays: never deleted
 }

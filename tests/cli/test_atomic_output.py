@@ -166,7 +166,8 @@ def fill(folder, names):
     return tree(folder)
 
 
-@pytest.mark.parametrize("case", ["cam-into-problem-folder", "optimize-into-results-root", "sweep-with-notes"])
+@pytest.mark.parametrize("case", ["cam-into-problem-folder", "optimize-into-results-root", "sweep-with-notes",
+                                  "simulate-into-results-root", "simulate-into-a-codesign-folder"])
 def test_a_folder_holding_what_the_command_does_not_write_is_refused_before_any_work(tmp_path, capsys, case):
     """-o one level too high (the problem's folder, the results root) must not wipe other results."""
     f = tmp_path / "p.yaml"
@@ -177,6 +178,9 @@ def test_a_folder_holding_what_the_command_does_not_write_is_refused_before_any_
                                               "baseline/summary.json", "cam-baseline/summary.json"]),
         "optimize-into-results-root": (["optimize"], ["ye2023/summary.json", "other/design.json", "NOTES.txt"]),
         "sweep-with-notes": (["sweep", "--param", "r0", "--values", "1.6:1.7:2"], ["sweep.csv", "NOTES.txt"]),
+        # simulate shares a problem's folder (test_simulate_keeps_what_shares_a_problems_folder), no other:
+        "simulate-into-results-root": (["simulate"], ["ye2023/summary.json", "ye2023/kinematics.csv"]),
+        "simulate-into-a-codesign-folder": (["simulate"], ["codesign.json", "profile.csv", "sequential/profile.csv"]),
     }[case]
     before = fill(target, names)
     assert main([*cmd, str(f), "-o", str(target)]) == 2
@@ -184,6 +188,21 @@ def test_a_folder_holding_what_the_command_does_not_write_is_refused_before_any_
     assert len(err.strip().splitlines()) == 1 and "neither writes nor keeps" in err, err
     assert tree(target) == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.yaml", "t"]  # no staging left
+
+
+def test_simulate_keeps_what_shares_a_problems_folder(tmp_path):
+    """In RESULTS/<name>/ simulate rewrites its three files and keeps
+    optimize's files and every command's subfolder as they were."""
+    f = tmp_path / "p.yaml"
+    shutil.copy(PROBLEMS / "ye2023.yaml", f)
+    target = tmp_path / "t"
+    others = ["design.json", "report.pdf", "region_r0_r1.pdf", "baseline/summary.json", "cam-optimum/summary.json",
+              "loads-optimum-cam/loads.csv", "codesign/codesign.json", "yield-optimum/yield.json"]
+    before = fill(target, [*others, "kinematics.csv"])
+    assert main(["simulate", str(f), "--points", "64", "-o", str(target)]) == 0
+    now = tree(target)
+    assert {k: now[k] for k in before if k != "kinematics.csv"} == {k: v for k, v in before.items() if k != "kinematics.csv"}
+    assert now["kinematics.csv"] != before["kinematics.csv"] and "summary.json" in now
 
 
 def test_a_command_may_replace_its_own_folder_and_keeps_what_it_keeps(tmp_path):
