@@ -60,10 +60,6 @@ def keep_matching(*patterns):
     return lambda name: any(fnmatch.fnmatchcase(name, p) for p in patterns)
 
 
-def keep_all_but(*names):
-    return lambda name: name not in names
-
-
 class OutputDir:
     """``with OutputDir(target) as out:`` write through ``out``; on a clean
     exit (or after ``fail_with``) the new set replaces the target as one unit.

@@ -225,11 +225,11 @@ def beyond_model(j: LoadsJudgement) -> str:
 def check_judge(problem: Problem, j: LoadsJudgement, nodes: int | None = None):
     """SolveFailed when the judge disagrees with the NLP beyond the stated
     limits, or the judged turn is beyond the model."""
-    if judge_failure(j):
+    if why := judge_failure(j):
         raise SolveFailed(f"{problem.name}: the loads judge (solve_ivp) differs from the periodic NLP by "
-                          f"{judge_failure(j)}{f' at {nodes} nodes' if nodes else ''}")
-    if beyond_model(j):
-        raise SolveFailed(f"{problem.name}: the judged turn has {beyond_model(j)} (the string-wing mode amplifies "
+                          f"{why}{f' at {nodes} nodes' if nodes else ''}")
+    if why := beyond_model(j):
+        raise SolveFailed(f"{problem.name}: the judged turn has {why} (the string-wing mode amplifies "
                           "the swing: see the warning line; a lower frequency or a stiffer string)")
 
 

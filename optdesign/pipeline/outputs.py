@@ -16,7 +16,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 
 from ..errors import SolveFailed
-from ..output import OutputDir, keep_all_but, keep_matching
+from ..output import OutputDir, keep_matching
 
 
 @dataclass(frozen=True)
@@ -55,8 +55,7 @@ UNITS = tuple(sorted({w.folder.split("{")[0] + "*" if "{" in w.folder else w.fol
 KEEPS = {
     # it shares a problem's folder (optimize's files, every command's subfolder): those stay, its own are new;
     # anything else (a results root's problem folders, a codesign/ folder's files) is not a problem's folder: refused
-    "simulate": lambda name: keep_all_but(*WRITES["simulate"].files)(name) and keep_matching(
-        *UNITS, *WRITES["optimize"].files)(name),
+    "simulate": keep_matching(*UNITS, *(f for f in WRITES["optimize"].files if f not in WRITES["simulate"].files)),
     "optimize": keep_matching(*UNITS),
     "run-all": keep_matching(*UNITS),  # what run-all does not write this time stays: never deleted
 }
