@@ -10,7 +10,7 @@ is the mismatch of the two taut flapping angles times the strings' lever arm,
 for the best assembly: the phase offset, and one string length for both.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache
 
 import casadi as ca
@@ -42,14 +42,25 @@ def circle_start(alpha, side, r, r0, r3, d, L):
     return np.vstack([loop.theta, loop.psi_ext, loop.psi_crossed])
 
 
-def solve_taut(profile: FourierSupport, alpha, side, r0, r3, d, L, x0=None, iters=30, tol=1e-12):
-    """Taut (theta, psi_e, psi_c) at every alpha; raises if any fails to close."""
+# How far (rad) a warm start's solution may lie from it: best_length's steps
+# move the state by about 0.2 rad; a root a turn away is another closure.
+WARM_REACH = 0.5
+
+
+def solve_taut(profile: FourierSupport, alpha, side, r0, r3, d, L, x0=None, iters=30, tol=1e-12, warm=None):
+    """Taut (theta, psi_e, psi_c) at every alpha; raises if any fails to close.
+    ``x0``: the homotopy's start (default: the circle's state); ``warm``: the
+    state of a nearby solve (another L), where Newton starts first."""
     alpha = np.asarray(alpha, float)
     n = alpha.size
     fn = newton_function(side, profile.order, n)
     p = [r0, r3, d, L]
-    x = circle_start(alpha, side, float(profile.a[0]), r0, r3, d, L) if x0 is None else np.array(x0, float)
     target = coefficients(profile)
+    if warm is not None:  # kept only near its start: far off, Newton can close on another root
+        y, ok = _newton(fn, np.array(warm, float), alpha, target, p, iters, tol)
+        if ok and np.max(np.abs(y - warm)) < WARM_REACH:
+            return y
+    x = circle_start(alpha, side, float(profile.a[0]), r0, r3, d, L) if x0 is None else np.array(x0, float)
     base = coefficients(FourierSupport.circle(float(profile.a[0]), profile.order))
     for steps in (1, 4, 16):  # homotopy from the circle when Newton alone fails
         y = x.copy()
@@ -118,6 +129,7 @@ class CamKinematics:
     L: float  # string length of the best assembly [mm]
     contact_left: np.ndarray  # roller-frame normal angle of the external strand's contact
     offset: float = 0.0  # phase offset of the assembly: mismatch = flap_left - theta_right - offset
+    taut_left: np.ndarray | None = field(default=None, repr=False)  # [theta; psi_e; psi_c] of the left roller
 
     @property
     def stuck_slack_peak(self) -> float:
@@ -173,11 +185,17 @@ def best_length(profile: FourierSupport, design: Design) -> float:
     minimum, and Brent's method closes in. A string too short to close
     counts as an infinite peak."""
     from scipy.optimize import minimize_scalar  # heavy (1-2 s): imported where used, so the CLI starts fast
+    solved = {}  # L -> the left roller's taut state at 360 points: Newton's start at the next L
+
     def peak(L, points=360):
+        start = solved[min(solved, key=lambda s: abs(s - L))] if points == 360 and solved else None
         try:
-            return _simulate(profile, design, points, L, mirrored=True).stuck_slack_peak
+            k = _simulate(profile, design, points, L, mirrored=True, warm=start)
         except ValueError:  # the loop does not close at that length
             return np.inf
+        if points == 360:
+            solved[L] = k.taut_left
+        return k.stuck_slack_peak
 
     r = float(profile.a[0])
     span = np.pi * 2 * r
@@ -203,18 +221,19 @@ def best_length(profile: FourierSupport, design: Design) -> float:
 
 
 def _simulate(profile, design, points, L, right_profile=None, right_d=None, right_L=None, offset=None,
-              mirrored=False):
+              mirrored=False, warm=None):
     """Both rollers solved on their own parts; ``mirrored`` (a twin only, for
     best_length's search): the right roller from the left by point symmetry,
     its state half a turn later plus pi (they agree to 1e-15; the judged
-    simulation solves both, so a test of the symmetry can still fail)."""
+    simulation solves both, so a test of the symmetry can still fail).
+    ``warm``: the left roller's state at a nearby L, Newton's first start."""
     if mirrored and points % 2:
         raise ValueError("points must be even to read the right roller half a turn later")
     alpha = crank_grid(points)
     r0, r3, d = design.r0, design.r3, design.d
     rprof = profile if right_profile is None else right_profile
     rd, rL = (d if right_d is None else right_d), (L if right_L is None else right_L)
-    xl = solve_taut(profile, alpha, "left", r0, r3, d, L)
+    xl = solve_taut(profile, alpha, "left", r0, r3, d, L, warm=warm)
     arm_l = arms(profile, xl, "left", alpha, r0, r3, d, L)
     if mirrored and right_profile is None and right_d is None and right_L is None:
         xr, arm_r = np.roll(xl, points // 2, axis=1) + np.pi, np.roll(arm_l, points // 2)
@@ -234,7 +253,7 @@ def _simulate(profile, design, points, L, right_profile=None, right_d=None, righ
         alpha=alpha, theta_left=th_l, theta_right=th_r, flap_left=flap_l, flap_right=flap_r,
         mismatch=mismatch, arm=w, stuck_slack=w * mismatch,
         stroke_left=hi_l + lo_l, stroke_right=hi_r + lo_r, L=L,
-        contact_left=xl[1] - xl[0], offset=c,
+        contact_left=xl[1] - xl[0], offset=c, taut_left=xl,
     )
 
 

@@ -44,6 +44,23 @@ def test_best_lengths_mirrored_shortcut_is_the_two_sided_solve(table2):
         assert mirror.stuck_slack_peak == pytest.approx(both.stuck_slack_peak, rel=1e-11)
 
 
+def test_a_warm_start_reaches_the_cold_solves_state_or_falls_back_to_it(table2):
+    """best_length starts Newton from the state at the nearest length it
+    tried: that must land where the circle's start lands, and a start too far
+    off must not stop the solve (it falls back to the circle)."""
+    from optdesign.cam.simulate import solve_taut
+
+    a, b = np.zeros(7), np.zeros(7)
+    a[0], a[2], b[3] = 1.2, 0.05, 0.02
+    prof = FourierSupport(a, b)
+    alpha = np.linspace(0, 2 * np.pi, 360, endpoint=False)
+    args = (prof, alpha, "left", table2.r0, table2.r3, table2.d)
+    near = solve_taut(*args, table2.L)
+    cold = solve_taut(*args, table2.L + 0.05)
+    np.testing.assert_allclose(solve_taut(*args, table2.L + 0.05, warm=near), cold, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(solve_taut(*args, table2.L + 0.05, warm=near + 40.0), cold, rtol=0, atol=1e-12)
+
+
 def test_a_polyline_circle_simulates_as_the_circle(table2):
     t = np.linspace(0, 2 * np.pi, 720, endpoint=False)
     prof = fit_support(1.2 * np.cos(t), 1.2 * np.sin(t), 24)
