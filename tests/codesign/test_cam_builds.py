@@ -37,7 +37,9 @@ def test_cam_monte_carlo_equals_simulate_cam_build_by_build(tol):
         for got, want in ((b.stroke_deg[i], np.degrees(k.stroke_left)), (b.stroke_right_deg[i], np.degrees(k.stroke_right)),
                           (b.peak_um[i], 1e3 * k.stuck_slack_peak)):
             worst = max(worst, abs(got - want))
-    assert worst < 1e-9  # degrees and micrometres
+    # degrees and micrometres: the Monte Carlo's Newton stops at a step below BUILD_TOL (1e-5 rad), its
+    # iterate then off by about the step squared (1e-10 rad: 2e-7 um here, at four times ye2023's tolerances)
+    assert worst < 1e-6
     # the builds differ from each other: the form errors and part errors are drawn
     assert np.ptp(b.peak_um) > 0.1 and np.ptp(AL[3]) > 0
 
