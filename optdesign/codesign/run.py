@@ -62,23 +62,18 @@ def _judged_route(problem, name, design, profile, samples) -> Route:
     return Route(name, design, profile, 1e3 * k.stuck_slack_peak, float(np.degrees(k.stroke_left)), mc)
 
 
-# The article route's cam (when run-all's cam stage has not made it): at most
-# this many crank nodes (the sequential route, the co-design's reference and
-# warm start, keeps the cam stage's cam.nodes). Measured on ye2023's robust geometry
-# (cam Monte Carlo, 2 000 builds, the same part errors): 360 nodes give yield
-# 88.30 %, p95 49.73 um in 13 s; 180 nodes 88.50 %, 49.71 um in 6 s. The
-# judge (forward simulator, Monte Carlo) stays at 360 crank angles.
-CAM_NODES = 180
 # The co-design NLP converges in 160-600 iterations where it has a feasible
 # point (ye2023, nano-hummingbird); sjtu2022's back-offs do not fit its band
 # and it ran to 1 500 (60-80 s) before the stage kept the sequential route.
 NLP_MAX_ITER = 800
 
 
-def cam_for(problem: Problem, design: Design, nodes: int | None = None) -> tuple[Design, FourierSupport]:
+def cam_for(problem: Problem, design: Design) -> tuple[Design, FourierSupport]:
     """The cam stage's transcription for ``design`` (its best assembly as L),
-    at ``nodes`` (default: cam.nodes, at most CAM_NODES)."""
-    spec = cam_spec(problem, design, nodes or min(problem.cam.nodes, CAM_NODES))
+    at cam.nodes: the sequential and the article route share the NLP (one
+    shape), so the second costs its solve, not its derivatives (3 s at 180
+    nodes on nano-hummingbird, more than the 360-node solve)."""
+    spec = cam_spec(problem, design, problem.cam.nodes)
     sol = synthesise(design, spec, max_iter=problem.solver.max_iter * 5)
     if not sol.success:
         raise SolveFailed(f"{problem.name}: the cam transcription did not converge (IPOPT {sol.exit_status})")
@@ -107,7 +102,7 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
     t1 = time.perf_counter()
     # the sequential route is the cam stage's own cam (at cam.nodes): the reference the co-design is judged against
     seq_design, seq_profile = (sequential if sequential is not None
-                               else cam_for(problem, robust_design, problem.cam.nodes))
+                               else cam_for(problem, robust_design))
     sequential = _judged_route(problem, "sequential", seq_design, seq_profile, n)
     t2 = time.perf_counter()
 
