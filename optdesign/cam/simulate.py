@@ -2,8 +2,8 @@
 
 For each crank angle, Newton solves the three closure equations of each
 roller (cam.closure) for its taut angle, from the circle of the same mean
-radius, with a homotopy from that circle where Newton alone does not
-converge. Both rollers are computed from their own geometry; the right one
+radius (best_length's search: from the state at a nearby string length),
+with a homotopy from that circle where Newton alone does not converge. Both rollers are computed from their own geometry; the right one
 carries the same body, mounted point-symmetrically (the left turned by 180
 degrees about the gear centre). Stuck/slack
 is the mismatch of the two taut flapping angles times the strings' lever arm,
@@ -37,14 +37,16 @@ def newton_function(side: str, order: int, n: int) -> ca.Function:
 
 
 def circle_start(alpha, side, r, r0, r3, d, L):
-    """[theta; psi_e; psi_c] of a circular roller of radius r: the warm start."""
+    """[theta; psi_e; psi_c] of a circular roller of radius r: Newton's start."""
     loop = drive_loop(alpha, side, r0, r, r3, d, L)
     return np.vstack([loop.theta, loop.psi_ext, loop.psi_crossed])
 
 
 # How far (rad) a warm start's solution may lie from it: best_length's steps
-# move the state by about 0.2 rad; a root a turn away is another closure.
-WARM_REACH = 0.5
+# move the state by 0.1-0.7 rad (its bracket's steps grow 1.618x); a root a
+# turn away is another closure. And the Newton steps a warm start may take.
+WARM_REACH = 1.0
+WARM_ITERS = 10
 
 
 def solve_taut(profile: FourierSupport, alpha, side, r0, r3, d, L, x0=None, iters=30, tol=1e-12, warm=None):
@@ -57,7 +59,10 @@ def solve_taut(profile: FourierSupport, alpha, side, r0, r3, d, L, x0=None, iter
     p = [r0, r3, d, L]
     target = coefficients(profile)
     if warm is not None:  # kept only near its start: far off, Newton can close on another root
-        y, ok = _newton(fn, np.array(warm, float), alpha, target, p, iters, tol)
+        try:
+            y, ok = _newton(fn, np.array(warm, float), alpha, target, p, min(iters, WARM_ITERS), tol)
+        except np.linalg.LinAlgError:  # a singular Jacobian on the way: start from the circle
+            ok = False
         if ok and np.max(np.abs(y - warm)) < WARM_REACH:
             return y
     x = circle_start(alpha, side, float(profile.a[0]), r0, r3, d, L) if x0 is None else np.array(x0, float)
@@ -340,10 +345,11 @@ def solve_taut_batch(side, A, Bc, alpha, r0, r3, d, L, x0, iters: int = 30, tol:
 
 
 # Newton's step that ends a build's solve: the iterate after a step s is off by
-# O(s^2) (quadratic convergence). At 1e-5 a build takes 2.3 closure
-# evaluations a crank angle instead of 3.1 at 1e-9, a quarter of the cam Monte
-# Carlo's time; its builds' peaks and strokes moved by at most 6e-7 um and
-# 6e-7 deg (ye2023's and nano-hummingbird's cams, 4 000 builds each).
+# about C s^2 (quadratic convergence; C of order one here), so 1e-5 leaves
+# about 1e-10 rad. At 1e-5 a build takes 2.3 closure evaluations a crank angle
+# instead of 3.1 at 1e-9 (the cam Monte Carlo about a fifth faster); its
+# builds' peaks and strokes moved by at most 6e-7 um and 6e-7 deg (ye2023's
+# and nano-hummingbird's cams, 4 000 builds each).
 BUILD_TOL = 1e-5
 
 

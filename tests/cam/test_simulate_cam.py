@@ -58,6 +58,9 @@ def test_a_warm_start_reaches_the_cold_solves_state_or_falls_back_to_it(table2):
     near = solve_taut(*args, table2.L)
     cold = solve_taut(*args, table2.L + 0.05)
     np.testing.assert_allclose(solve_taut(*args, table2.L + 0.05, warm=near), cold, rtol=0, atol=1e-12)
+    # the warm start is used: with a homotopy start that cannot work, only it can give the answer
+    nowhere = np.full_like(near, np.nan)
+    np.testing.assert_allclose(solve_taut(*args, table2.L + 0.05, x0=nowhere, warm=near), cold, rtol=0, atol=1e-12)
     np.testing.assert_allclose(solve_taut(*args, table2.L + 0.05, warm=near + 40.0), cold, rtol=0, atol=1e-12)
 
 
