@@ -62,9 +62,10 @@ def _judged_route(problem, name, design, profile, samples) -> Route:
     return Route(name, design, profile, 1e3 * k.stuck_slack_peak, float(np.degrees(k.stroke_left)), mc)
 
 
-# The co-design NLP converges in 160-600 iterations where it has a feasible
-# point (ye2023, nano-hummingbird); sjtu2022's back-offs do not fit its band
-# and it ran to 1 500 (60-80 s) before the stage kept the sequential route.
+# The co-design NLP converges in 110-600 iterations on ye2023 and
+# nano-hummingbird; on sjtu2022, which starts infeasible (its stroke's back-off
+# is wider than its band), it had not converged at 1 500 (60-80 s) before the
+# stage kept the sequential route.
 NLP_MAX_ITER = 800
 
 
