@@ -85,3 +85,40 @@ def test_an_eccentric_circle_turns_like_a_circle_about_a_shifted_axis(table2):
     x = solve_taut(prof, alpha, "left", 1.7, 1.9, 10.15, 34.7)
     F = residuals(x, alpha, "left", prof, 1.7, 1.9, 10.15, 34.7)
     assert max(np.max(np.abs(f)) for f in F) < 1e-11
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+@pytest.mark.parametrize("offset", [(0.1, -0.05), (-0.15, 0.08)])
+def test_an_eccentric_circles_loop_rebuilt_by_hand_has_length_L(side, offset):
+    """The cam closure against a loop built by hand: an eccentric circle (radius
+    R about (dx, dy) in the roller frame) turned by the simulator's theta has
+    its centre at C = (cx, 0) + R(theta) (dx, dy); its tangents to the bearing
+    come from bracketing (tests/model/test_closure.py's touching_angle, not the
+    closure's formulas), the string is anchored where the normal is theta, and
+    the strands, the bearing wrap and the wound arcs must add up to L."""
+    from optdesign.cam.simulate import solve_taut
+    from tests.model.test_closure import touching_angle
+
+    R, (dx, dy) = 1.2, offset
+    r0, r3, d, L = 1.7, 1.9, 10.15, 34.7
+    alpha = np.radians([0.0, 37.0, 90.0, 173.0, 200.0, 281.0])
+    x = solve_taut(FourierSupport.circle(R, 3, dx=dx, dy=dy), alpha, side, r0, r3, d, L)
+    cx0 = -d if side == "left" else d
+    for a, (theta, psi_e, psi_c) in zip(alpha, x.T):
+        cx = cx0 + dx * np.cos(theta) - dy * np.sin(theta)
+        cy = dx * np.sin(theta) + dy * np.cos(theta)
+        bx, by = r0 * np.cos(a), r0 * np.sin(a)
+        ext = touching_angle(cx, cy, bx, by, R, r3, -1)  # external strand: bearing on its right
+        crossed = touching_angle(cx, cy, bx, by, R, r3, +1)
+        ext = psi_e + np.angle(np.exp(1j * (ext - psi_e)))  # the simulator's branch (whole turns)
+        crossed = psi_c + np.angle(np.exp(1j * (crossed - psi_c)))
+        A = np.array([cx + R * np.cos(ext), cy + R * np.sin(ext)])
+        D = np.array([cx + R * np.cos(crossed), cy + R * np.sin(crossed)])
+        Bp = np.array([bx + r3 * np.cos(ext), by + r3 * np.sin(ext)])
+        Cp = np.array([bx - r3 * np.cos(crossed), by - r3 * np.sin(crossed)])
+        wrap = (np.arctan2(Bp[1] - by, Bp[0] - bx) - np.arctan2(Cp[1] - by, Cp[0] - bx)) % (2 * np.pi)
+        wound = R * (theta - ext) + R * (theta - crossed)  # from each contact back to the anchor
+        total = np.linalg.norm(Bp - A) + np.linalg.norm(Cp - D) + r3 * wrap + wound
+        # measured: 1.4e-14 mm and 8.9e-16 rad at worst; the sign of h' flipped in the closure fails every case
+        assert total == pytest.approx(L, abs=5e-14)
+        assert psi_e == pytest.approx(ext, abs=3e-15) and psi_c == pytest.approx(crossed, abs=3e-15)
