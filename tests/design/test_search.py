@@ -52,9 +52,17 @@ def test_every_reported_optimum_meets_the_exact_constraints(ye2023):
 
 
 def test_max_stroke_is_limited_by_wingtip_clearance(ye2023):
+    """The largest stroke is redundancy x Eq. 8's allowed angle at the optimum's
+    d and r1, written out here, and it is the stroke the model simulates."""
     r = search(ye2023, "max_stroke")
+    assert r.success
     binding = {row["name"] for row in r.constraints if row["active"]}
     assert "wingtip_clearance" in binding
+    q, w = r.design, ye2023.wing
+    allowed = 360.0 - 2.0 * np.degrees(np.arccos(q.d / (w.length + q.r1)))  # Eq. 8, tip-mirror reading
+    # measured: 170.4119 deg both ways, 1.6e-9 deg apart (IPOPT's tolerance on the active rule)
+    assert r.objective["value"] == pytest.approx(w.redundancy * allowed, abs=1e-6)
+    assert r.objective["value"] == pytest.approx(np.degrees(simulate(q).stroke_left), abs=1e-9)
 
 
 def test_full_rule_at_redundancy_0_7_is_infeasible_and_says_why(ye2023):
