@@ -87,3 +87,21 @@ def test_the_loops_pull_against_each_other(circle, model, side):
     sl0, sr0 = circle.stretches(alpha, 0.1, model.s0)
     sl1, sr1 = circle.stretches(alpha, 0.11, model.s0)
     assert sl1 < sl0 and sr1 > sr0
+
+
+def test_where_the_kinematics_say_the_loops_are_loose_both_strings_are_slack(circle, model):
+    """Quasi-static, with a pretension of a tenth of the peak stuck/slack: where
+    the mean stretch s0 + stuck_slack / 2 (simulate's) is negative the wing
+    floats between two slack strings, whose tensions are only the smooth max's
+    tail (at most k w^2 / (4 |s|)); where it is positive both pull with k s.
+    A tension that stayed up in the slack part of the turn, or a slack part
+    that did not follow the kinematics, fails here."""
+    k = simulate(circle.design, 720)
+    m = model.with_(s0=0.1 * k.stuck_slack_peak)
+    beta, T, _ = quasi_static(circle, m, crank_grid(720))
+    s = m.s0 + 0.5 * k.stuck_slack
+    loose, taut = s < -0.02, s > 0.02  # 20 um either side of zero
+    assert loose.sum() > 100 and taut.sum() > 100
+    tail = m.k * m.width**2 / (4 * 0.02)
+    assert np.all(T[:, loose] <= 1.001 * tail) and np.all(T[:, loose] >= 0.0)
+    assert np.all(T[:, taut] >= m.k * s[taut]) and np.all(T[:, taut] <= m.k * s[taut] + 1.001 * tail)
