@@ -155,3 +155,23 @@ def test_the_mode_and_its_harmonics(model):
     assert resonance(37.0, 12.0) == [3]  # 36 Hz
     assert resonance(37.0, 10.0) == [4]  # 40 Hz is 8 % off; 30 Hz 19 %
     assert resonance(37.0, 7.0) == []  # 28 Hz, 24 % off
+
+
+def test_the_mode_is_the_dynamics_own_stiffness_with_one_loop_taut(model):
+    """mode_frequency's sqrt(k a^2 / 2 I) against the equations of motion: at a
+    state with the left loop 50 um stretched and the right one slack, the
+    wing's stiffness -d(beta'')/d(beta) (central differences of the mechanics'
+    acceleration) gives the mode (a = 2 r1 for a circle)."""
+    from scipy.optimize import brentq
+
+    circle = CircleRoller(Design(1.7, 0.8, 1.9, 10.15, 34.7))
+    m = model.lossless().with_(s0=0.0)
+    a, b = ca.SX.sym("a"), ca.SX.sym("b")
+    mech = mechanics(circle, m, a, b, 0.0, 0.0)
+    f = ca.Function("f", [a, b], [mech["accel"], *circle.stretches(a, b, m.s0)])
+    beta = brentq(lambda x: float(f(0.3, x)[1]) - 0.05, -2.0, 2.0, xtol=1e-15)  # left loop 50 um
+    assert float(f(0.3, beta)[2]) < -0.05  # the right one slack
+    h = 1e-7  # rad: 0.16 um of stretch, well inside the taut branch
+    stiffness = -(float(f(0.3, beta + h)[0]) - float(f(0.3, beta - h)[0])) / (2 * h)
+    # the slack loop's smooth-max slope (w/2s)^2 ~ 1e-5 and the taut one's 1 - 1e-5: within 1e-4
+    assert np.sqrt(stiffness) / (2 * np.pi) == pytest.approx(m.mode_frequency(2 * 0.8), rel=1e-4)
