@@ -4,6 +4,7 @@ import json
 import pytest
 
 from optdesign.cli import main
+from optdesign.model import Design
 from tests import conftest
 
 
@@ -45,6 +46,25 @@ def test_the_yield_record_of_table2(ye2023):
     rec = yield_record(ye2023, study)
     check_table2_record(rec)
     assert int(study.mc.builds.passed.sum()) == round(rec["yield"] * 3000)  # samples.csv's passed column
+    assert rec["yield"] == pytest.approx(first_order_yield_of_table2(ye2023), abs=0.05)
+
+
+def first_order_yield_of_table2(problem):
+    """Both wings' strokes above the band's floor, to first order: each wing's
+    margin is normal with the first-order sigma of its own part and the
+    bearing, and the two are correlated by the bearing's (r0, r3) share of the
+    variance (independent parts). Measured: 0.619 against the Monte Carlo's
+    0.588 (uniform errors, not normal); one wing alone would be 0.765."""
+    from scipy.stats import multivariate_normal
+
+    from optdesign.design.constraints import evaluate
+    from optdesign.design.propagation import first_order
+
+    design = Design(**conftest.TABLE2)
+    fo = first_order(problem, design)
+    z = {r["name"]: r["margin"] for r in evaluate(problem, design)}["stroke_min"] / fo["sigma"]["stroke_min"]
+    rho = fo["stroke"]["share"]["r0"] + fo["stroke"]["share"]["r3"]
+    return float(multivariate_normal(mean=[0.0, 0.0], cov=[[1.0, rho], [rho, 1.0]]).cdf([z, z]))
 
 
 @pytest.mark.parametrize("change, message", [
