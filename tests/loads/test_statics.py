@@ -72,6 +72,22 @@ def test_elastic_stretch_alone_costs_no_crank_work(circle, model):
     assert abs(np.sum(tau) * h) < 1e-6 * moved
 
 
+def test_the_crank_torque_is_the_tensions_virtual_work(circle, model):
+    """Lossless and quasi-static: the crank torque is what the two tensions do
+    per radian of crank, sum T_i ds_i/dalpha at the wing's angle, the string
+    rates by central differences of the rollers' stretches (not the energy's
+    derivative the model takes); a wrong sign or factor in tau fails here,
+    where a zero integral over the turn would not."""
+    m = model.lossless()
+    alpha = crank_grid(72)
+    beta, T, tau = quasi_static(circle, m, alpha)
+    d = 1e-6
+    up, down = circle.stretches(alpha + d, beta, m.s0), circle.stretches(alpha - d, beta, m.s0)
+    work = sum(T[i] * (np.asarray(up[i]) - np.asarray(down[i])) / (2 * d) for i in (0, 1))
+    # measured: 1.4e-8 of the largest torque (0.87 N mm; the differences' error)
+    assert np.max(np.abs(tau - work)) < 5e-8 * np.max(np.abs(tau))
+
+
 def test_stretch_of_the_circle_is_the_closure_model(circle):
     """s = s0 + 2 r1 (theta - theta_taut): zero at the taut angle, 2 r1 per radian."""
     alpha = crank_grid(36)
