@@ -59,10 +59,18 @@ def test_loops_leave_the_top_of_the_left_and_bottom_of_the_right_roller(table2):
 
 
 def test_pulling_the_loop_out_turns_the_roller_back(table2):
-    """Free length up by dl -> E moves back by dl / (2 r1)."""
+    """Free length up by dl -> E moves back by dl / (2 r1): the crank pulling
+    the loop out turns the roller back, and at a fixed crank angle dl of
+    string taken from the wound part (L down by dl) turns it by -dl / (2 r1)
+    with the free strands unchanged."""
     near = drive_loop(np.pi, "left", *table2.as_vector())
     far = drive_loop(0.0, "left", *table2.as_vector())
     assert far.free > near.free and far.theta < near.theta
+    r0, r1, r3, d, L = table2.as_vector()
+    for alpha in (0.0, 1.0, np.pi, 4.0):
+        base, shorter = drive_loop(alpha, "left", r0, r1, r3, d, L), drive_loop(alpha, "left", r0, r1, r3, d, L - 0.01)
+        assert shorter.free == pytest.approx(base.free, abs=1e-14)
+        assert shorter.theta - base.theta == pytest.approx(-0.01 / (2 * r1), abs=1e-14)
 
 
 def test_point_bearing_is_one_string_of_half_length(table2):
