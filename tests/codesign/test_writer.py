@@ -45,9 +45,23 @@ def test_write_codesign_files(tmp_path):
     assert set(rec["stuck_slack_um"]) == {"nominal", "p50", "p95", "p99"}
     assert rec["stuck_slack_um"]["p50"] <= rec["stuck_slack_um"]["p95"] <= rec["stuck_slack_um"]["p99"]
     assert {"yield", "interval_95"} <= set(rec["yield"]) and rec["sequential"]["design"]["r1"] == 1.2
+    # the record's figures are the judges', not restated: the forward simulator's nominal
+    # peak, the Monte Carlo's yield, and the percentiles of its builds' peaks
+    for got, r in ((rec, cam), (rec["sequential"], circle)):
+        assert got["stuck_slack_um"]["nominal"] == pytest.approx(r.nominal_um, rel=1e-12)
+        assert got["yield"]["yield"] == r.mc.value
+        peaks = r.mc.builds.peak_um
+        for q in (50, 95, 99):
+            assert got["stuck_slack_um"][f"p{q}"] == pytest.approx(np.nanpercentile(peaks, q), rel=1e-12)
     xy = np.loadtxt(folder / "profile.csv", delimiter=",", skiprows=1)
     area = 0.5 * np.sum(xy[:, 0] * np.roll(xy[:, 1], -1) - np.roll(xy[:, 0], -1) * xy[:, 1])
     assert xy.shape[0] >= 720 and area > 0  # counter-clockwise
+    # the outline is the record's support function at the left roller's crank-0 pose
+    # (the file's stated pose): its support value along a world normal phi is h(phi - pose)
+    prof = FourierSupport(rec["support_function"]["a"], rec["support_function"]["b"])
+    pose = simulate_cam(prof, Design(**rec["design"]), 720).theta_left[0]
+    for phi in (0.3, 2.0, 4.5):
+        assert np.max(xy @ [np.cos(phi), np.sin(phi)]) == pytest.approx(float(prof.h(phi - pose)), abs=1e-5)
     seq = np.loadtxt(folder / "sequential" / "profile.csv", delimiter=",", skiprows=1)
     assert np.allclose(np.hypot(seq[:, 0], seq[:, 1]), 1.2, atol=1e-9)  # the circle, whatever its pose
     for f in ("profile.dxf", "profile.svg", "codesign.pdf"):
