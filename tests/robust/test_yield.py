@@ -128,3 +128,16 @@ def test_wilson_interval_closed_forms():
     lo, hi = wilson(5, 10)
     assert lo + hi == pytest.approx(1.0, abs=1e-12) and lo < 0.5 < hi  # symmetric about 1/2
     assert wilson(10, 10)[1] == pytest.approx(1.0, abs=1e-12)
+
+
+def test_a_build_that_turns_a_full_turn_fails_as_beyond_the_model(ye2023):
+    """A build whose roller turns 360 deg or more per crank turn is outside the
+    closure model (the string would wrap onto itself: simulate refuses such a
+    design): the Monte Carlo fails it, whatever its margins say (found by a
+    hostile user: builds at 370 deg passed a 358 +- 5 deg band)."""
+    from optdesign.design.yield_ import judge_builds
+
+    P = np.array([[1.7, 1.2, 1.9, 10.15, 34.7], [3.9, 1.2, 1.9, 20.0, 60.0]]).T  # 159.3 and 370.7 deg
+    b = judge_builds(ye2023, P)
+    assert b.stroke_deg[1] > 360.0
+    assert list(b.closes) == [True, False] and not b.passed[1]
