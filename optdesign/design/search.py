@@ -95,9 +95,15 @@ def diagnose(problem, objective, statuses, iters, elapsed, tried, last_failed=No
     """No start gave a feasible optimum: find the least-violating design."""
     nlp = build(problem, objective, nlp_string_length(problem), elastic=True)
     sol, design = solve_from(problem, nlp, starts(problem)[0])
-    rows = evaluate(problem, design, objective) if design is not None else []
+    beyond = None
+    try:
+        rows = evaluate(problem, design, objective) if design is not None else []
+    except GeometryError as exc:  # the least-violating point lies beyond the model: the search failed, say why
+        rows, beyond = [], str(exc)
     broken = [r for r in rows if r["violated"]]
-    if broken:
+    if beyond is not None:
+        what = f"IPOPT found no optimum from any start, and the least-violating design is not a mechanism: {beyond}"
+    elif broken:
         what = "; ".join(
             f"{r['name']} ({r['equation']}: {r['text']}) violated by {-r['margin']:.4g} {r['unit']}"
             for r in broken

@@ -97,3 +97,20 @@ def test_fast_stroke_model_searches_on_eq14_and_reports_the_exact_stroke(ye2023)
     assert f["stroke_in_constraints_deg"] == pytest.approx(eq14, abs=1e-9)
     assert f["stroke_deg"] == pytest.approx(stroke_deg(*(getattr(r.design, n) for n in ("r0", "r1", "r3", "d"))), abs=1e-6)
     assert abs(f["stroke_deg"] - eq14) > 0.3  # why `exact` is the default
+
+
+def test_a_failed_search_whose_best_point_is_beyond_the_model_is_a_solver_failure():
+    """No start converges and the least-violating design turns a full turn
+    (beyond the closure model): the search fails and says so; it is not an
+    error of the problem file, whose design is valid (found by a hostile user:
+    exit 2 naming the file, no failure.json)."""
+    from optdesign.problem.load import parse_problem
+
+    problem = parse_problem({
+        "name": "maxs", "design": {"r0": 3.0, "r1": 1.2, "r3": 1.9, "d": 20, "L": 60},
+        "envelope": {"D_width": 20, "D_span": 60, "D_flapping_span": 400}, "wing": {"clearance_reading": "none"},
+        "stroke": {"target_deg": 300, "tolerance_deg": None}, "objective": "max_stroke",
+        "solver": {"starts": 1, "nodes": 30}}, "maxs")
+    r = search(problem)
+    assert not r.success
+    assert "no feasible design" in r.message and "full turn or more" in r.message
