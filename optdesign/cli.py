@@ -369,6 +369,10 @@ def main(argv=None) -> int:
         return getattr(exc, "exit_code", EXIT_USER)
     except KeyboardInterrupt:
         return _interrupted()
+    except OSError as exc:  # the file system refused a path (too long, no space, ...): one line, what and where
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"optdesign: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return EXIT_USER
     except SystemError as exc:  # Ctrl-C inside a CasADi call made from numpy or scipy
         if not caused_by_interrupt(exc):
             raise

@@ -43,6 +43,31 @@ class Limit:
         return f"[{_num(self.lower)}, {_num(self.upper)}]{unit}" + (", even" if self.even else "")
 
 
+# --- input files ---------------------------------------------------------------
+# A problem file is a page of YAML and a waveform a few thousand rows: 4 MiB
+# holds either a hundred times over. Beyond it, or not a regular file (a
+# device such as /dev/zero, a pipe): one line, before anything is read.
+INPUT_FILE_BYTES = 4 * 1024 * 1024
+
+
+def check_input_file(path, what: str) -> None:
+    """UserError naming ``path`` unless it is a regular file of at most INPUT_FILE_BYTES
+    (a missing file is left to the reader, whose error names it)."""
+    import os
+    import stat
+
+    try:
+        st = os.stat(path)
+    except OSError:
+        return
+    if not stat.S_ISREG(st.st_mode):
+        kind = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file"
+        raise UserError(f"{path}: cannot read {what}: {kind}")
+    if st.st_size > INPUT_FILE_BYTES:
+        raise UserError(f"{path}: cannot read {what}: {st.st_size} bytes, more than the {INPUT_FILE_BYTES} "
+                        "a file of this kind may have")
+
+
 # --- sizes -------------------------------------------------------------------
 SIMULATE_POINTS = Limit(8, 100_000)  # simulate --points: crank angles of one turn
 SWEEP_POINTS = Limit(8, 3600)  # sweep --points: crank angles per run

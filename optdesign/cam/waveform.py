@@ -5,6 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import limits
 from ..errors import UserError
 from ..limits import WAVEFORM_FLAP_DEG
 
@@ -13,6 +14,7 @@ MIN_POINTS = 16
 
 def load_waveform(path) -> tuple[np.ndarray, np.ndarray]:
     """(alpha [rad], flap [rad]); every way it can be wrong is one UserError line."""
+    limits.check_input_file(path, "waveform")
     try:
         with open(path, newline="", encoding="utf-8-sig") as fh:  # utf-8-sig: drops a BOM (Excel's "CSV UTF-8")
             rows = list(csv.reader(fh))

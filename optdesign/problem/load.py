@@ -7,6 +7,7 @@ from pathlib import Path
 import yaml
 from pydantic import BaseModel, ValidationError
 
+from .. import limits
 from ..errors import UserError
 from ..model import PARAMS, Design, GeometryError
 from .schema import Problem
@@ -111,6 +112,7 @@ def cross_field_problems(problem: Problem):
 def load_problem(path, overrides: dict | None = None) -> Problem:
     """Load and validate ``path``; ``overrides`` replace design fields."""
     path = Path(path)
+    limits.check_input_file(path, "problem file")
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:

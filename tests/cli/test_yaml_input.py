@@ -80,3 +80,42 @@ def test_an_exponent_without_a_dot_is_a_number_as_in_yaml_1_2(tmp_path):
     f.write_text("name: p\ndesign: {r0: '17e-1', r1: 1.2, r3: 1.9, d: 10.15, L: 34.7}\n")  # quoted: still text
     with pytest.raises(UserError, match="remove the quotes"):
         load_problem(f)
+
+
+@pytest.mark.parametrize("path, message", [
+    ("/dev/zero", "cannot read problem file: not a regular file"),  # read without end: 24 GB, then the OOM killer
+    (".", "cannot read problem file: a folder"),
+])
+def test_a_problem_file_that_is_not_a_file_is_refused_before_it_is_read(tmp_path, capsys, path, message):
+    """Found by a hostile user: `simulate /dev/zero` read until the machine ran out of memory."""
+    assert main(["simulate", path, "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err, err
+
+
+def test_a_problem_file_larger_than_the_limit_is_one_line(tmp_path, capsys):
+    from optdesign.limits import INPUT_FILE_BYTES
+
+    f = tmp_path / "big.yaml"
+    f.write_text("name: big\n" + "#" * INPUT_FILE_BYTES + "\n")
+    assert main(["simulate", str(f), "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"more than the {INPUT_FILE_BYTES}" in err, err
+
+
+def test_an_output_path_the_file_system_refuses_is_one_line_exit_2(tmp_path, capsys):
+    """A folder name longer than the file system allows (found by a hostile user: a traceback, exit 1)."""
+    from tests.conftest import minimal_file
+
+    out = tmp_path / ("a" * 300)
+    assert main(["simulate", str(minimal_file(tmp_path)), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "File name too long" in err and "Traceback" not in err, err
+
+
+def test_a_waveform_that_is_not_a_file_is_refused_before_it_is_read():
+    from optdesign.cam.waveform import load_waveform
+    from optdesign.errors import UserError
+
+    with pytest.raises(UserError, match="/dev/zero: cannot read waveform: not a regular file"):
+        load_waveform("/dev/zero")
