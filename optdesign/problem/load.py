@@ -27,10 +27,30 @@ class _Loader(yaml.SafeLoader):
         return super().construct_mapping(node, deep)
 
 
-# YAML 1.2 floats that YAML 1.1 (PyYAML) reads as text: an exponent without a
-# dot (5e-3, 2E1). Problem files name a JSON Schema, which reads them as numbers.
-_Loader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(r"^[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)[eE][-+]?[0-9]+$"),
-                              list("-+0123456789."))
+# Numbers as YAML 1.2 (its core schema) reads them, as the JSON Schema that
+# problem files name does; PyYAML reads YAML 1.1, where 5e-3 is text, 012 is
+# octal (10), 1:30 is base 60 (90) and 0b11 is 3. Here 5e-3 is a number, 012
+# is twelve, 0o17 and 0x1F are octal and hex, and 1:30, 0b11 and 1_000 are text
+# (so the schema refuses them, one line).
+_INT, _FLOAT = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
+_Loader.yaml_implicit_resolvers = {
+    first: [(tag, regexp) for tag, regexp in resolvers if tag not in (_INT, _FLOAT)]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+_Loader.add_implicit_resolver(_INT, re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$"), list("-+0123456789"))
+_Loader.add_implicit_resolver(
+    _FLOAT, re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$"),
+    list("-+0123456789."))
+
+
+def _int(loader, node) -> int:
+    text = loader.construct_scalar(node)
+    digits, sign = text.lstrip("+-"), -1 if text.startswith("-") else 1
+    base = {"0o": 8, "0x": 16}.get(digits[:2], 10)
+    return sign * int(digits[2:] if base != 10 else digits, base)
+
+
+_Loader.add_constructor(_INT, _int)
 
 NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")  # what --set reads: no '1_7', 'nan', 'inf'
 

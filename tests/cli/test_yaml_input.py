@@ -66,6 +66,28 @@ def test_set_reads_plain_decimal_numbers(tmp_path):
     assert parse_overrides(["r0=1.7", "d=1e1", "L=+34.", "r3=.5"]) == {"r0": 1.7, "d": 10.0, "L": 34.0, "r3": 0.5}
 
 
+@pytest.mark.parametrize("text, value", [("012", 12), ("0o17", 15), ("0x1F", 31), ("20", 20)])
+def test_integers_read_as_yaml_1_2_reads_them(tmp_path, text, value):
+    """Found by a hostile user: YAML 1.1 (PyYAML) read d: 012 as octal, 10 mm,
+    while --set d=012 gave 12; YAML 1.2 and the JSON Schema read twelve."""
+    from optdesign.problem import load_problem
+
+    f = tmp_path / "p.yaml"
+    f.write_text(f"name: p\ndesign: {{r0: 1.7, r1: 1.2, r3: 1.9, d: 010.15, L: 34.7}}\nsolver: {{starts: {text}}}\n")
+    p = load_problem(f)
+    assert p.solver.starts == value and p.design.d == 10.15
+
+
+@pytest.mark.parametrize("text", ["1:30", "0b11", "1_7"])
+def test_yaml_1_1_number_forms_are_refused_not_converted(tmp_path, capsys, text):
+    """r0: 1:30 was 90 (base 60) and 0b11 was 3 mm to YAML 1.1: text to YAML 1.2, so one line, exit 2."""
+    f = tmp_path / "p.yaml"
+    f.write_text(f"name: p\ndesign: {{r0: {text}, r1: 1.2, r3: 1.9, d: 10.15, L: 34.7}}\n")
+    assert main(["simulate", str(f), "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "design.r0" in err and text in err, err
+
+
 def test_an_exponent_without_a_dot_is_a_number_as_in_yaml_1_2(tmp_path):
     """5e-3 and 2E1 are numbers to YAML 1.2 and to the JSON Schema the files
     name; PyYAML (YAML 1.1) would read them as text and the schema refuse them."""
