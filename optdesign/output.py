@@ -23,11 +23,11 @@ of the same command stay.) The tables of who writes and keeps what are
 optdesign/pipeline/outputs.py.
 
 One run at a time per folder: from its checks to its commit a run holds
-``.lock-<name>`` beside its target (and a shared lock on its parent's when the
-parent is a results folder or being written, so a run into ``RESULTS/<name>/``
-and one into a subfolder of it do not overlap either); a second run into a
-folder that is being written is refused before any work, never silently the
-later commit.
+``.lock-<name>`` beside its target (and a shared lock on that of every folder
+holding it that is a results folder or being written, so a run into
+``RESULTS/<name>/`` and one into a subfolder of it, at any depth, do not
+overlap either); a second run into a folder that is being written is refused
+before any work, never silently the later commit.
 
 This module is the package's floor (layer 0): it imports only ``errors``.
 """
@@ -454,15 +454,17 @@ class FolderLock:
         self.held: list[tuple[int, Path]] = []
         try:
             self._take(target, fcntl.LOCK_EX)
-            parent = target.parent
-            # The parent too, when it is a results folder itself or a run holds it: not the results
-            # root's parent (the working folder would get a lock file).
-            if parent.parent != parent and ((parent.parent / f"{LOCK}{parent.name}").exists()
-                                            or any((parent / n).exists() for n in ours)):
-                try:
-                    self._take(parent, fcntl.LOCK_SH)
-                except PermissionError:
-                    pass  # a folder the user cannot write beside: no run can commit it
+            # Every folder holding it too, shared, when it is a results folder itself or a run
+            # holds it (so a run two levels inside a folder being written is refused, not deleted
+            # by that run's commit); not the others (the working folder would get lock files).
+            for up in target.parents:
+                if up.parent == up:
+                    break
+                if (up.parent / f"{LOCK}{up.name}").exists() or any((up / n).exists() for n in ours):
+                    try:
+                        self._take(up, fcntl.LOCK_SH)
+                    except PermissionError:
+                        pass  # a folder the user cannot write beside: no run can commit it
         except BaseException:
             self.release()
             raise

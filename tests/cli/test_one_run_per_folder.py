@@ -30,6 +30,19 @@ def test_a_run_into_a_subfolder_of_a_folder_being_written_is_refused(tmp_path, c
         assert "another optdesign run is writing it" in capsys.readouterr().err
 
 
+def test_a_run_two_levels_inside_a_folder_being_written_is_refused(tmp_path, capsys):
+    """Found by a hostile user: simulate -o RUNNING/notes/run1 exited 0 while an
+    optimize wrote RUNNING, whose commit then deleted notes/ with it."""
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": TABLE2}))
+    with OutputDir(tmp_path / "oc"):  # an optimize still running
+        for deep in ("notes/run1", "notes/a/b/run1"):
+            assert main(["simulate", str(f), "--points", "64", "-o", str(tmp_path / "oc" / deep)]) == 2
+            err = capsys.readouterr().err
+            assert "another optdesign run is writing it" in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "oc" / "notes").exists()
+
+
 def test_no_lock_file_is_left_in_the_working_folder(tmp_path, monkeypatch):
     f = tmp_path / "p.yaml"
     f.write_text(yaml.safe_dump({"name": "p", "design": TABLE2}))
