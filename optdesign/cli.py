@@ -41,7 +41,7 @@ def _results(command: str, target: Path, problem):
     before any work; exit 3 leaves failure.json."""
     from .pipeline import failing_with_record, results_folder
 
-    with results_folder(command, target) as out, failing_with_record(out, problem.name, command):
+    with results_folder(command, target, problem.name) as out, failing_with_record(out, problem.name, command):
         yield out
 
 

@@ -12,10 +12,12 @@ that another command wrote.
 """
 
 import fnmatch
+import json
 from contextlib import contextmanager
 from dataclasses import dataclass
+from pathlib import Path
 
-from ..errors import SolveFailed
+from ..errors import SolveFailed, UserError
 from ..output import OutputDir, keep_matching
 
 
@@ -78,9 +80,29 @@ def is_unit(name: str) -> bool:
     return any(fnmatch.fnmatchcase(name, u) for u in UNITS)
 
 
-def results_folder(command: str, target) -> OutputDir:
-    """The OutputDir of ``command`` at ``target``, with its row's rules."""
+def results_folder(command: str, target, problem: str | None = None) -> OutputDir:
+    """The OutputDir of ``command`` at ``target``, with its row's rules; with
+    ``problem``, a folder whose records name another problem is refused."""
+    if problem is not None:
+        check_same_problem(Path(target), problem)
     return OutputDir(target, keep=KEEPS.get(command), owns=owns(command), ours=MARKERS)
+
+
+def check_same_problem(target: Path, problem: str) -> None:
+    """UserError when a JSON record at the top of ``target`` (or failure.json)
+    names another problem: a command would keep its files beside its own, one
+    folder holding two problems' results (found by a hostile user: simulate
+    into another problem's optimize folder)."""
+    for name in MARKERS:
+        if not name.endswith(".json") or not (target / name).is_file():
+            continue
+        try:
+            other = json.loads((target / name).read_text(encoding="utf-8")).get("problem")
+        except (OSError, ValueError, AttributeError):
+            continue  # not a record this check can read: the ownership rules still apply
+        if isinstance(other, str) and other != problem:
+            raise UserError(f"{target}: holds the results of problem {other!r} ({name}), not of {problem!r}; "
+                            "refusing to mix them (name this problem's own folder)")
 
 
 @contextmanager

@@ -52,3 +52,19 @@ def test_no_lock_file_is_left_in_the_working_folder(tmp_path, monkeypatch):
     assert main(["simulate", "p.yaml", "--points", "64", "--results", "r"]) == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.yaml", "r"]
     assert sorted(p.name for p in (tmp_path / "r").iterdir()) == ["p"]
+
+
+def test_a_folder_of_another_problems_results_is_refused(tmp_path, capsys):
+    """Found by a hostile user: simulate of problem B into problem A's optimize
+    folder exited 0, keeping A's design.json and report beside B's kinematics."""
+    for name in ("a", "b"):
+        (tmp_path / f"{name}.yaml").write_text(yaml.safe_dump({"name": name, "design": TABLE2}))
+    target = tmp_path / "out"
+    assert main(["simulate", str(tmp_path / "a.yaml"), "--points", "64", "-o", str(target)]) == 0
+    before = {p.name: p.read_bytes() for p in target.iterdir() if p.is_file()}
+    capsys.readouterr()
+    assert main(["simulate", str(tmp_path / "b.yaml"), "--points", "64", "-o", str(target)]) == 2
+    err = capsys.readouterr().err
+    assert "holds the results of problem 'a'" in err and len(err.strip().splitlines()) == 1, err
+    assert {p.name: p.read_bytes() for p in target.iterdir() if p.is_file()} == before
+    assert main(["simulate", str(tmp_path / "a.yaml"), "--points", "64", "-o", str(target)]) == 0  # its own: fine
