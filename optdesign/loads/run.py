@@ -229,8 +229,9 @@ def check_judge(problem: Problem, j: LoadsJudgement, nodes: int | None = None):
         raise SolveFailed(f"{problem.name}: the loads judge (solve_ivp) differs from the periodic NLP by "
                           f"{why}{f' at {nodes} nodes' if nodes else ''}")
     if why := beyond_model(j):
-        raise SolveFailed(f"{problem.name}: the judged turn has {why} (the string-wing mode amplifies "
-                          "the swing: see the warning line; a lower frequency or a stiffer string)")
+        raise SolveFailed(f"{problem.name}: the judged turn has {why} (a swing grows so near the string-wing "
+                          "mode, or at a kinematic stroke near a full turn; a lower frequency, a stiffer "
+                          "string or a smaller r0 / r1)")
 
 
 def resample(x, nodes: int) -> np.ndarray:
