@@ -69,6 +69,10 @@ def check_input_file(path, what: str) -> None:
 
 
 # --- sizes -------------------------------------------------------------------
+# A design's lengths: 1 nm to 1000 km, far past any mechanism, but where their
+# squares neither underflow nor overflow (r0 = 1e-200 mm gave NaN figures and
+# exit 0; d = 1e200 mm an 'inf mm short' string).
+DESIGN_LENGTH = Limit(1e-6, 1e9, unit="mm")
 SIMULATE_POINTS = Limit(8, 100_000)  # simulate --points: crank angles of one turn
 SWEEP_POINTS = Limit(8, 3600)  # sweep --points: crank angles per run
 SWEEP_COUNT = Limit(2, 1000)  # sweep --values START:STOP:COUNT, loads --sweep-frequency A:B:N

@@ -16,6 +16,7 @@ from .. import objectives_catalog
 from ..limits import (
     CAM_HARMONICS,
     CAM_NODES,
+    DESIGN_LENGTH,
     LOADS_FREQUENCY,
     LOADS_NODES,
     LOADS_VOLTAGE,
@@ -69,11 +70,11 @@ def _numeric(annotation) -> bool:
 class DesignBlock(Strict):
     """One drive-train geometry [mm]."""
 
-    r0: float = Field(gt=0, description="bearing-centre radius on the centre gear [mm]")
-    r1: float = Field(gt=0, description="roller radius [mm]")
-    r3: float = Field(ge=0, description="bearing radius [mm]; 0 = point bearing")
-    d: float = Field(gt=0, description="gear centre to roller centre [mm]")
-    L: float = Field(gt=0, description="length of one drive string [mm]")
+    r0: float = Field(**DESIGN_LENGTH.bounds(), description="bearing-centre radius on the centre gear [mm]")
+    r1: float = Field(**DESIGN_LENGTH.bounds(), description="roller radius [mm]")
+    r3: float = Field(ge=0, le=DESIGN_LENGTH.upper, description="bearing radius [mm]; 0 = point bearing")
+    d: float = Field(**DESIGN_LENGTH.bounds(), description="gear centre to roller centre [mm]")
+    L: float = Field(**DESIGN_LENGTH.bounds(), description="length of one drive string [mm]")
 
 
 class Envelope(Strict):

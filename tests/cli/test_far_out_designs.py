@@ -62,3 +62,18 @@ def test_a_nan_in_the_tolerance_lp_is_a_numerical_error_naming_the_constraint(ye
     with pytest.raises(NumericalError, match="constraint roller_width or its gradient is not finite"):
         tolerance.tolerance_at(ye2023, table2)
     assert issubclass(NumericalError, SolveFailed)  # exit 3
+
+
+@pytest.mark.parametrize("item, message", [
+    ("r0=1e-200", "--set r0: Input should be greater than or equal to 0.000001"),  # was NaN figures, exit 0
+    ("r1=1e-320", "--set r1: Input should be greater than or equal to 0.000001"),  # was seven lines of stderr
+    ("d=1e200", "--set d: Input should be less than or equal to 1000000000"),  # was 'inf mm short'
+])
+def test_lengths_beyond_the_stated_limit_are_one_line(tmp_path, capsys, item, message):
+    """Found by a hostile user; the limit (limits.DESIGN_LENGTH, 1 nm to 1000 km)
+    is where the lengths' squares neither underflow nor overflow."""
+    f = write(tmp_path, **TABLE2)
+    assert main(["simulate", str(f), "--set", item, "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "o").exists()
