@@ -15,10 +15,16 @@ from .model import GeometryError
 EXIT_OK, EXIT_USER, EXIT_INTERRUPTED = 0, 2, 130
 
 
-def _load(args):
-    from .problem import load_problem, parse_overrides
+def _overrides(args) -> dict:
+    from .problem import parse_overrides
 
-    return load_problem(args.problem, parse_overrides(getattr(args, "set", None)))
+    return parse_overrides(getattr(args, "set", None))
+
+
+def _load(args):
+    from .problem import load_problem
+
+    return load_problem(args.problem, _overrides(args))
 
 
 def _out_dir(args, problem, default_sub: str = "") -> Path:
@@ -80,6 +86,9 @@ def cmd_sweep(args) -> int:
     from .report.stages import write_sweep_result
 
     problem = _load(args)
+    if args.param in _overrides(args):
+        raise UserError(f"--set {args.param}: the sweep sets {args.param} at every run (--param {args.param}); "
+                        "drop one of the two")
     values = parse_values(args.values)
     limits.SWEEP_POINTS.check(args.points, "--points")
     with _results("sweep", _folder(args, problem, "sweep", param=args.param), problem) as out:
@@ -282,9 +291,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     def common(p):
         p.add_argument("problem", help="problem YAML file")
-        p.add_argument("-o", "--output", help="output folder (default: RESULTS/<name>/)")
-        p.add_argument("--results", default="results", type=results_root,
-                       help="results root (default: results)")
+        where = p.add_mutually_exclusive_group()  # both given: one would be ignored
+        where.add_argument("-o", "--output", help="output folder (default: RESULTS/<name>/)")
+        where.add_argument("--results", default="results", type=results_root,
+                           help="results root (default: results)")
         p.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS)
         p.add_argument(
             "--set", action="append", metavar="NAME=VALUE", help="override a design field"

@@ -141,3 +141,22 @@ def test_a_waveform_that_is_not_a_file_is_refused_before_it_is_read():
 
     with pytest.raises(UserError, match="/dev/zero: cannot read waveform: not a regular file"):
         load_waveform("/dev/zero")
+
+
+@pytest.mark.parametrize("args, message", [
+    (["sweep", "{f}", "--param", "r0", "--values", "1:2:3", "--set", "r0=1.5"], "--set r0: the sweep sets r0"),
+    (["simulate", "{f}", "-o", "{t}/x", "--results", "{t}/y"], "argument --results: not allowed with argument -o"),
+])
+def test_options_that_would_be_ignored_are_refused(tmp_path, capsys, args, message):
+    """Found by a hostile user: --set of the swept field, and --results beside -o, were silently ignored."""
+    from tests.conftest import minimal_file
+
+    f = minimal_file(tmp_path)
+    try:
+        code = main([a.format(f=f, t=tmp_path) for a in args])
+    except SystemExit as exc:  # argparse's own errors exit from parse_args, as in a real process
+        code = exc.code
+    assert code == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "x").exists() and not (tmp_path / "y").exists()
