@@ -109,7 +109,7 @@ MALFORMED = [
     ("nan", {"envelope.D_span": float("nan")}, "envelope.D_span: Input should be a finite number"),
     ("inf", {"wing.length": float("inf")}, "wing.length: Input should be a finite number"),
     ("negative", {"envelope.D_width": -7.5}, "envelope.D_width: Input should be greater than 0"),
-    ("zero", {"design.r1": 0}, "design.r1: Input should be greater than 0"),
+    ("zero", {"design.r1": 0}, "design.r1: Input should be greater than or equal to 0.000001"),
     ("inverted-bounds", {"bounds.d": {"lower": 12, "upper": 4}}, "bounds.d: Value error, lower (12) must be below upper (4)"),
     ("baseline-outside", {"bounds.r0": {"lower": 2, "upper": 3}}, "design.r0: baseline 1.7 lies outside bounds.r0 [2, 3]"),
     ("bad-objective", {"objective": "fastest"}, "objective: Input should be 'min_mismatch'"),

@@ -54,7 +54,7 @@ def test_two_runs_give_identical_bytes(tmp_path):
         (["--set", "d=4"], r"r0 \+ r3 \+ r1 = 4.8 mm >= d = 4 mm"),
         (["--set", "r0=8"], r"--set r0: baseline 8 lies outside bounds.r0 \[0.5, 3.75\]"),
         (["--set", "L=20"], "string too short"),
-        (["--set", "r1=-1"], "r1: Input should be greater than 0"),
+        (["--set", "r1=-1"], "r1: Input should be greater than or equal to 0.000001"),
         (["--set", "x=1"], "--set 'x=1': expected NAME=VALUE"),
         (["--set", "r0=abc"], "is not a number"),
         (["--set", "r0=1.8", "--set", "r0=1.9"], "--set r0: given twice"),

@@ -51,7 +51,7 @@ def test_deep_nesting_in_run_all_does_not_stop_later_problems(tmp_path, capsys, 
 @pytest.mark.parametrize("item,message", [
     ("r0=1_7", "--set 'r0=1_7': '1_7' is not a number"),  # Python's float() reads 17
     ("r0=nan", "--set 'r0=nan': 'nan' is not a number"),
-    ("r0=-1", "--set r0: Input should be greater than 0"),
+    ("r0=-1", "--set r0: Input should be greater than or equal to 0.000001"),
     ("r0=8", "--set r0: baseline 8 lies outside bounds.r0"),
 ])
 def test_set_errors_name_the_option(tmp_path, capsys, item, message):
