@@ -407,6 +407,9 @@ def _relaxing(text) -> str:
     if not named or "relax it" in text:
         return text
     hints = "; ".join(f"{c}: {', '.join(RELAXED_BY[c])}" for c in named)
+    head, sep, details = text.rpartition(" (details: ")
+    if sep:  # the line ends with where the record is (docs/cli.md)
+        return f"{head} (settings that relax it: {hints}){sep}{details}"
     return f"{text} (settings that relax it: {hints})"
 
 

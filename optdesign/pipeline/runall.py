@@ -194,6 +194,9 @@ def run_all(folder, results_root, echo=print, *, jobs: int | None = None, stages
     processes (default min(cores, problems); 1 runs here); ``stages``: the
     step names to run (default all)."""
     steps = steps_named(stages)
+    if not Path(folder).is_dir():
+        raise UserError(f"{folder}: {'not a folder' if Path(folder).exists() else 'no such folder'} "
+                        "(run-all takes the folder of the problem files)")
     files = sorted(Path(folder).glob("*.yaml"))
     if not files:
         raise UserError(f"{folder}: no *.yaml problem files")

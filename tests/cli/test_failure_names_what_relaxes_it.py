@@ -38,6 +38,8 @@ def test_a_newcomers_wingtip_failure_names_redundancy_and_stroke_tolerance(tmp_p
     err = capsys.readouterr().err
     assert "settings that relax it: wingtip_clearance: wing.redundancy, stroke.tolerance_deg" in err, err
     assert len(err.strip().splitlines()) == 1
+    # the line ends with where the record is (docs/cli.md; found by a hostile user in the other order)
+    assert err.strip().endswith(f"(details: {tmp_path / 'o' / 'failure.json'})"), err
     assert json.loads((tmp_path / "o" / "failure.json").read_text())["success"] is False
     assert set(RELAXED_BY) >= {"wingtip_clearance", "stroke_min", "collision"}
 

@@ -109,3 +109,13 @@ def test_two_files_of_one_name_are_exit_2_before_any_work(tmp_path, capsys, monk
     assert len(err.strip().splitlines()) == 1, err
     assert "a2.yaml: name 'ye2023' is also" in err and "a.yaml's" in err and "its own name" in err, err
     assert ran == [] and not (tmp_path / "r").exists()
+
+
+def test_run_all_of_a_file_or_a_missing_folder_says_which(tmp_path, capsys):
+    """Found by a hostile user: both said 'no *.yaml problem files'."""
+    (tmp_path / "afile").write_text("x")
+    for name, message in (("afile", "afile: not a folder"), ("nonexist", "nonexist: no such folder")):
+        assert main(["run-all", str(tmp_path / name), "--results", str(tmp_path / "r")]) == 2
+        err = capsys.readouterr().err
+        assert message in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "r").exists()
