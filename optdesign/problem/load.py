@@ -47,7 +47,11 @@ def _int(loader, node) -> int:
     text = loader.construct_scalar(node)
     digits, sign = text.lstrip("+-"), -1 if text.startswith("-") else 1
     base = {"0o": 8, "0x": 16}.get(digits[:2], 10)
-    return sign * int(digits[2:] if base != 10 else digits, base)
+    try:
+        return sign * int(digits[2:] if base != 10 else digits, base)
+    except ValueError:  # an explicit !!int on text YAML 1.2 does not read as one (0b11, 1_000)
+        raise yaml.constructor.ConstructorError(None, None, f"{text!r} is not a YAML 1.2 integer",
+                                                node.start_mark) from None
 
 
 _Loader.add_constructor(_INT, _int)

@@ -78,6 +78,14 @@ def test_integers_read_as_yaml_1_2_reads_them(tmp_path, text, value):
     assert p.solver.starts == value and p.design.d == 10.15
 
 
+def test_an_explicit_int_tag_on_text_is_one_line(tmp_path, capsys):
+    f = tmp_path / "p.yaml"
+    f.write_text("name: p\ndesign: {r0: 1.7, r1: 1.2, r3: 1.9, d: 10.15, L: 34.7}\nsolver: {starts: !!int 0b11}\n")
+    assert main(["simulate", str(f), "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "'0b11' is not a YAML 1.2 integer" in err, err
+
+
 @pytest.mark.parametrize("text", ["1:30", "0b11", "1_7"])
 def test_yaml_1_1_number_forms_are_refused_not_converted(tmp_path, capsys, text):
     """r0: 1:30 was 90 (base 60) and 0b11 was 3 mm to YAML 1.1: text to YAML 1.2, so one line, exit 2."""
