@@ -5,6 +5,8 @@ voltage, string stiffness) are where the loads model answers in bounded time.
 A float limit also refuses NaN and infinities."""
 
 import math
+import os
+import stat
 from dataclasses import dataclass
 
 from .errors import UserError
@@ -53,9 +55,6 @@ INPUT_FILE_BYTES = 4 * 1024 * 1024
 def check_input_file(path, what: str) -> None:
     """UserError naming ``path`` unless it is a regular file of at most INPUT_FILE_BYTES
     (a missing file is left to the reader, whose error names it)."""
-    import os
-    import stat
-
     try:
         st = os.stat(path)
     except OSError:

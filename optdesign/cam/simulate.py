@@ -3,10 +3,10 @@
 For each crank angle, Newton solves the three closure equations of each
 roller (cam.closure) for its taut angle, from the circle of the same mean
 radius (best_length's search: from the state at a nearby string length),
-with a homotopy from that circle where Newton alone does not converge. Both rollers are computed from their own geometry; the right one
-carries the same body, mounted point-symmetrically (the left turned by 180
-degrees about the gear centre). Stuck/slack
-is the mismatch of the two taut flapping angles times the strings' lever arm,
+with a homotopy from that circle where Newton alone does not converge. Both
+rollers are computed from their own geometry; the right one carries the same
+body, mounted point-symmetrically (the left turned by 180 degrees about the
+gear centre). Stuck/slack is the mismatch of the two taut flapping angles times the strings' lever arm,
 for the best assembly: the phase offset, and one string length for both.
 """
 

@@ -15,7 +15,7 @@ import numpy as np
 from .. import options
 from ..model import JUDGE_POINTS, PARAMS, Design, simulate
 from ..model.batch import pair_figures
-from ..model.dimensions import FULL_TURN, closes_mask
+from ..model.dimensions import closes_mask, valid_stroke_mask
 from ..model.symbolic import peak_parts_gradient_function
 from ..problem.schema import Problem
 from .constraints import Quantities, margins_on
@@ -124,18 +124,9 @@ def judge_builds(problem: Problem, P: np.ndarray, objective=None, points=MC_POIN
         j = idx[i : i + step]
         f = pair_figures(P[:, j], PR[:, j], points)
         stroke[j], stroke_r[j], peak[j] = np.degrees(f.stroke_left), np.degrees(f.stroke_right), 1e3 * f.peak(centre)
-    closes &= within_model(stroke, stroke_r)
+    closes &= valid_stroke_mask(stroke, stroke_r)  # beyond a full turn the closure model does not hold
     margins = both_sides(judged(problem, objective), P, PR, stroke, stroke_r, closes)
     return Builds(P, closes, stroke, peak, margins, PR, stroke_r)
-
-
-def within_model(stroke_deg, stroke_right_deg) -> np.ndarray:
-    """Builds whose wings both turn less than a full turn: beyond it the string
-    would wrap onto itself (model.dimensions.check_valid_stroke), and the
-    closure model, so the build's figures, no longer hold: such a build fails."""
-    full = np.degrees(FULL_TURN)
-    with np.errstate(invalid="ignore"):
-        return (np.nan_to_num(stroke_deg, nan=np.inf) < full) & (np.nan_to_num(stroke_right_deg, nan=np.inf) < full)
 
 
 ACROSS = ("span", "flapping_span")  # rules on both rollers together: 2 (d + r1) reads dL + r1L + dR + r1R
@@ -378,7 +369,7 @@ def cam_monte_carlo(problem: Problem, profile, design: Design, samples: int | No
         offset = _nominal_offset(profile, design, points)
     cb = simulate_cam_builds(sides[0], sides[1], PL[0], PL[2], points, offset)
     stroke, stroke_r = np.degrees(cb.stroke_left), np.degrees(cb.stroke_right)
-    closes = cb.closes & closes_mask(PL) & closes_mask(PR) & within_model(stroke, stroke_r)
+    closes = cb.closes & closes_mask(PL) & closes_mask(PR) & valid_stroke_mask(stroke, stroke_r)
     margins = both_sides(judged(problem, objective), PL, PR, stroke, stroke_r, closes)
     builds = Builds(PL, closes, stroke, 1e3 * cb.peak, margins, PR, stroke_r)
     return CamYield(design, builds, n, int(builds.passed.sum()), (sides[0][0], sides[0][1], sides[1][0], sides[1][1]))

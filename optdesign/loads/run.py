@@ -14,6 +14,7 @@ import numpy as np
 from .. import limits, options
 from ..errors import SolveFailed, UserError
 from ..model import Design
+from ..model.dimensions import FULL_TURN
 from ..problem.schema import Problem
 from .model import LOSSES, LoadModel
 from .params import load_model
@@ -218,8 +219,10 @@ def beyond_model(j: LoadsJudgement) -> str:
     """'' or why the judged turn is beyond the closure model: a loaded wing
     stroke of a full turn or more (the string would wrap onto itself, as for a
     kinematic stroke that large; near the string-wing mode the swing grows so)."""
-    stroke = float(np.degrees(np.ptp(j.x[0])))
-    return f"a loaded stroke of {stroke:.1f} deg, a full turn or more, beyond the closure model" if stroke >= 360 else ""
+    stroke = float(np.ptp(j.x[0]))
+    if stroke < FULL_TURN:
+        return ""
+    return f"a loaded stroke of {np.degrees(stroke):.1f} deg, a full turn or more, beyond the closure model"
 
 
 def check_judge(problem: Problem, j: LoadsJudgement, nodes: int | None = None):

@@ -85,6 +85,16 @@ def check_closes(design: Design) -> None:
         )
 
 
+def valid_stroke_mask(*strokes_deg):
+    """check_valid_stroke's condition on arrays of strokes [deg] at once (each
+    wing of Monte Carlo builds): True where every one is less than a full
+    turn; NaN (a build that was not simulated) is not."""
+    import numpy as np
+
+    full = math.degrees(FULL_TURN)
+    return np.logical_and.reduce([np.nan_to_num(np.asarray(s, float), nan=np.inf) < full for s in strokes_deg])
+
+
 def check_valid_stroke(design: Design, stroke: float) -> None:
     """Where the closure model stops being valid: the roller turns a full turn
     or more per crank turn, so the string it winds up would wrap onto itself
