@@ -93,8 +93,9 @@ def with_settings(problem: Problem, **sections) -> Problem:
     """A copy of ``problem`` with some settings changed and validated again,
     e.g. with_settings(p, solver={"starts": 2}, cam={"nodes": 72})."""
     from ..problem import parse_problem
+    from ..problem.pitch import as_read
 
-    data = problem.model_dump(exclude_unset=True)
+    data = as_read(problem).model_dump(exclude_unset=True)
     for section, changes in sections.items():
         data[section] = {**data.get(section, {}), **changes} if isinstance(changes, dict) else changes
     return parse_problem(data, f"{problem.name} (with_settings)")

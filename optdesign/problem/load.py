@@ -10,6 +10,7 @@ from pydantic import BaseModel, ValidationError
 from .. import limits
 from ..errors import UserError
 from ..model import PARAMS, Design, GeometryError
+from .pitch import at_pitch
 from .schema import Problem
 
 
@@ -112,6 +113,7 @@ def parse_problem(data, source: str = "<problem>", overrides: dict | None = None
         if set_by_option(tuple(path.split("."))):
             raise UserError(f"--set {path.split('.')[1]}: {message} (problem {source})")
         raise UserError(f"{source}: {path}: {message}")
+    problem = at_pitch(problem, source)
     try:
         design_of(problem)
     except GeometryError as exc:

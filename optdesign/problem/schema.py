@@ -10,7 +10,7 @@ import types
 import typing
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
 
 from .. import objectives_catalog
 from ..limits import (
@@ -131,6 +131,14 @@ class Manufacturing(Strict):
     min_radius_of_curvature: float = Field(
         0.3, gt=0, description="smallest radius of curvature of a cam profile [mm]"
     )
+
+
+class StringLine(Strict):
+    """The drive string as bought (issue 24)."""
+
+    diameter: float = Field(0.0, ge=0, le=1.0, description=(
+        "line diameter t [mm]; design radii are part radii and the line's centre line wraps at the "
+        "pitch radii r1 + t/2, r3 + t/2; 0 = a line of no thickness (the article's radii are pitch radii)"))
 
 
 class Bound(Strict):
@@ -298,6 +306,8 @@ class Tolerances(Strict):
     r3: float = Field(0.005, ge=0, le=1, description="error of r3, +-t [mm]")
     d: float = Field(0.005, ge=0, le=1, description="error of d, +-t [mm]")
     L: float = Field(0.005, ge=0, le=5, description="error of L (string stretch, assembly), +-t [mm]")
+    string_diameter: float = Field(0.0, ge=0, le=0.5, description=(
+        "error of the line diameter, +-t [mm]: one spool, so every pitch radius r1, r3 moves by half of it"))
     distribution: Literal["uniform", "normal"] = Field(
         "uniform", description="uniform on +-t, or normal with sigma = t/3"
     )
@@ -356,6 +366,8 @@ class RobustSettings(Strict):
 class Problem(Strict):
     """A prototype: what it must do, and the baseline design."""
 
+    _as_read: "Problem | None" = PrivateAttr(None)  # the file's part radii, when problem.pitch moved them
+
     name: str = Field(
         pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", description="results go to results/<name>/"
     )
@@ -369,6 +381,7 @@ class Problem(Strict):
         0.75, gt=0, le=1, description="r0 + r3 + r1 <= collision_margin * d (Eq. 10) [-]"
     )
     manufacturing: Manufacturing = Manufacturing()
+    string: StringLine = StringLine()
     bounds: Bounds = Bounds()
     objective: Literal[OBJECTIVES] = Field(
         "min_mismatch", description=objectives_catalog.describe())

@@ -5,6 +5,7 @@ from contextlib import ExitStack
 import numpy as np
 
 from ..design.optimize import Outcome
+from ..problem.pitch import part_radius
 from ..problem.schema import VARIABLES
 from .kinematics import plot_flapping, write_kinematics
 from .regions import backed_off, plot_figure5, plot_region, slice_margins, ties_d_to_span
@@ -34,7 +35,18 @@ def design_record(o: Outcome) -> dict:
     rec["baseline"] = o.baseline.figures()
     if o.robust is not None:
         rec["robust"] = robust_record(o.robust)
+    if o.problem.string.diameter > 0:  # the radii to make, beside the pitch radii the model ran at
+        rec["parts"] = parts_record(o)
     return rec
+
+
+def parts_record(o: Outcome) -> dict:
+    """design.json's parts: each design's part radii (its pitch radii less t/2)."""
+    out = {"string_diameter_mm": o.problem.string.diameter, "note": "design radii above are pitch radii"}
+    for label, a in (("optimum", o.optimum), ("baseline", o.baseline)):
+        if a is not None:
+            out[label] = {n: part_radius(n, v, o.problem) for n, v in a.design.as_dict().items()}
+    return out
 
 
 def _table_page(pages, title, header, rows, col_widths=None, note=""):
