@@ -1,13 +1,15 @@
 """The design stage end to end: search, then judge the optimum and the baseline."""
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .. import options
 from ..model import Design, Kinematics, simulate
 from ..problem.schema import Problem
 from ..solvers import SolveResult
 from .candidates import baseline_design
+from .choices import ChoiceRow, Choices, choices_of, has_choices, misfit, ranked, variant
 from .constraints import evaluate
 from .objectives import JudgedDesign
 from .objectives import objective as get_objective
@@ -58,6 +60,7 @@ class Outcome:
     optimum: Assessment | None
     baseline: Assessment
     robust: Robustness | None = None  # None when there is no nominal optimum
+    choices: Choices | None = None  # the ranked discrete choices (None: the bounds hold none)
 
 
 def design_search(problem: Problem) -> SolveResult:
@@ -70,12 +73,38 @@ def design_search(problem: Problem) -> SolveResult:
     return result
 
 
+def choose(problem: Problem) -> Choices:
+    """Every discrete choice of the bounds (lists, catalogues), each the design
+    search over the rest, ranked; the best is rows[0]."""
+    rows = []
+    for c in options.progress(choices_of(problem), f"{problem.name}: choices"):
+        bad = misfit(problem, c)
+        v = None if bad else variant(problem, c, problem.name)
+        rows.append(ChoiceRow(c, v, None if bad else design_search(v), bad))
+    return ranked(problem.objective, rows)
+
+
 def optimize(problem: Problem, result: SolveResult | None = None) -> Outcome:
     """The design stage: the design search (unless ``result`` is given), then
-    the exact model's judgement of the optimum and of the baseline."""
+    the exact model's judgement of the optimum and of the baseline. Discrete
+    choices in the bounds: each is searched, and the stage runs on the best
+    (Outcome.problem is its problem, Outcome.choices the ranked table)."""
+    table = None
+    if result is None and has_choices(problem):
+        table = choose(problem)
+        best = table.best
+        if best.problem is None:  # every choice ruled out: an infeasible problem, said as the search says it
+            rule, amount, unit = best.misfit
+            result = SolveResult(success=False, exit_status="Ruled_Out", iterations=0, time_s=0.0, starts=0, message=(
+                f"no feasible design: every choice of the bounds is ruled out; {best.choice.label} by {rule} "
+                f"by {amount:.4g} {unit}"))
+        else:
+            problem, result = best.problem, best.result
+            if not result.success:
+                result = replace(result, message=f"{result.message} (the least-violating choice, {best.choice.label})")
     objective = problem.objective
     result = result or design_search(problem)
     baseline = assess(problem, baseline_design(problem), objective)
     optimum = assess(problem, result.design, objective) if result.success else None
     robust = robustness(problem, result.design) if result.success else None
-    return Outcome(problem, result, optimum, baseline, robust)
+    return Outcome(problem, result, optimum, baseline, robust, table)

@@ -35,7 +35,7 @@ FAILURE = "failure.json"  # what every command writes instead when it exits 3
 
 WRITES = {
     "simulate": Writes("", ("kinematics.csv", "kinematics.pdf", "summary.json")),
-    "optimize": Writes("", ("design.json", "report.pdf", "tradeoff.csv", "region_*.pdf", "figure5_replica.pdf",
+    "optimize": Writes("", ("design.json", "report.pdf", "tradeoff.csv", "choices.csv", "region_*.pdf", "figure5_replica.pdf",
                             "kinematics.csv", "kinematics.pdf", "summary.json", "baseline", FAILURE)),
     "sweep": Writes("sweep-{param}", ("sweep.csv", "fit.json", "sweep.pdf", FAILURE)),
     "cam": Writes("cam-{design}", ("profile.csv", "profile.dxf", "profile.svg", "summary.json", "cam.pdf", FAILURE)),

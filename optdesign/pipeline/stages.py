@@ -46,11 +46,37 @@ class CamResult:
         return f"{self.problem.name} ({self.which})"
 
 
+_CHOSEN: dict = {}  # problem (JSON) -> its best choice's problem: one enumeration per process
+
+
+def chosen(problem: Problem, which: str, upstream: Outcome | None = None) -> Problem:
+    """The problem a design other than the baseline belongs to: with discrete
+    choices in the bounds (lists, catalogues), the best choice's (upstream's
+    when given), so the robust search, the cam, the loads and the co-design
+    run on the chosen entry."""
+    from ..design.choices import has_choices
+    from ..design.optimize import choose
+
+    if which == "baseline" or not has_choices(problem):
+        return problem
+    if upstream is not None:
+        return upstream.problem
+    key = problem.model_dump_json()
+    if key not in _CHOSEN:
+        best = choose(problem).best
+        if best.problem is None:
+            raise SolveFailed(f"{problem.name}: no optimum: every choice of the bounds is ruled out; "
+                              f"{best.choice.label} by {best.misfit[0]} by {best.misfit[1]:.4g} {best.misfit[2]}")
+        _CHOSEN[key] = best.problem
+    return _CHOSEN[key]
+
+
 def design_for(problem: Problem, which: str, upstream: Outcome | None = None) -> Design:
     """The baseline, the nominal optimum, or the robust design (from
     ``upstream`` when given); a search that fails raises SolveFailed."""
     from ..design.robust import robust_search
 
+    problem = chosen(problem, which, upstream)
     if which == "baseline":
         return design_of(problem)
     if which not in ("optimum", "robust"):
@@ -71,6 +97,7 @@ def yield_of(problem: Problem, which: str = "optimum", samples: int | None = Non
     problem's tolerances, with first-order variance shares (design.yield_.YieldStudy)."""
     from ..design.yield_ import yield_study
 
+    problem = chosen(problem, which, upstream)
     design = design_for(problem, which, upstream)
     return yield_study(problem, design, which, samples)
 
@@ -84,6 +111,7 @@ def synthesise_cam(problem: Problem, which: str = "baseline", upstream: Outcome 
     cam.waveform_tolerance_deg (the verdict: ``result.outcome.check_waveform``)."""
     from ..cam.run import cam_spec, run_cam
 
+    problem = chosen(problem, which, upstream)
     design = design_for(problem, which, upstream)
     spec = cam_spec(problem, design, nodes, point_bearing, waveform)
     return CamResult(problem, which, method, run_cam(problem, design, spec, waveform_tolerance))
@@ -119,6 +147,7 @@ def loads(problem: Problem, which: str = "baseline", roller: str = "circle", ups
     from ..loads.run import loads as run_loads
     from ..loads.run import sweep_frequency
 
+    problem = chosen(problem, which, upstream)
     design = design_for(problem, which, upstream)
     if sweep is not None:
         return sweep_frequency(problem, design, sweep, which, roller)
@@ -142,6 +171,7 @@ def animate(problem: Problem, which: str = "baseline", roller: str = "circle",
     """The animate stage: the frames of mechanism.gif (the writer is report.stages.write_animation_result)."""
     from ..report.animate import animation_frames
 
+    problem = chosen(problem, which, upstream)
     design = design_for(problem, which, upstream)
     return AnimationResult(problem, which, roller, animation_frames(problem, design, roller))
 
@@ -156,6 +186,7 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
     that cam is already made (run-all's cam step), so no cam is made twice."""
     from ..codesign import codesign as run_codesign
 
+    problem = chosen(problem, "robust", upstream)  # the article's route keeps the baseline's design
     if article is True:  # the article's route starts from the problem's design: refused as every command refuses it
         simulate(problem, points=JUDGE_POINTS)
     if robust_design is None and sequential is None and upstream is not None:

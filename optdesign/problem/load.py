@@ -11,7 +11,7 @@ from .. import limits
 from ..errors import UserError
 from ..model import PARAMS, Design, GeometryError
 from .pitch import at_pitch
-from .schema import Problem
+from .schema import CHOICES, Problem
 
 
 class _Loader(yaml.SafeLoader):
@@ -128,7 +128,8 @@ def cross_field_problems(problem: Problem):
     for name in explicit:
         b = getattr(problem.bounds, name)
         v = getattr(problem.design, name)
-        if not b.lower <= v <= b.upper:
+        chosen = any(getattr(b, k) is not None for k in CHOICES)  # the baseline need not be one of the choices
+        if not chosen and not b.lower <= v <= b.upper:
             yield f"design.{name}", f"baseline {v:g} lies outside bounds.{name} [{b.lower:g}, {b.upper:g}]"
     for i, (x, y) in enumerate(problem.plots):
         if x == y:

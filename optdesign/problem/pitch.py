@@ -28,8 +28,7 @@ def at_pitch(problem: Problem, source: str = "<problem>") -> Problem:
     d, b, m, c = problem.design, problem.bounds, problem.manufacturing, problem.cam
     moved = problem.model_copy(update={
         "design": d.model_copy(update={n: getattr(d, n) + h for n in PITCH}),
-        "bounds": b.model_copy(update={n: getattr(b, n).model_copy(update={
-            "lower": getattr(b, n).lower + h, "upper": getattr(b, n).upper + h}) for n in PITCH}),
+        "bounds": b.model_copy(update={n: _moved(getattr(b, n), h) for n in PITCH}),
         "manufacturing": m.model_copy(update={
             "r1_min": m.r1_min + h, "r3_min": m.r3_min + h,
             "min_radius_of_curvature": m.min_radius_of_curvature + h}),
@@ -38,6 +37,14 @@ def at_pitch(problem: Problem, source: str = "<problem>") -> Problem:
     })
     moved._as_read = problem
     return moved
+
+
+def _moved(bound, h):
+    """A bound of a radius, its interval and values, moved out by h (a catalogue moves where it is read)."""
+    return bound.model_copy(update={
+        "lower": bound.lower + h, "upper": bound.upper + h,
+        "fixed": None if bound.fixed is None else bound.fixed + h,
+        "values": None if bound.values is None else [v + h for v in bound.values]})
 
 
 def as_read(problem: Problem) -> Problem:

@@ -83,6 +83,9 @@ class Envelope(Strict):
     D_width: float = Field(7.5, gt=0, description="largest width across the gear [mm]")
     D_span: float = Field(25.0, gt=0, description="largest span across both rollers [mm]")
     D_flapping_span: float = Field(160.0, gt=0, description="largest wing span [mm]")
+    height: float | None = Field(None, gt=0, description=(
+        "largest height along the axles [mm]; a catalogue bearing's double layer (two bearings, each its width) "
+        "must fit; null: no limit"))
 
 
 class Wing(Strict):
@@ -142,26 +145,85 @@ class StringLine(Strict):
 
 
 class Bound(Strict):
-    """Search interval of one variable [mm]."""
+    """Search interval of one variable [mm]; or one value, a list of values, or a catalogue's entries."""
 
     lower: float = Field(ge=0, description="[mm]")
     upper: float = Field(gt=0, description="[mm]")
+    fixed: float | None = Field(None, ge=0, description="the variable takes this value (lower = upper = it) [mm]")
+    values: list[float] | None = Field(
+        None, min_length=1, max_length=100, description="the search tries each value (also written as a plain list) [mm]")
+    catalogue: str | None = Field(
+        None, description="the search tries each entry of problems/catalogue/<name>.yaml (r3: bearings)")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _plain_list(cls, data):
+        return {"values": data} if isinstance(data, list) else data
+
+    @field_validator("catalogue")
+    @classmethod
+    def _known(cls, v):
+        from .catalogue import names
+
+        if v is not None and v not in names():
+            raise ValueError(f"unknown catalogue {v!r} (known: {', '.join(names())})")
+        return v
 
     @model_validator(mode="after")
     def _ordered(self):
-        if self.lower >= self.upper:
+        given = [k for k in CHOICES if getattr(self, k) is not None]
+        if len(given) > 1:
+            raise ValueError(f"give one of {', '.join(CHOICES)}, not {' and '.join(given)}")
+        if self.fixed is not None:
+            if not self.lower <= self.fixed <= self.upper:
+                raise ValueError(f"fixed {self.fixed:g} lies outside the bounds [{self.lower:g}, {self.upper:g}]")
+            object.__setattr__(self, "lower", self.fixed)  # a fixed variable: equal bounds
+            object.__setattr__(self, "upper", self.fixed)
+        elif self.lower >= self.upper:
             raise ValueError(f"lower ({self.lower:g}) must be below upper ({self.upper:g})")
+        outside = [v for v in self.values or () if not self.lower <= v <= self.upper]
+        if outside:
+            raise ValueError(f"values {', '.join(f'{v:g}' for v in outside)} lie outside the bounds "
+                             f"[{self.lower:g}, {self.upper:g}]")
         return self
 
 
+CHOICES = ("fixed", "values", "catalogue")  # a Bound's other forms than an interval
+
+
 class Bounds(Strict):
-    """Search bounds of the design variables and the string length [mm]."""
+    """Search bounds of the design variables and the string length [mm]. A
+    variable may instead be fixed ({fixed: 1.5}), a list of values, or a
+    catalogue ({catalogue: bearings}); the interval then defaults to the one below."""
 
     r0: Bound = Field(Bound(lower=0.5, upper=5.0), description="bearing-centre radius, default [0.5, 5] [mm]")
     r1: Bound = Field(Bound(lower=0.5, upper=4.0), description="roller radius, default [0.5, 4] [mm]")
     r3: Bound = Field(Bound(lower=0.0, upper=4.0), description="bearing radius, default [0, 4] [mm]")
     d: Bound = Field(Bound(lower=3.0, upper=20.0), description="roller distance, default [3, 20] [mm]")
     L: Bound = Field(Bound(lower=10.0, upper=60.0), description="string length, default [10, 60] [mm]")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _default_interval(cls, data):
+        """A fixed, listed or catalogue variable keeps the default interval unless it gives one."""
+        if not isinstance(data, dict):
+            return data
+        out = dict(data)
+        for name, raw in data.items():
+            raw = {"values": raw} if isinstance(raw, list) else raw
+            field = cls.model_fields.get(name)
+            if field is not None and isinstance(raw, dict) and any(k in raw for k in CHOICES):
+                out[name] = {"lower": field.default.lower, "upper": field.default.upper, **raw}
+        return out
+
+    @model_validator(mode="after")
+    def _choices_where_they_apply(self):
+        if any(getattr(self.L, k) is not None for k in CHOICES):
+            raise ValueError("L: the string length follows from the design; it takes an interval only")
+        for name in VARIABLES:
+            if name != "r3" and getattr(self, name).catalogue is not None:
+                raise ValueError(f"{name}: a catalogue gives bearings, so r3 (the outer radius) only")
+        return self
 
 
 class Solver(Strict):

@@ -1,9 +1,11 @@
 """Outputs of `optimize`: design.json, report.pdf, region PDFs, kinematics."""
 
+import csv
 from contextlib import ExitStack
 
 import numpy as np
 
+from ..design.choices import choice_records
 from ..design.optimize import Outcome
 from ..problem.pitch import part_radius
 from ..problem.schema import VARIABLES
@@ -37,6 +39,8 @@ def design_record(o: Outcome) -> dict:
         rec["robust"] = robust_record(o.robust)
     if o.problem.string.diameter > 0:  # the radii to make, beside the pitch radii the model ran at
         rec["parts"] = parts_record(o)
+    if o.choices is not None:
+        rec["choices"] = choice_records(o.choices)
     return rec
 
 
@@ -149,7 +153,31 @@ def failure_record(o: Outcome) -> dict:
         "least_violating_design": r.design.as_dict() if r.design is not None else None,
         "constraints": r.constraints,
         "solver": {"iterations": r.iterations, "starts": r.starts},
+        **({"choices": choice_records(o.choices)} if o.choices is not None else {}),
     }
+
+
+CHOICE_COLUMNS = ("rank", "choice", "status", "objective", "unit", "constraint", "amount", "amount_unit", "active")
+
+
+def write_choices(out, pages, o: Outcome) -> None:
+    """choices.csv and its report page: each discrete choice ranked, with its
+    objective, or the constraint that rules it out and by how much."""
+    recs = choice_records(o.choices)
+    keys = list(dict.fromkeys(k for rec in recs for k in rec))
+    header = [*CHOICE_COLUMNS[:2], *(k for k in keys if k not in CHOICE_COLUMNS), *CHOICE_COLUMNS[2:]]
+    show = lambda v: "" if v is None else (f"{v:.10g}" if isinstance(v, float) else str(v))  # noqa: E731
+    with open(out.path("choices.csv"), "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(header)
+        w.writerows([[show(rec.get(k)) for k in header] for rec in recs])
+    short = lambda v: "" if v is None else (f"{v:.4g}" if isinstance(v, float) else str(v))  # noqa: E731
+    cols = [k for k in header if k != "active"]
+    rows = [[short(rec.get(k))[:48] for k in cols] for rec in recs[:30]]
+    _table_page(pages, f"{o.problem.name}: discrete choices, ranked ({o.problem.objective})", cols, rows,
+                note=("Each choice is a continuous search over the other variables; the search, the robust search "
+                      "and the co-design run on rank 1. Radii are part radii as the file states them. "
+                      "Infeasible: the worst broken constraint and by how much; ruled out: before any search."))
 
 
 def write_design_outputs(out, o: Outcome) -> dict:
@@ -167,6 +195,8 @@ def write_design_outputs(out, o: Outcome) -> dict:
         alone = {xy: files.enter_context(pdf_pages(out.path(f"region_{xy[0]}_{xy[1]}.pdf"))) for xy in regions}
         figure5 = files.enter_context(pdf_pages(out.path("figure5_replica.pdf")))
         _summary_pages(pages, o)
+        if o.choices is not None:
+            write_choices(out, pages, o)
         for (x, y), region in regions.items():
             plot_region((pages, alone[(x, y)]), region, at, ref, x, y, name, ties_d_to_span(o.problem, at, x, y), extra)
         plot_figure5((pages, figure5), o.problem, ref, at)

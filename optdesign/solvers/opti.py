@@ -69,6 +69,9 @@ class Opti(ca.Opti):
         x = scale * xs
         self._scaled.append((x, xs, scale))
         self.set_initial(xs, init / scale)
+        if lower is not None and upper is not None and np.array_equal(lower, upper):  # fixed: one equality,
+            super().subject_to(xs == np.asarray(lower) / scale)  # not two opposing bounds (no interior)
+            return x
         if lower is not None:
             super().subject_to(xs >= np.asarray(lower) / scale)
         if upper is not None:
