@@ -62,6 +62,7 @@ class CamOutcome:
     spec: CamSpec
     tracking: Tracking | None = None  # under a prescribed waveform: the judge's tracking error
     march_failure: str | None = None  # why the march gave no profile (then march is the circle)
+    string_diameter: float = 0.0  # t [mm]: the profile is the pitch curve, the part lies t/2 inside
 
     def profile(self, method: str) -> FourierSupport:
         return self.solution.profile if method == "transcription" else self.march_profile
@@ -114,6 +115,7 @@ def run_cam(problem: Problem, design: Design, spec: CamSpec,
         spec=spec,
         tracking=track,
         march_failure=failure,
+        string_diameter=problem.string.diameter,
     )
 
 

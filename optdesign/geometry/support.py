@@ -82,6 +82,15 @@ class FourierSupport:
         """H(phi): an antiderivative of the radius of curvature (arc length)."""
         return self.at(phi).arc
 
+    def offset(self, delta) -> "FourierSupport":
+        """The parallel curve at distance ``delta`` outward (inward if < 0):
+        support function h + delta, radius of curvature h + h'' + delta."""
+        if delta == 0:
+            return self
+        a = np.array(self.a, dtype=float)
+        a[0] += delta
+        return FourierSupport(a, self.b)
+
     def point(self, phi):
         """(x, y) of the curve's point with outward normal angle phi."""
         h, dh = self.h(phi), self.dh(phi)

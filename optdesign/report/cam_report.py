@@ -20,16 +20,47 @@ def outline(profile: FourierSupport, pose: float, n: int = OUTLINE_POINTS):
     return c * x - s * y, s * x + c * y
 
 
-def write_dxf(path, x, y) -> None:
-    """One closed LWPOLYLINE, R2000, mm. Dates, GUIDs and ezdxf's marker are
-    its fixed ones, so the same outline always gives the same bytes."""
+def part_and_pitch(profile: FourierSupport, pose: float, string_diameter: float):
+    """(x, y) of the part outline to machine, the pitch curve (the string's
+    centre line) offset inward by t/2, and (x, y) of the pitch curve (None at t = 0)."""
+    part = outline(profile.offset(-0.5 * string_diameter), pose)
+    return part, (outline(profile, pose) if string_diameter > 0 else None)
+
+
+def certify_part(part, min_radius_of_curvature_pitch: float, string_diameter: float):
+    """The convexity certificate of the part outline against the part's smallest
+    radius of curvature (the problem's, which problem.pitch moved out by t/2)."""
+    return certify(*part, (min_radius_of_curvature_pitch - 0.5 * string_diameter) * (1 - 1e-3))
+
+
+def write_profile(out, part, pitch=None, prefix: str = "") -> None:
+    """profile.csv/.dxf/.svg: the part outline; beside it, when the line has a
+    diameter, the pitch curve (columns pitch_x_mm, pitch_y_mm; layer PITCH)."""
+    cols = {"x_mm": part[0], "y_mm": part[1]}
+    if pitch is not None:
+        cols.update({"pitch_x_mm": pitch[0], "pitch_y_mm": pitch[1]})
+    out.write_csv(f"{prefix}profile.csv", cols, fmt="%.9f")
+    write_dxf(out.path(f"{prefix}profile.dxf"), *part, pitch)
+    write_svg(out.path(f"{prefix}profile.svg"), *part, pitch)
+
+
+def write_dxf(path, x, y, pitch=None) -> None:
+    """One closed LWPOLYLINE, R2000, mm (with a pitch curve: the part on layer
+    PART, the pitch curve on PITCH). Dates, GUIDs and ezdxf's marker are its
+    fixed ones, so the same outline always gives the same bytes."""
     before = ezdxf.options.write_fixed_meta_data_for_testing
     ezdxf.options.write_fixed_meta_data_for_testing = True
     try:
         doc = ezdxf.new("R2000", setup=False)
         doc.units = ezdxf.units.MM
         doc.header["$MEASUREMENT"] = 1  # metric
-        doc.modelspace().add_lwpolyline(list(zip(map(float, x), map(float, y))), close=True)
+        msp = doc.modelspace()
+        if pitch is None:
+            msp.add_lwpolyline(list(zip(map(float, x), map(float, y))), close=True)
+        else:
+            for layer, (px, py) in (("PART", (x, y)), ("PITCH", pitch)):
+                doc.layers.add(layer)
+                msp.add_lwpolyline(list(zip(map(float, px), map(float, py))), close=True, dxfattribs={"layer": layer})
         doc.saveas(path)
     finally:
         ezdxf.options.write_fixed_meta_data_for_testing = before
@@ -38,22 +69,33 @@ def write_dxf(path, x, y) -> None:
 SVG_MARGIN = 0.5  # mm round the outline
 
 
-def write_svg(path, x, y) -> None:
+def write_svg(path, x, y, pitch=None) -> None:
     """One closed path, 1 user unit = 1 mm (width and height in mm, viewBox in
-    mm), y turned to point down as SVG's does; fixed number format."""
+    mm), y turned to point down as SVG's does; fixed number format. With a
+    pitch curve, a second path (id pitch, dashed) and the part's id part."""
     x, sy = np.asarray(x, float), -np.asarray(y, float)
-    x0, y0 = x.min() - SVG_MARGIN, sy.min() - SVG_MARGIN
-    w, h = np.ptp(x) + 2 * SVG_MARGIN, np.ptp(sy) + 2 * SVG_MARGIN
-    pts = " L ".join(f"{a:.6f} {b:.6f}" for a, b in zip(x, sy))
+    ex = x if pitch is None else np.concatenate([x, pitch[0]])
+    ey = sy if pitch is None else np.concatenate([sy, -np.asarray(pitch[1], float)])
+    x0, y0 = ex.min() - SVG_MARGIN, ey.min() - SVG_MARGIN
+    w, h = np.ptp(ex) + 2 * SVG_MARGIN, np.ptp(ey) + 2 * SVG_MARGIN
+
+    def path_of(px, py):
+        return "M " + " L ".join(f"{a:.6f} {b:.6f}" for a, b in zip(px, py)) + " Z"
+
+    part = f'  <path d="{path_of(x, sy)}" fill="none" stroke="black" stroke-width="0.02"/>\n'
+    if pitch is not None:
+        part = (part.replace("<path ", '<path id="part" ')
+                + f'  <path id="pitch" d="{path_of(pitch[0], -np.asarray(pitch[1], float))}" fill="none" '
+                  'stroke="grey" stroke-width="0.01" stroke-dasharray="0.1 0.05"/>\n')
     with open(path, "w", encoding="utf-8", newline="\n") as fh:
         fh.write('<?xml version="1.0" encoding="UTF-8"?>\n'
                  f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{w:.6f}mm" height="{h:.6f}mm" '
                  f'viewBox="{x0:.6f} {y0:.6f} {w:.6f} {h:.6f}">\n'
-                 f'  <path d="M {pts} Z" fill="none" stroke="black" stroke-width="0.02"/>\n</svg>\n')
+                 f'{part}</svg>\n')
 
 
 def summary(o: CamOutcome, method: str, which: str, cert) -> dict:
-    sol, deg = o.solution, np.degrees
+    sol, deg, t = o.solution, np.degrees, o.string_diameter
     k = o.kinematics(method)
     phi = np.linspace(0, 2 * np.pi, 20000, endpoint=False)
     retreat = sol.retreat_nodes
@@ -70,7 +112,7 @@ def summary(o: CamOutcome, method: str, which: str, cert) -> dict:
                                 "transcription": 1e3 * o.transcription.stuck_slack_peak},
         "peak_ratio_to_circle": k.stuck_slack_peak / o.circle.stuck_slack_peak,
         "string_length_mm": {"circle": o.circle.L, "march": o.march.L, "transcription": o.transcription.L},
-        "min_radius_of_curvature_mm": float(np.min(o.profile(method).radius_of_curvature(phi))),
+        "min_radius_of_curvature_mm": float(np.min(o.profile(method).radius_of_curvature(phi))) - 0.5 * t,  # the part's
         "certificate": cert.as_dict(),
         "nodes": o.spec.nodes,
         "harmonics": o.spec.harmonics,
@@ -84,13 +126,16 @@ def summary(o: CamOutcome, method: str, which: str, cert) -> dict:
         "waveform": o.tracking.as_dict() if o.tracking is not None else None,
         "judged_by": "forward simulator, 3600 crank angles; best phase offset and string length",
         "support_function": {"a": list(map(float, o.profile(method).a)), "b": list(map(float, o.profile(method).b))},
+        **({"string_diameter_mm": t, "support_function_is": "the pitch curve's; the part's is it less t/2"}
+           if t > 0 else {}),
     }
 
 
 def exported_certificate(o: CamOutcome, method: str):
-    """The outline as exported (at its pose at crank angle 0) and its certificate."""
-    x, y = outline(o.profile(method), float(o.kinematics(method).theta_left[0]))
-    return x, y, certify(x, y, o.spec.min_radius_of_curvature * (1 - 1e-3))
+    """The part outline as exported (at its pose at crank angle 0), its
+    certificate, and the pitch curve (None for a line of no thickness)."""
+    part, pitch = part_and_pitch(o.profile(method), float(o.kinematics(method).theta_left[0]), o.string_diameter)
+    return *part, certify_part(part, o.spec.min_radius_of_curvature, o.string_diameter), pitch
 
 
 def march_verdict(o: CamOutcome) -> dict:
@@ -106,14 +151,12 @@ def march_verdict(o: CamOutcome) -> dict:
 
 
 def write_cam(out, o: CamOutcome, method: str, which: str, title: str) -> dict:
-    x, y, cert = exported_certificate(o, method)
+    x, y, cert, pitch = exported_certificate(o, method)
     if method == "march" and o.march_failure:
         raise SolveFailed(f"{title}: {o.march_failure}; nothing written")
     if not cert.convex:
         raise SolveFailed(f"{title}: the {method} profile failed its convexity certificate; nothing written")
-    out.write_csv("profile.csv", {"x_mm": x, "y_mm": y}, fmt="%.9f")
-    write_dxf(out.path("profile.dxf"), x, y)
-    write_svg(out.path("profile.svg"), x, y)
+    write_profile(out, (x, y), pitch)
     rec = summary(o, method, which, cert)
     out.write_json("summary.json", rec)
     with pdf_pages(out.path("cam.pdf")) as pages:

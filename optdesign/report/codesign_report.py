@@ -5,17 +5,17 @@ conventions and exporters), sequential/profile.csv, codesign.pdf."""
 import numpy as np
 
 from ..cam.simulate import simulate_cam
-from ..cam.smoothing import certify
 from ..codesign import CodesignResult, Route
 from ..design.yield_ import part_errors
 from ..errors import SolveFailed
-from .cam_report import outline, write_dxf, write_svg
+from .cam_report import certify_part, part_and_pitch, write_profile
 from .style import new_figure, pdf_pages, save
 
 
-def _outline(route: Route):
+def _outline(route: Route, string_diameter: float):
+    """(part outline, pitch curve or None) at the left roller's crank-0 pose."""
     pose = float(simulate_cam(route.profile, route.design, 720).theta_left[0])
-    return outline(route.profile, pose)
+    return part_and_pitch(route.profile, pose, string_diameter)
 
 
 def record(result: CodesignResult) -> dict:
@@ -40,15 +40,15 @@ def record(result: CodesignResult) -> dict:
 
 def write_codesign(result: CodesignResult, out) -> dict:
     """Write the co-design's folder into ``out`` (an output.OutputDir)."""
-    x, y = _outline(result.codesign)
-    cert = certify(x, y, result.problem.manufacturing.min_radius_of_curvature * (1 - 1e-3))
+    t = result.problem.string.diameter
+    part, pitch = _outline(result.codesign, t)
+    cert = certify_part(part, result.problem.manufacturing.min_radius_of_curvature, t)
     if not cert.convex:
         raise SolveFailed(f"{result.problem.name}: the co-design's profile failed its convexity certificate; nothing written")
-    out.write_csv("profile.csv", {"x_mm": x, "y_mm": y}, fmt="%.9f")
-    write_dxf(out.path("profile.dxf"), x, y)
-    write_svg(out.path("profile.svg"), x, y)
-    sx, sy = _outline(result.sequential)
-    out.write_csv("sequential/profile.csv", {"x_mm": sx, "y_mm": sy}, fmt="%.9f")
+    write_profile(out, part, pitch)
+    (sx, sy), spitch = _outline(result.sequential, t)
+    seq = {"x_mm": sx, "y_mm": sy, **({"pitch_x_mm": spitch[0], "pitch_y_mm": spitch[1]} if spitch else {})}
+    out.write_csv("sequential/profile.csv", seq, fmt="%.9f")
     rec = record(result)
     out.write_json("codesign.json", rec)
     with pdf_pages(out.path("codesign.pdf")) as pages:

@@ -1,0 +1,73 @@
+"""The outline to machine (issue 24): with a line of diameter t the cam's
+profile files carry the part, the pitch curve offset inward by t/2, and the
+pitch curve beside it; the certificate and the smallest radius judge the part."""
+
+import csv
+import json
+import subprocess
+import sys
+
+import ezdxf
+import numpy as np
+import pytest
+
+from ..conftest import FAST_CAM, problem_file
+
+T = 0.2
+
+
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("part")
+    f = problem_file(tmp, "ye2023", **FAST_CAM, **{"string.diameter": T})
+    out = tmp / "cam"
+    run = subprocess.run([sys.executable, "-m", "optdesign", "cam", str(f), "--design", "baseline", "-o", str(out)],
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    return out
+
+
+def _support(a, b, phi):
+    """h, h' of a Fourier support function, written out here."""
+    k = np.arange(len(a))[:, None]
+    h = (np.asarray(a)[:, None] * np.cos(k * phi) + np.asarray(b)[:, None] * np.sin(k * phi)).sum(0)
+    dh = (-np.asarray(a)[:, None] * k * np.sin(k * phi) + np.asarray(b)[:, None] * k * np.cos(k * phi)).sum(0)
+    return h, dh
+
+
+def test_exported_outline_is_the_pitch_support_function_less_half_the_line(exported):
+    summary = json.loads((exported / "summary.json").read_text())
+    with open(exported / "profile.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    x, y, px, py = (np.array([float(r[c]) for r in rows]) for c in ("x_mm", "y_mm", "pitch_x_mm", "pitch_y_mm"))
+    a, b = summary["support_function"]["a"], summary["support_function"]["b"]
+    phi = np.linspace(0, 2 * np.pi, len(x), endpoint=False)  # the profile's own normal angles, point by point
+    h, dh = _support(a, b, phi)
+    pose = np.arctan2(py[0], px[0]) - np.arctan2(dh[0], h[0])  # the export's turn, from its first pitch point
+    n = np.array([np.cos(phi + pose), np.sin(phi + pose)])
+    tang = np.array([-n[1], n[0]])
+    part, pitch = np.array([x, y]), np.array([px, py])
+    assert np.max(np.abs((pitch * n).sum(0) - h)) < 1e-6  # the second columns: the pitch curve itself
+    assert np.max(np.abs((part * n).sum(0) - (h - T / 2))) < 1e-6  # the part: its support less t/2
+    assert np.max(np.abs((part * tang).sum(0) - dh)) < 1e-6  # moved along the normal only
+    # and no point of the part reaches further out along any of its normals (it is the support function)
+    assert np.max((n.T @ part).max(axis=1) - (h - T / 2)) < 1e-6
+
+
+def test_certificate_and_smallest_radius_judge_the_part(exported):
+    summary = json.loads((exported / "summary.json").read_text())
+    a, b = summary["support_function"]["a"], summary["support_function"]["b"]
+    phi = np.linspace(0, 2 * np.pi, 20000, endpoint=False)
+    k = np.arange(len(a))[:, None]
+    roc_pitch = ((1 - k**2) * (np.asarray(a)[:, None] * np.cos(k * phi) + np.asarray(b)[:, None] * np.sin(k * phi))).sum(0)
+    assert summary["min_radius_of_curvature_mm"] == pytest.approx(roc_pitch.min() - T / 2, abs=1e-9)
+    assert summary["min_radius_of_curvature_mm"] >= 0.3 * (1 - 1e-3)  # manufacturing's, on the part
+    assert summary["certificate"]["convex"] and summary["string_diameter_mm"] == T
+
+
+def test_dxf_and_svg_carry_part_and_pitch(exported):
+    doc = ezdxf.readfile(exported / "profile.dxf")
+    layers = sorted(e.dxf.layer for e in doc.modelspace().query("LWPOLYLINE"))
+    assert layers == ["PART", "PITCH"]
+    svg = (exported / "profile.svg").read_text()
+    assert 'id="part"' in svg and 'id="pitch"' in svg
