@@ -27,6 +27,7 @@ def write_sweep_result(out, problem, s) -> str:
 def write_optimize(out, o) -> str:
     """The optimize stage's files. A failed search writes only failure.json
     over the earlier results and raises SolveFailed."""
+    from ..design.choices import choice_records
     from .design_report import failure_record, write_design_outputs
 
     r, name = o.result, o.problem.name
@@ -36,7 +37,8 @@ def write_optimize(out, o) -> str:
     rb = o.robust.search if o.robust is not None else None
     if rb is not None and not rb.success:  # no design reaches the yield: the stage failed
         out.fail_with("failure.json", {"problem": name, "success": False, "stage": "robust",
-                                       "message": rb.message, "target_yield": rb.target})
+                                       "message": rb.message, "target_yield": rb.target,
+                                       **({"choices": choice_records(o.choices)} if o.choices is not None else {})})
         raise SolveFailed(f"{name}: {rb.message} (details: {out.target / 'failure.json'})")
     write_design_outputs(out, o)
     out.remove("failure.json")

@@ -89,3 +89,14 @@ def test_a_variable_fixed_outside_its_bounds_exits_2(tmp_path):
                          capture_output=True, text=True)
     assert run.returncode == 2 and run.stderr.count("\n") == 1, run.stderr
     assert "bounds.r3: Value error, fixed 9 lies outside the bounds [0, 4]" in run.stderr
+
+
+def test_every_stage_of_the_optimum_runs_on_the_chosen_entry(searched):
+    from optdesign.pipeline.stages import chosen
+
+    _, problem, table = searched
+    assert chosen(problem, "baseline") is problem  # the baseline keeps the file's bearing
+    mine = chosen(problem, "optimum")  # no upstream: the stage enumerates the choices itself
+    best = next(e for e in CATALOGUE if str(e["name"]) == table.best.choice.label)
+    assert mine.bounds.r3.lower == mine.bounds.r3.upper == pytest.approx(best["outer_diameter"] / 2 + T / 2)
+    assert mine.loads.losses.bearing_bore_radius == best["bore"] / 2
