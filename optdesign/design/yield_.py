@@ -42,20 +42,22 @@ def draw_parts(design: Design, problem: Problem, n: int, seed: int | None = None
     t = np.array([getattr(tol, k) for k in PARAMS], dtype=float)
     if tol.parts == "shared":
         P = x0 + _errors(rng, tol.distribution, t, n).T
-        return _line_error(rng, tol, P, P)
+        return _line_error(rng, problem, P, P)
     t8 = np.array([t[0], t[2], t[1], t[3], t[4], t[1], t[3], t[4]])
     e = _errors(rng, tol.distribution, t8, n).T
     left = x0 + np.vstack([e[0], e[2], e[1], e[3], e[4]])
     right = x0 + np.vstack([e[0], e[5], e[1], e[6], e[7]])
-    return _line_error(rng, tol, left, right)
+    return _line_error(rng, problem, left, right)
 
 
-def _line_error(rng, tol, left, right):
-    """One spool's diameter error moves every pitch radius (r1, r3) by half of
-    it; drawn after the parts, so a zero tolerance leaves the draw as it was."""
-    if tol.string_diameter == 0:
+def _line_error(rng, problem, left, right):
+    """One spool's diameter error (string.tolerance) moves every pitch radius
+    (r1, r3) by half of it; drawn after the parts, so a zero tolerance leaves
+    the draw as it was."""
+    t = problem.string.tolerance
+    if t == 0:
         return left, right
-    half = 0.5 * _errors(rng, tol.distribution, np.array([tol.string_diameter]), left.shape[1])[:, 0]
+    half = 0.5 * _errors(rng, problem.tolerances.distribution, np.array([t]), left.shape[1])[:, 0]
     moved = [P + np.outer([0, 1, 1, 0, 0], half) for P in (left, right)]
     return moved[0], (moved[0] if right is left else moved[1])
 

@@ -142,10 +142,29 @@ class StringLine(Strict):
     diameter: float = Field(0.0, ge=0, le=1.0, description=(
         "line diameter t [mm]; design radii are part radii and the line's centre line wraps at the "
         "pitch radii r1 + t/2, r3 + t/2; 0 = a line of no thickness (the article's radii are pitch radii)"))
+    tolerance: float = Field(0.0, ge=0, le=0.5, description=(
+        "error of the line diameter, +-t [mm], distributed as tolerances.distribution: one spool, so every "
+        "pitch radius r1, r3 moves by half of it (the Monte Carlo's; first-order figures leave it out)"))
+
+
+def _bound_schema(schema: dict) -> None:
+    """JSON Schema of a Bound as a file may write it: an interval, or one of the other forms alone."""
+    schema.pop("required", None)
+    schema["anyOf"] = [{"required": ["lower", "upper"]}, *({"required": [k]} for k in CHOICES)]
+
+
+def _bounds_schema(schema: dict) -> None:
+    """Each variable of Bounds may also be a plain list of values."""
+    for name, prop in schema["properties"].items():
+        if name != "L":
+            ref = prop.pop("$ref")
+            prop["anyOf"] = [{"$ref": ref}, {"type": "array", "items": {"type": "number"}, "minItems": 1}]
 
 
 class Bound(Strict):
     """Search interval of one variable [mm]; or one value, a list of values, or a catalogue's entries."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True, json_schema_extra=_bound_schema)
 
     lower: float = Field(ge=0, description="[mm]")
     upper: float = Field(gt=0, description="[mm]")
@@ -192,9 +211,12 @@ CHOICES = ("fixed", "values", "catalogue")  # a Bound's other forms than an inte
 
 
 class Bounds(Strict):
-    """Search bounds of the design variables and the string length [mm]. A
-    variable may instead be fixed ({fixed: 1.5}), a list of values, or a
+    """Search bounds of the design variables and the string length [mm].
+
+    A variable may instead be fixed ({fixed: 1.5}), a list of values, or a
     catalogue ({catalogue: bearings}); the interval then defaults to the one below."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True, json_schema_extra=_bounds_schema)
 
     r0: Bound = Field(Bound(lower=0.5, upper=5.0), description="bearing-centre radius, default [0.5, 5] [mm]")
     r1: Bound = Field(Bound(lower=0.5, upper=4.0), description="roller radius, default [0.5, 4] [mm]")
@@ -368,8 +390,6 @@ class Tolerances(Strict):
     r3: float = Field(0.005, ge=0, le=1, description="error of r3, +-t [mm]")
     d: float = Field(0.005, ge=0, le=1, description="error of d, +-t [mm]")
     L: float = Field(0.005, ge=0, le=5, description="error of L (string stretch, assembly), +-t [mm]")
-    string_diameter: float = Field(0.0, ge=0, le=0.5, description=(
-        "error of the line diameter, +-t [mm]: one spool, so every pitch radius r1, r3 moves by half of it"))
     distribution: Literal["uniform", "normal"] = Field(
         "uniform", description="uniform on +-t, or normal with sigma = t/3"
     )

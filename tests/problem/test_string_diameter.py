@@ -66,8 +66,8 @@ def test_committed_simulate_result_unchanged_at_zero_diameter(tmp_path):
 
 
 def test_line_diameter_tolerance_moves_both_pitch_radii_by_half():
-    data = {"name": "t", "design": dict(TABLE2), "string": {"diameter": 0.2},
-            "tolerances": {"r0": 0, "r1": 0, "r3": 0, "d": 0, "L": 0, "string_diameter": 0.02}}
+    data = {"name": "t", "design": dict(TABLE2), "string": {"diameter": 0.2, "tolerance": 0.02},
+            "tolerances": {"r0": 0, "r1": 0, "r3": 0, "d": 0, "L": 0}}
     p = parse_problem(data)
     left, right = draw_parts(design_of(p), p, 2000, seed=1)
     e1, e3 = left[1] - 1.3, left[2] - 2.0
