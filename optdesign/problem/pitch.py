@@ -57,7 +57,9 @@ def check_line_fits(problem: Problem, source: str) -> None:
     t = problem.string.diameter
     rollers = [("design.r1", problem.design.r1)]
     if "bounds" in problem.model_fields_set and "r1" in problem.bounds.model_fields_set:
-        rollers.append(("bounds.r1.lower", problem.bounds.r1.lower))
+        b = problem.bounds.r1
+        rollers.append(("bounds.r1.lower", b.lower))
+        rollers += [("bounds.r1.values", v) for v in b.values or ()]
     for field, r1 in rollers:
         if t >= 2.0 * r1:
             raise UserError(f"{source}: string.diameter: a {t:g} mm line is thicker than the roller of {field} = "

@@ -174,7 +174,9 @@ def write_choices(out, pages, o: Outcome) -> None:
     short = lambda v: "" if v is None else (f"{v:.4g}" if isinstance(v, float) else str(v))  # noqa: E731
     cols = [k for k in header if k != "active"]
     rows = [[short(rec.get(k))[:48] for k in cols] for rec in recs[:30]]
+    wide = {"rank": 0.04, "unit": 0.04, "amount_unit": 0.08, "bore_radius_mm": 0.1, "constraint": 0.26}
     _table_page(pages, f"{o.problem.name}: discrete choices, ranked ({o.problem.objective})", cols, rows,
+                col_widths=[wide.get(c, 0.08) for c in cols],
                 note=("Each choice is a continuous search over the other variables; the search, the robust search "
                       "and the co-design run on rank 1. Radii are part radii as the file states them. "
                       "Infeasible: the worst broken constraint and by how much; ruled out: before any search."))
