@@ -28,10 +28,12 @@ def simulate(problem: Problem, design: Design | None = None, points: int = DEFAU
 
 
 def sweep(problem: Problem, param: str, values, points: int = DEFAULT_SWEEP_POINTS, design=None):
-    """Simulate the design (default: the baseline) over values of one parameter."""
+    """Simulate the design (default: the baseline) over values of one parameter
+    (part radii as the file's, run and written at pitch: problem.pitch)."""
     from ..model.sweep import sweep as sweep_design
+    from ..problem.pitch import pitch_radius
 
-    return sweep_design(design or design_of(problem), param, values, points)
+    return sweep_design(design or design_of(problem), param, [pitch_radius(param, v, problem) for v in values], points)
 
 
 @dataclass

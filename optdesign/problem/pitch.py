@@ -66,6 +66,11 @@ def check_line_fits(problem: Problem, source: str) -> None:
                             f"{r1:g} mm (diameter {2 * r1:g} mm, by {t - 2 * r1:.4g} mm)")
 
 
+def pitch_radius(name: str, value: float, problem: Problem) -> float:
+    """A part radius given outside the file (a sweep's values) to the model's pitch radius [mm]."""
+    return value + 0.5 * problem.string.diameter if name in PITCH else value
+
+
 def part_radius(name: str, value: float, problem: Problem) -> float:
     """A model (pitch) radius back to the part's radius [mm]."""
     return value - 0.5 * problem.string.diameter if name in PITCH else value

@@ -16,6 +16,8 @@ from optdesign.problem.pitch import as_read
 
 from ..conftest import PROBLEMS, TABLE2, problem_file
 
+T_LINE = 0.2
+
 
 def _by_hand_stroke_deg(r0, r1, r3, d, L, points=200_000):
     """The left loop's taut angle (model notes section 2), written out here:
@@ -87,3 +89,12 @@ def test_line_thicker_than_the_roller_exits_2(tmp_path):
                          capture_output=True, text=True)
     assert run.returncode == 2
     assert run.stderr.count("\n") == 1 and "thicker than the roller" in run.stderr, run.stderr
+
+
+def test_a_sweeps_values_are_part_radii_like_the_files():
+    from optdesign.pipeline.stages import sweep
+
+    p = parse_problem({"name": "t", "design": dict(TABLE2), "string": {"diameter": T_LINE}})
+    s = sweep(p, "r1", [1.2, 1.0], points=720)
+    assert s.runs[0].stroke_left == pytest.approx(simulate(design_of(p), 720).stroke_left, abs=1e-12)
+    assert list(s.values) == pytest.approx([1.3, 1.1])  # written at pitch, as every result's radii
