@@ -73,15 +73,21 @@ def design_search(problem: Problem) -> SolveResult:
     return result
 
 
+_CHOICES: dict = {}  # problem (JSON) -> its ranked Choices: one enumeration per process
+
+
 def choose(problem: Problem) -> Choices:
     """Every discrete choice of the bounds (lists, catalogues), each the design
     search over the rest, ranked; the best is rows[0]."""
-    rows = []
-    for c in options.progress(choices_of(problem), f"{problem.name}: choices"):
-        bad = misfit(problem, c)
-        v = None if bad else variant(problem, c, problem.name)
-        rows.append(ChoiceRow(c, v, None if bad else design_search(v), bad))
-    return ranked(problem.objective, rows)
+    key = problem.model_dump_json()
+    if key not in _CHOICES:
+        rows = []
+        for c in options.progress(choices_of(problem), f"{problem.name}: choices"):
+            bad = misfit(problem, c)
+            v = None if bad else variant(problem, c, problem.name)
+            rows.append(ChoiceRow(c, v, None if bad else design_search(v), bad))
+        _CHOICES[key] = ranked(problem.objective, rows)
+    return _CHOICES[key]
 
 
 def optimize(problem: Problem, result: SolveResult | None = None) -> Outcome:

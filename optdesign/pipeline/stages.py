@@ -48,9 +48,6 @@ class CamResult:
         return f"{self.problem.name} ({self.which})"
 
 
-_CHOSEN: dict = {}  # problem (JSON) -> its best choice's problem: one enumeration per process
-
-
 def chosen(problem: Problem, which: str, upstream: Outcome | None = None) -> Problem:
     """The problem a design other than the baseline belongs to: with discrete
     choices in the bounds (lists, catalogues), the best choice's (upstream's
@@ -63,14 +60,11 @@ def chosen(problem: Problem, which: str, upstream: Outcome | None = None) -> Pro
         return problem
     if upstream is not None:
         return upstream.problem
-    key = problem.model_dump_json()
-    if key not in _CHOSEN:
-        best = choose(problem).best
-        if best.problem is None:
-            raise SolveFailed(f"{problem.name}: no optimum: every choice of the bounds is ruled out; "
-                              f"{best.choice.label} by {best.misfit[0]} by {best.misfit[1]:.4g} {best.misfit[2]}")
-        _CHOSEN[key] = best.problem
-    return _CHOSEN[key]
+    best = choose(problem).best  # one enumeration per process
+    if best.problem is None:
+        raise SolveFailed(f"{problem.name}: no optimum: every choice of the bounds is ruled out; "
+                          f"{best.choice.label} by {best.misfit[0]} by {best.misfit[1]:.4g} {best.misfit[2]}")
+    return best.problem
 
 
 def design_for(problem: Problem, which: str, upstream: Outcome | None = None) -> Design:

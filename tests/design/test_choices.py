@@ -1,12 +1,10 @@
 """Fixed and discrete design variables (issue 24): bounds.r3 as {fixed: v}, a
 list, or {catalogue: bearings}; each choice a continuous search, ranked."""
 
-import subprocess
-import sys
-
 import pytest
 import yaml
 
+from optdesign.cli import main
 from optdesign.design.choices import choice_records, choices_of, variant
 from optdesign.design.optimize import choose, design_search
 from optdesign.errors import UserError
@@ -23,7 +21,7 @@ CATALOGUE = yaml.safe_load((PROBLEMS / "catalogue" / "bearings.yaml").read_text(
 def searched(tmp_path_factory):
     folder = tmp_path_factory.mktemp("choices")
     f = problem_file(folder, name="ye-catalogue", **{"bounds.r3": {"catalogue": "bearings"}, "string.diameter": T,
-                                                      "envelope.height": HEIGHT})
+                                                      "envelope.height": HEIGHT, "solver.starts": 1, "solver.nodes": 30})
     problem = load_problem(f)
     return folder, problem, choose(problem)
 
@@ -50,7 +48,7 @@ def test_the_chosen_entry_is_the_search_with_r3_fixed_there(searched):
     best = table.best
     entry = next(e for e in CATALOGUE if str(e["name"]) == best.choice.label)
     f = problem_file(folder, name="ye-fixed", **{"bounds.r3": {"fixed": entry["outer_diameter"] / 2},
-                                                 "string.diameter": T,
+                                                 "string.diameter": T, "solver.starts": 1, "solver.nodes": 30,
                                                  "loads.losses.bearing_bore_radius": entry["bore"] / 2})
     fixed = load_problem(f)
     alone = design_search(fixed)
@@ -83,12 +81,17 @@ def test_bad_choices_are_one_line(bounds, message):
     assert message in str(err.value) and "\n" not in str(err.value)
 
 
-def test_a_variable_fixed_outside_its_bounds_exits_2(tmp_path):
-    f = problem_file(tmp_path, **{"bounds.r3": {"fixed": 9.0}})
-    run = subprocess.run([sys.executable, "-m", "optdesign", "optimize", str(f), "-o", str(tmp_path / "o")],
-                         capture_output=True, text=True)
-    assert run.returncode == 2 and run.stderr.count("\n") == 1, run.stderr
-    assert "bounds.r3: Value error, fixed 9 lies outside the bounds [0, 4]" in run.stderr
+@pytest.mark.parametrize("bound, message", [
+    ({"fixed": 9.0}, "bounds.r3: Value error, fixed 9 lies outside the bounds [0, 4]"),
+    ({"catalogue": "pulleys"}, "bounds.r3.catalogue: Value error, unknown catalogue 'pulleys'"),
+    ([], "bounds.r3.values: List should have at least 1 item"),
+])
+def test_bad_choices_exit_2_with_one_line(tmp_path, capsys, bound, message):
+    f = problem_file(tmp_path, **{"bounds.r3": bound})
+    assert main(["optimize", str(f), "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err, err
+    assert not (tmp_path / "o").exists()
 
 
 def test_every_stage_of_the_optimum_runs_on_the_chosen_entry(searched):

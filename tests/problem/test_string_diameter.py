@@ -83,12 +83,13 @@ def test_line_thicker_than_the_roller_is_one_line():
         parse_problem({"name": "t", "design": dict(TABLE2, r1=0.45), "string": {"diameter": 1.0}}, "f.yaml")
 
 
-def test_line_thicker_than_the_roller_exits_2(tmp_path):
+def test_line_thicker_than_the_roller_exits_2(tmp_path, capsys):
+    from optdesign.cli import main
+
     f = problem_file(tmp_path, **{"design.r1": 0.45, "bounds.r1.lower": 0.45, "string.diameter": 1.0})
-    run = subprocess.run([sys.executable, "-m", "optdesign", "simulate", str(f), "-o", str(tmp_path / "o")],
-                         capture_output=True, text=True)
-    assert run.returncode == 2
-    assert run.stderr.count("\n") == 1 and "thicker than the roller" in run.stderr, run.stderr
+    assert main(["simulate", str(f), "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "string.diameter: a 1 mm line is thicker than the roller" in err, err
 
 
 def test_a_sweeps_values_are_part_radii_like_the_files():
