@@ -20,6 +20,9 @@ def ties_d_to_span(problem: Problem, centre: dict, xname: str, yname: str) -> bo
     return at_limit and "d" not in (xname, yname) and "r1" in (xname, yname)
 
 
+FIXED_SPAN = 0.5  # mm either side of a fixed variable's value on a region plot
+
+
 def slice_margins(problem: Problem, objective: str, centre: dict, xname: str, yname: str, n: int = 81):
     """Grid over the bounds of (x, y), the other variables at ``centre``
     (d tied to the span limit where ties_d_to_span says so).
@@ -27,9 +30,12 @@ def slice_margins(problem: Problem, objective: str, centre: dict, xname: str, yn
     Returns X, Y, stroke_deg, {constraint: margin}, peak stuck/slack [um];
     NaN where no loop closes."""
     b = problem.bounds
-    xs = np.linspace(getattr(b, xname).lower, getattr(b, xname).upper, n)
-    ys = np.linspace(getattr(b, yname).lower, getattr(b, yname).upper, n)
-    X, Y = np.meshgrid(xs, ys)
+
+    def axis(name):  # a fixed variable (equal bounds): the region round its value, +-FIXED_SPAN
+        lo, hi = getattr(b, name).lower, getattr(b, name).upper
+        return np.linspace(max(lo - FIXED_SPAN, 0.0), hi + FIXED_SPAN, n) if lo == hi else np.linspace(lo, hi, n)
+
+    X, Y = np.meshgrid(axis(xname), axis(yname))
     v = {k: np.full(X.shape, float(centre[k])) for k in VARIABLES}
     v[xname], v[yname] = X, Y
     if ties_d_to_span(problem, centre, xname, yname):
