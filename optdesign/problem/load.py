@@ -10,7 +10,8 @@ from pydantic import BaseModel, ValidationError
 from .. import limits
 from ..errors import UserError
 from ..model import PARAMS, Design, GeometryError
-from .schema import Problem
+from .pitch import at_pitch
+from .schema import CHOICES, Problem
 
 
 class _Loader(yaml.SafeLoader):
@@ -112,6 +113,7 @@ def parse_problem(data, source: str = "<problem>", overrides: dict | None = None
         if set_by_option(tuple(path.split("."))):
             raise UserError(f"--set {path.split('.')[1]}: {message} (problem {source})")
         raise UserError(f"{source}: {path}: {message}")
+    problem = at_pitch(problem, source)
     try:
         design_of(problem)
     except GeometryError as exc:
@@ -126,7 +128,8 @@ def cross_field_problems(problem: Problem):
     for name in explicit:
         b = getattr(problem.bounds, name)
         v = getattr(problem.design, name)
-        if not b.lower <= v <= b.upper:
+        chosen = any(getattr(b, k) is not None for k in CHOICES)  # the baseline need not be one of the choices
+        if not chosen and not b.lower <= v <= b.upper:
             yield f"design.{name}", f"baseline {v:g} lies outside bounds.{name} [{b.lower:g}, {b.upper:g}]"
     for i, (x, y) in enumerate(problem.plots):
         if x == y:

@@ -1,10 +1,13 @@
 """Outputs of `optimize`: design.json, report.pdf, region PDFs, kinematics."""
 
+import csv
 from contextlib import ExitStack
 
 import numpy as np
 
+from ..design.choices import choice_records
 from ..design.optimize import Outcome
+from ..problem.pitch import part_radius
 from ..problem.schema import VARIABLES
 from .kinematics import plot_flapping, write_kinematics
 from .regions import backed_off, plot_figure5, plot_region, slice_margins, ties_d_to_span
@@ -34,7 +37,20 @@ def design_record(o: Outcome) -> dict:
     rec["baseline"] = o.baseline.figures()
     if o.robust is not None:
         rec["robust"] = robust_record(o.robust)
+    if o.problem.string.diameter > 0:  # the radii to make, beside the pitch radii the model ran at
+        rec["parts"] = parts_record(o)
+    if o.choices is not None:
+        rec["choices"] = choice_records(o.choices)
     return rec
+
+
+def parts_record(o: Outcome) -> dict:
+    """design.json's parts: each design's part radii (its pitch radii less t/2)."""
+    out = {"string_diameter_mm": o.problem.string.diameter, "note": "design radii above are pitch radii"}
+    for label, a in (("optimum", o.optimum), ("baseline", o.baseline)):
+        if a is not None:
+            out[label] = {n: part_radius(n, v, o.problem) for n, v in a.design.as_dict().items()}
+    return out
 
 
 def _table_page(pages, title, header, rows, col_widths=None, note=""):
@@ -137,7 +153,33 @@ def failure_record(o: Outcome) -> dict:
         "least_violating_design": r.design.as_dict() if r.design is not None else None,
         "constraints": r.constraints,
         "solver": {"iterations": r.iterations, "starts": r.starts},
+        **({"choices": choice_records(o.choices)} if o.choices is not None else {}),
     }
+
+
+CHOICE_COLUMNS = ("rank", "choice", "status", "objective", "unit", "constraint", "amount", "amount_unit", "active")
+
+
+def write_choices(out, pages, o: Outcome) -> None:
+    """choices.csv and its report page: each discrete choice ranked, with its
+    objective, or the constraint that rules it out and by how much."""
+    recs = choice_records(o.choices)
+    keys = list(dict.fromkeys(k for rec in recs for k in rec))
+    header = [*CHOICE_COLUMNS[:2], *(k for k in keys if k not in CHOICE_COLUMNS), *CHOICE_COLUMNS[2:]]
+    show = lambda v: "" if v is None else (f"{v:.10g}" if isinstance(v, float) else str(v))  # noqa: E731
+    with open(out.path("choices.csv"), "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(header)
+        w.writerows([[show(rec.get(k)) for k in header] for rec in recs])
+    short = lambda v: "" if v is None else (f"{v:.4g}" if isinstance(v, float) else str(v))  # noqa: E731
+    cols = [k for k in header if k != "active"]
+    rows = [[short(rec.get(k))[:48] for k in cols] for rec in recs[:30]]
+    wide = {"rank": 0.04, "unit": 0.04, "amount_unit": 0.08, "bore_radius_mm": 0.1, "constraint": 0.26}
+    _table_page(pages, f"{o.problem.name}: discrete choices, ranked ({o.problem.objective})", cols, rows,
+                col_widths=[wide.get(c, 0.08) for c in cols],
+                note=("Each choice is a continuous search over the other variables; the search, the robust search "
+                      "and the co-design run on rank 1. Radii are part radii as the file states them. "
+                      "Infeasible: the worst broken constraint and by how much; ruled out: before any search."))
 
 
 def write_design_outputs(out, o: Outcome) -> dict:
@@ -155,6 +197,8 @@ def write_design_outputs(out, o: Outcome) -> dict:
         alone = {xy: files.enter_context(pdf_pages(out.path(f"region_{xy[0]}_{xy[1]}.pdf"))) for xy in regions}
         figure5 = files.enter_context(pdf_pages(out.path("figure5_replica.pdf")))
         _summary_pages(pages, o)
+        if o.choices is not None:
+            write_choices(out, pages, o)
         for (x, y), region in regions.items():
             plot_region((pages, alone[(x, y)]), region, at, ref, x, y, name, ties_d_to_span(o.problem, at, x, y), extra)
         plot_figure5((pages, figure5), o.problem, ref, at)
