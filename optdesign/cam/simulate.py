@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import NumericalError
 from ..geometry.support import FourierSupport
-from ..model import Design, drive_loop
+from ..model import Design, assembly, drive_loop
 from ..model.kinematics import crank_grid
 from ..model.symbolic import string_needed
 from .closure import bearing_offset, coefficients, node_function
@@ -140,6 +140,12 @@ class CamKinematics:
     def stuck_slack_peak(self) -> float:
         return float(np.max(np.abs(self.stuck_slack)))
 
+    @property
+    def phase(self) -> float:
+        """The assembly's pair sum S0 = theta_L + theta_R where the mismatch is
+        zero (mismatch = S0 - theta_L - theta_R): what a fixed assembly keeps."""
+        return float(self.theta_left[0] + self.flap_left[0] - self.offset)
+
 
 def best_offsets(m, w, iters: int = 64):
     """c minimising max |w (m - c)| along the last axis (a convex function of
@@ -160,13 +166,14 @@ def _best_offset(m, w):
 
 def simulate_cam(profile: FourierSupport, design: Design, points: int = 3600,
                  assemble: bool = False, right_profile: FourierSupport | None = None,
-                 right_design: Design | None = None, offset: float | None = None) -> CamKinematics:
+                 right_design: Design | None = None, phase: float | None = None) -> CamKinematics:
     """Both rollers, the left carrying ``profile`` (roller frame, E at normal angle 0).
 
     ``right_profile``/``right_design``: the right roller's own part (a built
     copy: its profile, its d and string L; the bearing's r0, r3 are
     ``design``'s); default the point-symmetric twin. The phase offset is the
-    best one, or ``offset`` (a fixed assembly). ``assemble``: also choose the
+    best one, or the one that holds the pair sum ``phase`` (a fixed
+    assembly: CamKinematics.phase of the nominal build). ``assemble``: also choose the
     common string length of twins (best_length), which sets where on the
     profile the strings work."""
     if points % 2:
@@ -174,7 +181,7 @@ def simulate_cam(profile: FourierSupport, design: Design, points: int = 3600,
     L = best_length(profile, design) if assemble else design.L
     rprof = profile if right_profile is None else right_profile
     rd = design.with_(L=L) if right_design is None else right_design
-    return _simulate(profile, design, points, L, rprof, rd.d, rd.L, offset)
+    return _simulate(profile, design, points, L, rprof, rd.d, rd.L, phase)
 
 
 COARSE = 12  # lengths of the coarse look over half a roller turn each way (at COARSE_POINTS)
@@ -225,7 +232,7 @@ def best_length(profile: FourierSupport, design: Design) -> float:
     return float(res.x) if res.fun <= fb else float(b)
 
 
-def _simulate(profile, design, points, L, right_profile=None, right_d=None, right_L=None, offset=None,
+def _simulate(profile, design, points, L, right_profile=None, right_d=None, right_L=None, phase=None,
               mirrored=False, warm=None):
     """Both rollers solved on their own parts; ``mirrored`` (a twin only, for
     best_length's search): the right roller from the left by point symmetry,
@@ -246,10 +253,11 @@ def _simulate(profile, design, points, L, right_profile=None, right_d=None, righ
         xr = solve_taut(rprof, alpha, "right", r0, r3, rd, rL)
         arm_r = arms(rprof, xr, "right", alpha, r0, r3, rd, rL)
     th_l, th_r = xl[0], xr[0]
-    flap_l = -(th_l - 0.5 * (th_l.max() + th_l.min()))
+    mid = 0.5 * (th_l.max() + th_l.min())
+    flap_l = -(th_l - mid)
     raw = flap_l - th_r
     w = 0.5 * (arm_l + arm_r)
-    c = _best_offset(raw, w) if offset is None else offset
+    c = _best_offset(raw, w) if phase is None else mid - phase
     mismatch = raw - c
     flap_r = th_r + c
     hi_l, lo_l = parabolic_extreme(th_l, np.argmax), parabolic_extreme(-th_l, np.argmax)
@@ -363,12 +371,14 @@ class CamBuilds:
     closes: np.ndarray  # bool
 
 
-def simulate_cam_builds(left: tuple, right: tuple, r0, r3, points: int = 360, offset: float | None = None,
-                        chunk: int = 18_000) -> CamBuilds:
+def simulate_cam_builds(left: tuple, right: tuple, r0, r3, points: int = 360, phase: float | None = None,
+                        chunk: int = 18_000, phase_error: np.ndarray | None = None) -> CamBuilds:
     """simulate_cam's figures for n builds, vectorised over builds x crank
     angles. left, right: (A, B, d, L) of each side, A and B (K+1, n) the
     profiles' support coefficients (b[0] = 0), d and L (n,); r0, r3 (n,): the
-    bearing. ``offset``: the phase of a fixed assembly (None: each build's best)."""
+    bearing. ``phase``: the pair sum S0 a fixed assembly holds (the nominal
+    build's CamKinematics.phase; None: each build's best); ``phase_error``
+    (n,): each build's error of it [rad] (model.assembly.centres)."""
     alpha = crank_grid(points)
     n = left[0].shape[1]
     r0, r3 = np.broadcast_to(np.asarray(r0, float), (n,)), np.broadcast_to(np.asarray(r3, float), (n,))
@@ -399,10 +409,14 @@ def simulate_cam_builds(left: tuple, right: tuple, r0, r3, points: int = 360, of
             th[side] = x[0].reshape(j.size, points)
             w[side] = arm.reshape(j.size, points)
         th_l, th_r = th["left"], th["right"]
-        flap_l = -(th_l - 0.5 * (th_l.max(axis=1) + th_l.min(axis=1))[:, None])
-        raw = flap_l - th_r
+        mid = 0.5 * (th_l.max(axis=1) + th_l.min(axis=1))
+        raw = -(th_l - mid[:, None]) - th_r
         ww = 0.5 * (w["left"] + w["right"])
-        c = best_offsets(raw, ww) if offset is None else np.full(j.size, offset)
+        c = best_offsets(raw, ww) if phase is None else None
+        if phase is not None or phase_error is not None:  # mismatch = S0 - S: offset c = mid - S0
+            err = 0.0 if phase_error is None else phase_error[j]
+            c = mid - assembly.centres("adjusted" if phase is None else "fixed", None if c is None else mid - c,
+                                       phase, err)
         peak = np.max(np.abs(ww * (raw - c[:, None])), axis=1)
         sl = parabolic_extremes(th_l, np.argmax) + parabolic_extremes(-th_l, np.argmax)
         sr = parabolic_extremes(th_r, np.argmax) + parabolic_extremes(-th_r, np.argmax)

@@ -8,12 +8,11 @@ build, not an error.
 """
 
 from dataclasses import dataclass
-from statistics import NormalDist
 
 import numpy as np
 
 from .. import options
-from ..model import JUDGE_POINTS, PARAMS, Design, simulate
+from ..model import JUDGE_POINTS, PARAMS, Design, assembly, simulate
 from ..model.batch import pair_figures
 from ..model.dimensions import closes_mask, valid_stroke_mask
 from ..model.symbolic import peak_parts_gradient_function
@@ -105,13 +104,15 @@ class Builds:
 
 
 def judge_builds(problem: Problem, P: np.ndarray, objective=None, points=MC_POINTS,
-                 PR: np.ndarray | None = None, centre: float | None = None, bar: str | None = None) -> Builds:
+                 PR: np.ndarray | None = None, centre: float | None = None, bar: str | None = None,
+                 phase_error: np.ndarray | None = None) -> Builds:
     """Both wings' strokes, the peak stuck/slack and every judged margin of
     each build (always the exact stroke, also when the search used Eq. 14).
     The left roller from P, the right from PR (default P: twins); each sizing
     rule on both sides (a build passes when both do). ``centre``: the pair
-    sum S of a fixed assembly (tolerances.assembly = fixed); None: adjusted.
-    ``bar``: the description of a progress bar over the chunks (None: none)."""
+    sum S of a fixed assembly (tolerances.assembly.phase = fixed); None:
+    adjusted. ``phase_error``: each build's error of its phase [rad]
+    (model.assembly; None: none). ``bar``: the description of a progress bar over the chunks (None: none)."""
     P = np.asarray(P, dtype=float)
     PR = P if PR is None else np.asarray(PR, dtype=float)
     n = P.shape[1]
@@ -123,7 +124,11 @@ def judge_builds(problem: Problem, P: np.ndarray, objective=None, points=MC_POIN
     for i in chunks if bar is None else options.progress(chunks, bar):
         j = idx[i : i + step]
         f = pair_figures(P[:, j], PR[:, j], points)
-        stroke[j], stroke_r[j], peak[j] = np.degrees(f.stroke_left), np.degrees(f.stroke_right), 1e3 * f.peak(centre)
+        c = centre
+        if phase_error is not None or centre is not None:  # the one assembly model (model.assembly)
+            err = 0.0 if phase_error is None else phase_error[j]
+            c = assembly.centres("adjusted" if centre is None else "fixed", 0.5 * (f.s_hi + f.s_lo), centre, err)
+        stroke[j], stroke_r[j], peak[j] = np.degrees(f.stroke_left), np.degrees(f.stroke_right), 1e3 * f.peak(c)
     closes &= valid_stroke_mask(stroke, stroke_r)  # beyond a full turn the closure model does not hold
     margins = both_sides(judged(problem, objective), P, PR, stroke, stroke_r, closes)
     return Builds(P, closes, stroke, peak, margins, PR, stroke_r)
@@ -147,8 +152,8 @@ def both_sides(cons, P, PR, stroke, stroke_r, closes) -> dict:
 
 def assembly_centre(problem: Problem, design: Design, points=MC_POINTS) -> float | None:
     """The pair sum S at which a fixed assembly holds the strings: the nominal
-    build's best one (None under tolerances.assembly = adjusted)."""
-    if problem.tolerances.assembly == "adjusted":
+    build's best one (None under tolerances.assembly.phase = adjusted)."""
+    if problem.tolerances.assembly.phase == "adjusted":
         return None
     x = np.asarray(design.as_vector(), dtype=float)[:, None]
     f = pair_figures(x, x, points)
@@ -209,8 +214,17 @@ def monte_carlo(problem: Problem, design: Design, samples: int | None = None, se
     n = samples or problem.tolerances.samples
     PL, PR = draw_parts(design, problem, n, seed)
     builds = judge_builds(problem, PL, objective, points, PR=PR,
-                          centre=assembly_centre(problem, design, points), bar=bar)
+                          centre=assembly_centre(problem, design, points), bar=bar,
+                          phase_error=_phase_errors(problem, n, seed))
     return YieldResult(design, builds, n, int(builds.passed.sum()))
+
+
+def _phase_errors(problem: Problem, n: int, seed: int | None):
+    """Each build's phase error (model.assembly), None without one."""
+    tol = problem.tolerances
+    if tol.assembly.precision_deg <= 0:
+        return None
+    return assembly.phase_errors(tol.assembly, n, tol.seed if seed is None else seed)
 
 
 def regression_shares(builds: Builds, values: np.ndarray, design: Design) -> dict:
@@ -230,15 +244,15 @@ def regression_shares(builds: Builds, values: np.ndarray, design: Design) -> dic
     }
 
 
-Z_P95 = NormalDist().inv_cdf(0.95)
-
-
 def peak_first_order(problem: Problem, design: Design, kinematics=None) -> dict:
     """First-order p95 of the built peak stuck/slack [um]: nominal + z95 sigma,
     sigma from the exact CasADi gradient of the peak with respect to every
     part's error (model.symbolic.peak_parts_gradient_function, at the nominal
-    extremes of S: envelope theorem), under the problem's tolerances.parts.
-    For the best assembly per build (tolerances.assembly = adjusted)."""
+    extremes of S: envelope theorem), under the problem's tolerances.parts,
+    for each build's best phase plus its phase error within +-precision_deg
+    (model.assembly.p95: the circle's peak grows by 2 r1 |e|). Under
+    assembly.phase = fixed it is still the adjusted figure (``assembly``
+    says so): the first order does not model the builds' off-centre phase."""
     k = kinematics or simulate(design, JUDGE_POINTS)
     p = design.as_vector()
     a_hi, a_lo = k.pair_sum_extremes
@@ -258,7 +272,10 @@ def peak_first_order(problem: Problem, design: Design, kinematics=None) -> dict:
     sigma = float(np.sqrt(sum(terms.values())))
     nominal = 1e3 * float(peak)
     total = sum(terms.values())
-    return {"nominal_um": nominal, "sigma_um": sigma, "p95_um": nominal + Z_P95 * sigma,
+    how = problem.tolerances.assembly
+    swing = 1e3 * 2.0 * design.r1 * np.radians(how.precision_deg) if how.precision_deg > 0 else 0
+    return {"nominal_um": nominal, "sigma_um": sigma, "p95_um": float(assembly.p95(nominal, sigma, swing)),
+            "phase_swing_um": float(swing), "assembly": "adjusted" if how.phase == "fixed" else how.phase,
             "gradient_um_per_mm": {n: float(v) for n, v in grad.items()},
             "share": {n: (t / total if total > 0 else 0.0) for n, t in terms.items()}}
 
@@ -342,14 +359,16 @@ def _pcts(v):
 
 
 def cam_monte_carlo(problem: Problem, profile, design: Design, samples: int | None = None, seed: int | None = None,
-                    objective=None, points: int = CAM_POINTS, offset: float | None = None) -> CamYield:
+                    objective=None, points: int = CAM_POINTS, phase: float | None = None) -> CamYield:
     """Yield of a cam roller pair under the problem's tolerances, every build
     judged by the forward simulator (cam.simulate.simulate_cam_builds): each
     side's profile is ``profile`` offset by its roller's r1 error (a uniform
     offset of the profile) plus its own form error, on its own d and string L;
     the bearing's r0, r3 shared. ``design.L`` is the nominal string length
-    (the cam's best assembly); ``offset``: the phase of a fixed assembly
-    (default: tolerances.assembly = adjusted re-centres each build)."""
+    (the cam's best assembly). The assembly (model.assembly): each build's
+    best phase, or under tolerances.assembly.phase = fixed the nominal
+    build's pair sum (``phase``, default the nominal build's), plus each
+    build's phase error within +-precision_deg."""
     from ..cam.simulate import simulate_cam_builds
 
     n = samples or problem.tolerances.samples
@@ -365,9 +384,10 @@ def cam_monte_carlo(problem: Problem, profile, design: Design, samples: int | No
         A = a0[:, None] + fa
         A[0] += P[1] - design.r1
         sides.append((A, b0[:, None] + fb, P[3], P[4]))
-    if offset is None and problem.tolerances.assembly == "fixed":
-        offset = _nominal_offset(profile, design, points)
-    cb = simulate_cam_builds(sides[0], sides[1], PL[0], PL[2], points, offset)
+    if phase is None and problem.tolerances.assembly.phase == "fixed":
+        phase = _nominal_phase(profile, design, points)
+    cb = simulate_cam_builds(sides[0], sides[1], PL[0], PL[2], points, phase,
+                             phase_error=_phase_errors(problem, n, seed))
     stroke, stroke_r = np.degrees(cb.stroke_left), np.degrees(cb.stroke_right)
     closes = cb.closes & closes_mask(PL) & closes_mask(PR) & valid_stroke_mask(stroke, stroke_r)
     margins = both_sides(judged(problem, objective), PL, PR, stroke, stroke_r, closes)
@@ -375,7 +395,7 @@ def cam_monte_carlo(problem: Problem, profile, design: Design, samples: int | No
     return CamYield(design, builds, n, int(builds.passed.sum()), (sides[0][0], sides[0][1], sides[1][0], sides[1][1]))
 
 
-def _nominal_offset(profile, design, points):
+def _nominal_phase(profile, design, points):
     from ..cam.simulate import simulate_cam
 
-    return simulate_cam(profile, design, points).offset
+    return simulate_cam(profile, design, points).phase

@@ -288,6 +288,21 @@ class Loads(Strict):
     motor: MotorBlock = MotorBlock()
     operating: Operating = Operating()
 
+class Assembly(Strict):
+    """The phase a person sets between the two rollers: each build's best or the nominal one, within +-P."""
+
+    phase: Literal["adjusted", "fixed"] = Field(
+        "adjusted",
+        description=("adjusted: each build is re-phased to its best phase (its strings' lengths taken up); "
+                     "fixed: the nominal phase and string lengths stay, no build is re-centred"),
+    )
+    precision_deg: float = Field(
+        0.0, ge=0, le=10,
+        description=("P: the phase set by hand lands uniformly within +-P of the aimed one [deg]; "
+                     "0 is perfect adjustment"),
+    )
+
+
 class Tolerances(Strict):
     """Manufacturing tolerances of the built parts: Monte Carlo yield and the robust search."""
 
@@ -312,11 +327,17 @@ class Tolerances(Strict):
         description=("independent: the bearing (r0, r3) is one part, each roller draws its own r1 and d, each "
                      "string its own L; shared: one error per dimension for both sides (the older model)"),
     )
-    assembly: Literal["adjusted", "fixed"] = Field(
-        "adjusted",
-        description=("adjusted: a tensioner re-centres each build (its best assembly); fixed: the nominal "
-                     "string lengths and phase stay, so an off-centre mismatch counts"),
+    assembly: Assembly = Field(
+        Assembly(),
+        description=("how each build's rollers are phased (model notes, section 8); the plain forms "
+                     "'adjusted' and 'fixed' read as {phase: adjusted or fixed, precision_deg: 0}"),
     )
+
+    @field_validator("assembly", mode="before")
+    @classmethod
+    def _plain_assembly(cls, v):
+        return {"phase": v} if isinstance(v, str) else v
+
     cam_form: float = Field(
         0.0, ge=0, le=0.5,
         description=("a cam's form error: each roller's profile gets random harmonics 2..cam_form_harmonics "

@@ -30,7 +30,8 @@ def record(result: CodesignResult) -> dict:
         "two_bodies": result.two_bodies,
         "nlp": {k: v for k, v in result.nlp.items() if k != "time_s"},  # no clocks: two runs, the same bytes
         "judged_by": (f"cam Monte Carlo: {result.codesign.mc.samples} builds, forward simulator at 360 crank angles, "
-                      f"parts {tol.parts}, assembly {tol.assembly}, {tol.distribution} errors"),
+                      f"parts {tol.parts}, assembly {tol.assembly.phase} within +-{tol.assembly.precision_deg:g} deg, "
+                      f"{tol.distribution} errors"),
         "tolerances": tol.model_dump(by_alias=True),
         "sequential": result.sequential.record(),
         "article": result.article.record() if result.article else None,

@@ -104,3 +104,22 @@ def test_fixed_assembly_counts_an_off_centre_mismatch():
     fix = monte_carlo(problem(samples=2000, assembly="fixed"), Design(**TABLE2))
     assert np.all(fix.builds.peak_um >= adj.builds.peak_um - 1e-9)
     assert np.nanmean(fix.builds.peak_um) > np.nanmean(adj.builds.peak_um) + 1.0
+
+
+def test_circle_phase_error_adds_its_lever_arm_times_the_error():
+    # adjusted within +-P: each build's best assembly (simulate, build by build) plus its own phase
+    # error e; for a circle the peak grows by exactly the mean lever arm 2 r1 times |e|
+    pr = problem(r1=0.01, d=0.01, L=0.05, assembly={"phase": "adjusted", "precision_deg": 1.0})
+    mc = monte_carlo(pr, Design(**TABLE2), 40)
+    e = np.radians(1.0) * np.random.default_rng([0, 29]).uniform(-1, 1, 40)
+    for i in range(40):
+        k = simulate(Design(*mc.builds.P[:, i]), 1440, right=Design(*mc.builds.PR[:, i]))
+        arm = mc.builds.P[1, i] + mc.builds.PR[1, i]
+        assert mc.builds.peak_um[i] == pytest.approx(1e3 * (k.stuck_slack_peak + arm * abs(e[i])), abs=1e-5)
+    assert np.max(np.abs(e)) > np.radians(0.8)  # the errors are drawn over the band
+
+
+def test_plain_assembly_forms_read_as_the_mapping():
+    assert problem(assembly="fixed").tolerances.assembly.phase == "fixed"
+    a = problem(assembly="adjusted").tolerances.assembly
+    assert (a.phase, a.precision_deg) == ("adjusted", 0.0)

@@ -27,13 +27,13 @@ def test_cam_monte_carlo_equals_simulate_cam_build_by_build(tol):
     y = cam_monte_carlo(pr, prof, design, 20)
     AL, BL, AR, BR = y.coefficients
     b = y.builds
-    offset = simulate_cam(prof, design, 360).offset if tol.get("assembly") == "fixed" else None
+    phase = simulate_cam(prof, design, 360).phase if tol.get("assembly") == "fixed" else None
     worst = 0.0
     for i in range(20):
         left = Design(b.P[0, i], b.P[1, i], b.P[2, i], b.P[3, i], b.P[4, i])
         right = Design(b.PR[0, i], b.PR[1, i], b.PR[2, i], b.PR[3, i], b.PR[4, i])
         k = simulate_cam(FourierSupport(AL[:, i], BL[:, i]), left, 360,
-                         right_profile=FourierSupport(AR[:, i], BR[:, i]), right_design=right, offset=offset)
+                         right_profile=FourierSupport(AR[:, i], BR[:, i]), right_design=right, phase=phase)
         for got, want in ((b.stroke_deg[i], np.degrees(k.stroke_left)), (b.stroke_right_deg[i], np.degrees(k.stroke_right)),
                           (b.peak_um[i], 1e3 * k.stuck_slack_peak)):
             worst = max(worst, abs(got - want))
@@ -42,6 +42,35 @@ def test_cam_monte_carlo_equals_simulate_cam_build_by_build(tol):
     assert worst < 1e-6
     # the builds differ from each other: the form errors and part errors are drawn
     assert np.ptp(b.peak_um) > 0.1 and np.ptp(AL[3]) > 0
+
+
+def _builds(y, i):
+    b = y.builds
+    AL, BL, AR, BR = y.coefficients
+    return (FourierSupport(AL[:, i], BL[:, i]), Design(*b.P[:, i]),
+            FourierSupport(AR[:, i], BR[:, i]), Design(*b.PR[:, i]))
+
+
+@pytest.mark.parametrize("assembly", [{"phase": "fixed"}, {"phase": "adjusted", "precision_deg": 1.0}])
+def test_cam_assembly_equals_per_build_simulation(assembly):
+    # fixed: every build at the nominal build's pair sum S0, no build re-centred on its own mid-stroke;
+    # adjusted within +-P: each build's best S0 plus its own phase error. The judge here is per-build
+    # simulate_cam, and the peak is taken from its two theta arrays, not from its offset.
+    pr = problem(r0=0.01, r1=0.01, d=0.01, L=0.02, cam_form=0.005, assembly=assembly)
+    prof, design = FourierSupport(A, B), Design(**TABLE2)
+    y = cam_monte_carlo(pr, prof, design, 50)
+    S0 = simulate_cam(prof, design, 360).phase
+    err = np.radians(assembly.get("precision_deg", 0.0)) * np.random.default_rng([0, 29]).uniform(-1, 1, 50)
+    worst = 0.0
+    for i in range(50):
+        pl, dl, prr, dr = _builds(y, i)
+        k = simulate_cam(pl, dl, 360, right_profile=prr, right_design=dr)
+        S = k.theta_left + k.theta_right
+        centre = S0 if assembly["phase"] == "fixed" else k.phase
+        peak = 1e3 * np.max(np.abs(k.arm * (centre + err[i] - S)))
+        worst = max(worst, abs(y.builds.peak_um[i] - peak))
+    assert worst < 1.0  # um (the bar; it is 1e-6 here)
+    assert np.isfinite(y.builds.peak_um).all()
 
 
 def test_twin_builds_reproduce_the_nominal_cam():
