@@ -20,16 +20,38 @@ def outline(profile: FourierSupport, pose: float, n: int = OUTLINE_POINTS):
     return c * x - s * y, s * x + c * y
 
 
-def write_dxf(path, x, y) -> None:
-    """One closed LWPOLYLINE, R2000, mm. Dates, GUIDs and ezdxf's marker are
-    its fixed ones, so the same outline always gives the same bytes."""
+def marks(profile: FourierSupport, k) -> dict:
+    """Where to fix the string and the spar on an outline at its crank-0 pose
+    (``k``: the cam's CamKinematics): the anchor E (normal angle 0, the
+    outline's first point, so profile.csv's first row) and the spar's line from
+    the axis, at the angle it has at crank 0 (pi at mid-stroke, turning with
+    the roller), three mean radii long."""
+    pose = float(k.theta_left[0])
+    ex, ey = profile.point(0.0)
+    c, s = np.cos(pose), np.sin(pose)
+    spar = np.pi - float(k.flap_left[0])
+    r = 3.0 * float(profile.a[0])
+    return {"ANCHOR": (float(c * ex - s * ey), float(s * ex + c * ey)),
+            "SPAR": ((0.0, 0.0), (r * np.cos(spar), r * np.sin(spar)))}
+
+
+def write_dxf(path, x, y, marks: dict | None = None) -> None:
+    """One closed LWPOLYLINE, R2000, mm; ``marks`` (cam_report.marks): a
+    POINT on layer ANCHOR and a LINE on layer SPAR. Dates, GUIDs and ezdxf's
+    marker are its fixed ones, so the same outline always gives the same bytes."""
     before = ezdxf.options.write_fixed_meta_data_for_testing
     ezdxf.options.write_fixed_meta_data_for_testing = True
     try:
         doc = ezdxf.new("R2000", setup=False)
         doc.units = ezdxf.units.MM
         doc.header["$MEASUREMENT"] = 1  # metric
-        doc.modelspace().add_lwpolyline(list(zip(map(float, x), map(float, y))), close=True)
+        msp = doc.modelspace()
+        msp.add_lwpolyline(list(zip(map(float, x), map(float, y))), close=True)
+        if marks:
+            for layer in ("ANCHOR", "SPAR"):
+                doc.layers.add(layer)
+            msp.add_point(marks["ANCHOR"], dxfattribs={"layer": "ANCHOR"})
+            msp.add_line(*marks["SPAR"], dxfattribs={"layer": "SPAR"})
         doc.saveas(path)
     finally:
         ezdxf.options.write_fixed_meta_data_for_testing = before
@@ -112,7 +134,7 @@ def write_cam(out, o: CamOutcome, method: str, which: str, title: str) -> dict:
     if not cert.convex:
         raise SolveFailed(f"{title}: the {method} profile failed its convexity certificate; nothing written")
     out.write_csv("profile.csv", {"x_mm": x, "y_mm": y}, fmt="%.9f")
-    write_dxf(out.path("profile.dxf"), x, y)
+    write_dxf(out.path("profile.dxf"), x, y, marks(o.profile(method), o.kinematics(method)))
     write_svg(out.path("profile.svg"), x, y)
     rec = summary(o, method, which, cert)
     out.write_json("summary.json", rec)
