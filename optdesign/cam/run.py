@@ -47,7 +47,13 @@ def cam_spec(problem: Problem, design: Design, nodes=None, point_bearing=False, 
     return CamSpec(nodes=N, harmonics=c.harmonics, min_radius_of_curvature=roc, min_radius=rmin,
                    max_radius=rmax, stroke_tolerance=np.radians(c.stroke_tolerance_deg),
                    smoothing=c.smoothing, roundness=c.roundness, point_bearing=point_bearing,
-                   waveform=wave)
+                   waveform=wave, axle_min=axle_min(problem), max_wrap=2 * np.pi * c.max_wrap_turns)
+
+
+def axle_min(problem: Problem) -> float:
+    """The profile's least distance from its axis [mm]: the axle's radius
+    (loads.losses.axle_radius) plus cam.axle_wall, and at least manufacturing.r1_min."""
+    return max(problem.loads.losses.axle_radius + problem.cam.axle_wall, problem.manufacturing.r1_min)
 
 
 @dataclass

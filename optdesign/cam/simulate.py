@@ -369,20 +369,25 @@ class CamBuilds:
     stroke_right: np.ndarray
     peak: np.ndarray  # peak stuck/slack [mm]
     closes: np.ndarray  # bool
+    peak_sweep: np.ndarray | None = None  # (m, n): the peak under each row of a sweep's phase errors [mm]
 
 
 def simulate_cam_builds(left: tuple, right: tuple, r0, r3, points: int = 360, phase: float | None = None,
-                        chunk: int = 18_000, phase_error: np.ndarray | None = None) -> CamBuilds:
+                        chunk: int = 18_000, phase_error: np.ndarray | None = None,
+                        sweep: np.ndarray | None = None) -> CamBuilds:
     """simulate_cam's figures for n builds, vectorised over builds x crank
     angles. left, right: (A, B, d, L) of each side, A and B (K+1, n) the
     profiles' support coefficients (b[0] = 0), d and L (n,); r0, r3 (n,): the
     bearing. ``phase``: the pair sum S0 a fixed assembly holds (the nominal
     build's CamKinematics.phase; None: each build's best); ``phase_error``
-    (n,): each build's error of it [rad] (model.assembly.centres)."""
+    (n,): each build's error of it [rad] (model.assembly.centres); ``sweep``
+    (m, n): other phase errors of the same builds, whose peaks go to peak_sweep."""
     alpha = crank_grid(points)
     n = left[0].shape[1]
     r0, r3 = np.broadcast_to(np.asarray(r0, float), (n,)), np.broadcast_to(np.asarray(r3, float), (n,))
     out = CamBuilds(*(np.full(n, np.nan) for _ in range(3)), np.zeros(n, bool))
+    if sweep is not None:
+        out.peak_sweep = np.full(np.shape(sweep), np.nan)
     per = max(1, chunk // points)
     start = {}  # every build starts from the mean build's taut angles (a few Newton steps away)
     for side, (A, Bc, d, L) in (("left", left), ("right", right)):
@@ -412,12 +417,19 @@ def simulate_cam_builds(left: tuple, right: tuple, r0, r3, points: int = 360, ph
         mid = 0.5 * (th_l.max(axis=1) + th_l.min(axis=1))
         raw = -(th_l - mid[:, None]) - th_r
         ww = 0.5 * (w["left"] + w["right"])
-        c = best_offsets(raw, ww) if phase is None else None
-        if phase is not None or phase_error is not None:  # mismatch = S0 - S: offset c = mid - S0
-            err = 0.0 if phase_error is None else phase_error[j]
-            c = mid - assembly.centres("adjusted" if phase is None else "fixed", None if c is None else mid - c,
-                                       phase, err)
-        peak = np.max(np.abs(ww * (raw - c[:, None])), axis=1)
+        best = best_offsets(raw, ww) if phase is None else None
+
+        def peak_at(err, j=j, best=best, mid=mid, raw=raw, ww=ww):  # mismatch = S0 - S: offset c = mid - S0
+            c = best
+            if phase is not None or err is not None:
+                S0 = assembly.centres("adjusted" if phase is None else "fixed", None if best is None else mid - best,
+                                      phase, 0.0 if err is None else err[j])
+                c = mid - S0
+            return np.max(np.abs(ww * (raw - c[:, None])), axis=1)
+
+        peak = peak_at(phase_error)
+        for row, err in enumerate([] if sweep is None else sweep):
+            out.peak_sweep[row, j] = np.where(ok, peak_at(err), np.nan)
         sl = parabolic_extremes(th_l, np.argmax) + parabolic_extremes(-th_l, np.argmax)
         sr = parabolic_extremes(th_r, np.argmax) + parabolic_extremes(-th_r, np.argmax)
         for name, v in (("stroke_left", sl), ("stroke_right", sr), ("peak", peak)):

@@ -49,6 +49,8 @@ class CamSpec:
     point_bearing: bool = False  # r3 = 0 (the article's simplification)
     waveform: np.ndarray | None = None  # left flapping angle at the nodes [rad]: track it instead
     roundness: float = 0.0  # weight pulling the untouched part of the profile to the circle
+    axle_min: float = 0.0  # the profile's least distance from the axis: max(axle radius + wall, r1_min) [mm]
+    max_wrap: float = 2 * np.pi  # each strand's wrap from its anchor E, at most this [rad] (cam.max_wrap_turns)
     tolerance: float = 1e-6  # IPOPT's, on an objective in units of 100 um: finer adds iterations, not microns
 
 
@@ -65,6 +67,21 @@ class CamSolution:
     retreat_nodes: list
     design: Design
     violations: tuple = ()  # a failed solve's broken named constraints, worst first
+
+
+def wraps(X):
+    """Each strand's wrap from its anchor E (normal angle 0) to its contact,
+    at every node [rad]: -(psi - theta), E's arc H(0) - H(psi - theta) over r1."""
+    return ca.horzcat(X[0, :] - X[1, :], X[0, :] - X[2, :])
+
+
+def hold_wrap_and_axle(opti: Opti, X, h, max_wrap, axle_min) -> None:
+    """The named constraints a wound cam on its axle must meet (issue 26):
+    every strand wound (wrap >= 0) and at most max_wrap on its roller (no
+    stacking), and the profile's least distance from the axis (its least h)
+    at least ``axle_min``; numbers or CasADi parameters alike."""
+    opti.constrain("wrap", wraps(X).T, lower=0.0, upper=max_wrap, scale=1.0)
+    opti.constrain("axle_clearance", h, lower=axle_min, scale=0.1)
 
 
 def circle_nodes(design: Design, alpha):
@@ -179,6 +196,7 @@ class Transcription:
         opti.constrain("envelope_inner", h, lower=parameter("min_radius"), scale=0.1)
         dh = ca.mtimes(basis(K, phi, 1), c)
         opti.constrain("envelope_outer", h**2 + dh**2, upper=parameter("max_radius_squared"), scale=0.1)
+        hold_wrap_and_axle(opti, X, h, parameter("max_wrap"), parameter("axle_min"))
 
         # --- objective ----------------------------------------------------------------
         half = N // 2
@@ -230,6 +248,7 @@ class Transcription:
                   # held at sampled normal angles; the 0.5% margin covers the outline between them
                   "max_radius_squared": (0.995 * spec.max_radius) ** 2,
                   "smoothing": spec.smoothing, "roundness": spec.roundness,
+                  "max_wrap": spec.max_wrap, "axle_min": spec.axle_min,
                   "untouched": free / max(int(free.sum()), 1)}
         starts = {}
         if waveform is None:

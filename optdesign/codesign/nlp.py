@@ -25,18 +25,18 @@ import casadi as ca
 import numpy as np
 
 from ..cam.closure import node_function
+from ..cam.run import axle_min
 from ..cam.simulate import simulate_cam, solve_taut
-from ..cam.transcription import basis
+from ..cam.transcription import basis, hold_wrap_and_axle
 from ..design.constraints import DEG, constraints_for, required_stroke
 from ..design.margins import judged, margins
 from ..design.propagation import sigmas
 from ..geometry.support import FourierSupport
-from ..model import PARAMS, Design
+from ..model import PARAMS, Design, assembly
 from ..model.kinematics import crank_grid
 from ..problem.schema import Problem
 from ..solvers import Opti
 
-Z95 = NormalDist().inv_cdf(0.95)
 CLEARANCE = 0.1  # mm between the cam's envelope and the bearing (as cam.run)
 SHARED = ("r0", "r3")  # the bearing: one part for both loops
 # The profile's shape (curvature, envelope) is held at PROFILE_SAMPLES normal
@@ -52,6 +52,9 @@ COARSE_ROC_MARGIN = 1.02
 COARSE_INNER_MARGIN = 1.0005  # nano-hummingbird's inner envelope dipped 3e-5 (relative) between 180 samples
 FINE_SAMPLES = 720
 CHECK_SAMPLES = 7200
+# Weight of ((L - L_warm) / r1)^2 in the objective (units of 100 um): 1e-3 costs 0.1 um per r1 of string
+# moved, so L has no flat direction and moves only where the p95 gains more.
+L_REGULARISATION = 1e-3
 
 
 @cache
@@ -147,6 +150,8 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
     opti.constrain("envelope_inner", h - 0.5 * inner * r1, lower=0.0, scale=0.1)
     reach = d - r0 - r3 - CLEARANCE
     opti.constrain("envelope_outer", (0.995 * reach) ** 2 - (h**2 + dh**2), lower=0.0, scale=0.1)
+    # wound at most cam.max_wrap_turns, clear of the axle (the cam NLP's own rows): L is chosen, not left at a bound
+    hold_wrap_and_axle(opti, X, h, 2 * np.pi * problem.cam.max_wrap_turns, inner * axle_min(problem))
 
     # --- sensitivities of the nodes to every part's error (IFT) -------------------
     sens = sensitivity_function(K)
@@ -211,8 +216,13 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
     opti.constrain("peak_epigraph_lo", (z + err).T, lower=0.0, scale=10.0)
     kk = np.arange(1, K + 1) ** 2 / K**2
     smooth = ca.sumsqr(np.concatenate([kk, kk]) * c[1:])
-    robust = Z95 * sigma_peak if objective == "p95" else 0.0
-    opti.minimize((z + robust) / 100.0 + problem.cam.smoothing * smooth / (r1**2))
+    how = problem.tolerances.assembly
+    swing = 1e3 * w_mid * np.radians(how.precision_deg) if how.precision_deg > 0 else 0  # phase error's lever
+    peak95 = assembly.p95(z, sigma_peak, swing) if objective == "p95" else z
+    # L: the nominal peak repeats with every turn of string, so L is held near the warm start's (the
+    # sequential cam's best assembly) by L_REGULARISATION; the p95 moves it only as far as it pays, within the wrap
+    reg = L_REGULARISATION * ((L - warm.L) / warm.r1) ** 2
+    opti.minimize(peak95 / 100.0 + problem.cam.smoothing * smooth / (r1**2) + reg)
     geometry = {"r0": r0, "r1": r1, "r3": r3, "d": d, "L": L}
     return CodesignNLP(opti, geometry, c, X, z, sigma_peak, stroke, sigma_stroke, K, N)
 
@@ -226,4 +236,4 @@ def profile_holds(problem: Problem, profile: FourierSupport, design: Design) -> 
     h, dh, h2 = basis(K, phi) @ c, basis(K, phi, 1) @ c, basis(K, phi, 2) @ c
     reach = design.d - design.r0 - design.r3 - CLEARANCE
     return bool(np.all(h + h2 >= problem.manufacturing.min_radius_of_curvature) and np.all(h >= 0.5 * c[0])
-                and np.all(h**2 + dh**2 <= reach**2))
+                and np.all(h**2 + dh**2 <= reach**2) and np.all(h >= axle_min(problem) - 1e-9))

@@ -7,13 +7,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..cam.run import cam_spec
+from ..cam.run import axle_min, cam_spec
 from ..cam.simulate import best_length, simulate_cam
 from ..cam.transcription import synthesise
 from ..design.optimize import design_search
 from ..design.robust import robust_search
 from ..design.yield_ import CamYield, cam_monte_carlo
-from ..errors import SolveFailed
+from ..errors import SolveFailed, UserError
 from ..geometry.support import FourierSupport
 from ..model import Design
 from ..problem.schema import Problem
@@ -30,6 +30,7 @@ class Route:
     nominal_um: float  # forward simulator, nominal build
     stroke_deg: float
     mc: CamYield
+    wound: dict = field(default_factory=dict)  # the nominal build's wrap and axle clearance (forward simulator)
 
     def record(self) -> dict:
         lo, hi = self.mc.interval
@@ -37,7 +38,8 @@ class Route:
         return {"design": self.design.as_dict(), "stroke_deg": self.stroke_deg,
                 "support_function": {"a": list(map(float, self.profile.a)), "b": list(map(float, self.profile.b))},
                 "yield": {**s, "yield": self.mc.value, "interval_95": [lo, hi]},
-                "stuck_slack_um": self.mc.stuck_slack_um(self.nominal_um)}
+                "stuck_slack_um": self.mc.stuck_slack_um(self.nominal_um), **self.wound,
+                "precision_sweep": self.mc.precision_sweep()}
 
     def p95(self) -> float:
         return self.mc.stuck_slack_um(self.nominal_um)["p95"]
@@ -56,10 +58,27 @@ class CodesignResult:
     article_failed: str | None = None  # why there is no article route (its cam could not be made or judged)
 
 
+# The assembly precisions P [deg] at which every route's builds are judged again (the same builds):
+# from perfect re-phasing to a rough hand (issue 26). They cost one peak per build each, no Newton solve.
+PRECISION_SWEEP = (0.0, 0.25, 0.5, 1.0, 2.0)
+
+
 def _judged_route(problem, name, design, profile, samples) -> Route:
     k = simulate_cam(profile, design, 720)
-    mc = cam_monte_carlo(problem, profile, design, samples)
-    return Route(name, design, profile, 1e3 * k.stuck_slack_peak, float(np.degrees(k.stroke_left)), mc)
+    mc = cam_monte_carlo(problem, profile, design, samples, precisions=PRECISION_SWEEP)
+    return Route(name, design, profile, 1e3 * k.stuck_slack_peak, float(np.degrees(k.stroke_left)), mc,
+                 wound(problem, profile, k))
+
+
+def wound(problem: Problem, profile: FourierSupport, k) -> dict:
+    """The judge's wrap and axle figures of a nominal build (its 720-angle
+    simulation): each strand's largest wrap from its anchor [turns], and the
+    profile's least distance from the axis [mm] against what it must clear."""
+    th, pe, pc = k.taut_left
+    phi = np.linspace(0, 2 * np.pi, 7200, endpoint=False)
+    return {"max_wrap_turns": float(np.max(np.maximum(th - pe, th - pc)) / (2 * np.pi)),
+            "min_wrap_turns": float(np.min(np.minimum(th - pe, th - pc)) / (2 * np.pi)),
+            "least_axis_distance_mm": float(np.min(profile.h(phi))), "axle_min_mm": axle_min(problem)}
 
 
 # The co-design NLP converges in 110-600 iterations on ye2023 and
@@ -96,6 +115,7 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
     already made (else the cam stage's transcription is run here);
     ``article``: also judge Table 2 with its cam; a (design with its cam's
     best L, profile) pair when run-all's cam stage made that cam (cam-baseline)."""
+    refuse_unmodelled(problem)
     t0 = time.perf_counter()
     n = samples or problem.robust.samples
     if robust_design is None and sequential is None:
@@ -128,7 +148,7 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
             info["judge_failed"] = str(exc)
     if fell_back:
         route = Route("codesign", sequential.design, sequential.profile, sequential.nominal_um,
-                      sequential.stroke_deg, sequential.mc)
+                      sequential.stroke_deg, sequential.mc, sequential.wound)
     t4 = time.perf_counter()
     art, art_failed = None, None
     if article:
@@ -142,6 +162,19 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
                "article_s": t5 - t4, "total_s": t5 - t0}
     return CodesignResult(problem, route, sequential, art, info, fell_back, two_bodies=False, timings=timings,
                           article_failed=art_failed)
+
+
+def refuse_unmodelled(problem: Problem) -> None:
+    """The co-design NLP's first-order p95 holds each build's best phase
+    (within +-precision_deg) and no form error: what it does not model is one
+    line, not a figure that silently ignores it (issue 27, defect 16)."""
+    tol = problem.tolerances
+    if tol.assembly.phase == "fixed":
+        raise UserError("tolerances.assembly.phase: fixed is not modelled by the co-design NLP (it re-phases "
+                        "each build); use phase: adjusted with precision_deg")
+    if tol.cam_form > 0:
+        raise UserError(f"tolerances.cam_form: {tol.cam_form:g} mm is not modelled by the co-design NLP "
+                        "(its p95 holds no form error); set 0 for codesign")
 
 
 def _solve_nlp(problem: Problem, warm: Design, profile: FourierSupport, samples=None):

@@ -7,7 +7,7 @@ draw. A build that cannot close (check_closes' conditions) is a failed
 build, not an error.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -342,6 +342,14 @@ class CamYield(YieldResult):
     (design.L: the cam's best assembly; builds: both sides' strokes and margins)."""
 
     coefficients: tuple = ()  # (A_left, B_left, A_right, B_right): every build's profile
+    sweep: dict = field(default_factory=dict)  # precision_deg P -> every build's peak [um] at that P
+
+    def precision_sweep(self) -> list:
+        """p95 of the peak [um] and the yield at each swept P: the same builds, the same phase
+        errors scaled to each P (the yield does not change with P: no judged rule reads the phase)."""
+        return [{"precision_deg": P, "yield": self.value,
+                 "p95_um": float(np.nanpercentile(v, 95)) if np.isfinite(v).any() else None}
+                for P, v in self.sweep.items()]
 
     def stuck_slack_um(self, nominal_um: float) -> dict:
         v = self.builds.peak_um[np.isfinite(self.builds.peak_um)]
@@ -359,7 +367,8 @@ def _pcts(v):
 
 
 def cam_monte_carlo(problem: Problem, profile, design: Design, samples: int | None = None, seed: int | None = None,
-                    objective=None, points: int = CAM_POINTS, phase: float | None = None) -> CamYield:
+                    objective=None, points: int = CAM_POINTS, phase: float | None = None,
+                    precisions: tuple = ()) -> CamYield:
     """Yield of a cam roller pair under the problem's tolerances, every build
     judged by the forward simulator (cam.simulate.simulate_cam_builds): each
     side's profile is ``profile`` offset by its roller's r1 error (a uniform
@@ -368,7 +377,8 @@ def cam_monte_carlo(problem: Problem, profile, design: Design, samples: int | No
     (the cam's best assembly). The assembly (model.assembly): each build's
     best phase, or under tolerances.assembly.phase = fixed the nominal
     build's pair sum (``phase``, default the nominal build's), plus each
-    build's phase error within +-precision_deg."""
+    build's phase error within +-precision_deg. ``precisions``: other P
+    whose peaks the same builds also give (CamYield.sweep)."""
     from ..cam.simulate import simulate_cam_builds
 
     n = samples or problem.tolerances.samples
@@ -386,13 +396,17 @@ def cam_monte_carlo(problem: Problem, profile, design: Design, samples: int | No
         sides.append((A, b0[:, None] + fb, P[3], P[4]))
     if phase is None and problem.tolerances.assembly.phase == "fixed":
         phase = _nominal_phase(profile, design, points)
+    s0 = problem.tolerances.seed if seed is None else seed
+    sweep = [assembly.phase_errors(problem.tolerances.assembly, n, s0, P) for P in precisions]
     cb = simulate_cam_builds(sides[0], sides[1], PL[0], PL[2], points, phase,
-                             phase_error=_phase_errors(problem, n, seed))
+                             phase_error=_phase_errors(problem, n, seed), sweep=np.array(sweep) if sweep else None)
     stroke, stroke_r = np.degrees(cb.stroke_left), np.degrees(cb.stroke_right)
     closes = cb.closes & closes_mask(PL) & closes_mask(PR) & valid_stroke_mask(stroke, stroke_r)
     margins = both_sides(judged(problem, objective), PL, PR, stroke, stroke_r, closes)
     builds = Builds(PL, closes, stroke, 1e3 * cb.peak, margins, PR, stroke_r)
-    return CamYield(design, builds, n, int(builds.passed.sum()), (sides[0][0], sides[0][1], sides[1][0], sides[1][1]))
+    swept = {P: 1e3 * cb.peak_sweep[i] for i, P in enumerate(precisions)}
+    return CamYield(design, builds, n, int(builds.passed.sum()), (sides[0][0], sides[0][1], sides[1][0], sides[1][1]),
+                    swept)
 
 
 def _nominal_phase(profile, design, points):

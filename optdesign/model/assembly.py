@@ -17,12 +17,18 @@ Z95 = NormalDist().inv_cdf(0.95)
 UNIFORM_TAIL = 0.45  # 0.95 - 0.5: the p95 of U(0, 1) above its mean
 
 
-def phase_errors(assembly, n: int, seed: int) -> np.ndarray:
-    """Each build's phase error [rad], uniform within +-precision_deg (zeros at 0)."""
-    if assembly.precision_deg <= 0:
+def phase_units(n: int, seed: int) -> np.ndarray:
+    """Each build's phase error in units of P: uniform on [-1, 1], from its own stream."""
+    return np.random.default_rng([seed, PHASE_STREAM]).uniform(-1.0, 1.0, size=n)
+
+
+def phase_errors(assembly, n: int, seed: int, precision_deg: float | None = None) -> np.ndarray:
+    """Each build's phase error [rad], uniform within +-precision_deg (zeros
+    at 0); ``precision_deg`` another P for the same builds (a sweep over P)."""
+    P = assembly.precision_deg if precision_deg is None else precision_deg
+    if P <= 0:
         return np.zeros(n)
-    rng = np.random.default_rng([seed, PHASE_STREAM])
-    return np.radians(assembly.precision_deg) * rng.uniform(-1.0, 1.0, size=n)
+    return np.radians(P) * phase_units(n, seed)
 
 
 def centres(phase: str, best, nominal, error):

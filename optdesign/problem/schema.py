@@ -189,6 +189,16 @@ class Cam(Strict):
             "1.0 costs 0.9% of peak and shrinks that part's bulge from 0.59 to 0.06 mm"
         ),
     )
+    max_wrap_turns: float = Field(
+        1.0, gt=0, le=3,
+        description=("each strand's wrap on its roller from its anchor, at most this many turns [-]: a "
+                     "longer wrap would stack the string on itself, which the model does not hold"),
+    )
+    axle_wall: float = Field(
+        0.2, ge=0, le=2,
+        description=("wall the profile keeps around its axle [mm]: the least distance from the axis is at "
+                     "least loads.losses.axle_radius + this, and at least manufacturing.r1_min"),
+    )
     march_steps: int = Field(360, ge=MARCH_STEPS.lower, le=MARCH_STEPS.upper, description="steps of the article's march (baseline)")
     waveform_tolerance_deg: float = Field(
         1.0, gt=0, le=WAVEFORM_TOLERANCE_MAX_DEG,

@@ -9,7 +9,7 @@ from ..cam.smoothing import certify
 from ..codesign import CodesignResult, Route
 from ..design.yield_ import part_errors
 from ..errors import SolveFailed
-from .cam_report import outline, write_dxf, write_svg
+from .cam_report import marks, outline, write_dxf, write_svg
 from .style import new_figure, pdf_pages, save
 
 
@@ -46,7 +46,8 @@ def write_codesign(result: CodesignResult, out) -> dict:
     if not cert.convex:
         raise SolveFailed(f"{result.problem.name}: the co-design's profile failed its convexity certificate; nothing written")
     out.write_csv("profile.csv", {"x_mm": x, "y_mm": y}, fmt="%.9f")
-    write_dxf(out.path("profile.dxf"), x, y)
+    write_dxf(out.path("profile.dxf"), x, y,
+              marks(result.codesign.profile, simulate_cam(result.codesign.profile, result.codesign.design, 720)))
     write_svg(out.path("profile.svg"), x, y)
     sx, sy = _outline(result.sequential)
     out.write_csv("sequential/profile.csv", {"x_mm": sx, "y_mm": sy}, fmt="%.9f")
@@ -54,8 +55,26 @@ def write_codesign(result: CodesignResult, out) -> dict:
     out.write_json("codesign.json", rec)
     with pdf_pages(out.path("codesign.pdf")) as pages:
         _distributions(pages, result)
+        _precision(pages, result)
         _scatter(pages, result)
     return rec
+
+
+def _precision(pages, result):
+    """p95 and yield of each route against the assembly precision P (the same builds at every P)."""
+    fig, (a1, a2) = new_figure(1, 2)
+    for r in _routes(result):
+        sw = r.mc.precision_sweep()
+        P = [s["precision_deg"] for s in sw]
+        a1.plot(P, [s["p95_um"] for s in sw], "o-", label=r.name)
+        a2.plot(P, [100 * s["yield"] for s in sw], "o-", label=r.name)
+    a1.set_xlabel("assembly precision P, phase within ±P [deg]")
+    a1.set_ylabel("p95 peak stuck/slack [µm]")
+    a2.set_xlabel("assembly precision P, phase within ±P [deg]")
+    a2.set_ylabel("yield [%] (no judged rule reads the phase)")
+    a1.legend(fontsize=7)
+    fig.suptitle(f"{result.problem.name}: how carefully to assemble (cam Monte Carlo, the same builds at each P)")
+    save(pages, fig)
 
 
 def _routes(result):

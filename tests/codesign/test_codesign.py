@@ -46,3 +46,29 @@ def test_profile_check_on_the_fine_grid_catches_a_dip_between_coarse_samples():
     coarse = np.linspace(0, 2 * np.pi, PROFILE_SAMPLES, endpoint=False)
     assert np.min(ripple.at(coarse).h + ripple.at(coarse).d2h) > 1.19
     assert not profile_holds(pr, ripple, design)
+
+
+@pytest.mark.parametrize("tol, field", [({"assembly": "fixed"}, "tolerances.assembly.phase: fixed"),
+                                        ({"cam_form": 0.005}, "tolerances.cam_form: 0.005 mm")])
+def test_codesign_refuses_what_its_nlp_does_not_model_in_one_line(tol, field):
+    from optdesign.errors import UserError
+
+    pr = load_problem(PROBLEMS / "ye2023.yaml", {})
+    pr = pr.model_copy(update={"tolerances": pr.tolerances.model_validate({**pr.tolerances.model_dump(by_alias=True),
+                                                                            **tol})})
+    with pytest.raises(UserError) as e:
+        codesign(pr, ROBUST, article=False)
+    assert str(e.value).startswith(field) and "\n" not in str(e.value)
+
+
+def test_profile_check_holds_the_axle_clearance():
+    # a profile whose least distance from the axis is below max(axle radius + wall, r1_min) fails the check
+    from optdesign.cam.run import axle_min
+    from optdesign.codesign.nlp import profile_holds
+    from optdesign.geometry.support import FourierSupport
+
+    pr = load_problem(PROBLEMS / "ye2023.yaml", {})
+    assert axle_min(pr) == pytest.approx(max(0.5 + 0.2, 0.8))
+    design = Design(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)
+    assert profile_holds(pr, FourierSupport.circle(0.81, 6), design)
+    assert not profile_holds(pr, FourierSupport.circle(0.79, 6), design)
