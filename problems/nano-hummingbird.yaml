@@ -50,6 +50,9 @@ tolerances:                # assumption: none published; a 19 g production vehic
   samples: 20000
   seed: 0
   yield: 0.95              # assumption
+  assembly:                # model notes section 8
+    phase: adjusted        # each build re-phased to its best phase by hand
+    precision_deg: 1.0     # assumption: a production vehicle is phased on a jig, but by hand: 1 deg, as ye2023
 plots:
   - [r1, r3]
   - [r0, r1]

@@ -49,6 +49,9 @@ tolerances:                # assumption: none published; a laboratory prototype 
   samples: 20000
   seed: 0
   yield: 0.95              # assumption
+  assembly:                # model notes section 8
+    phase: adjusted        # each build re-phased to its best phase by hand
+    precision_deg: 1.0     # assumption: a hand-assembled laboratory prototype, as ye2023
 plots:
   - [r1, r3]
   - [r0, r1]

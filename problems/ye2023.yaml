@@ -52,6 +52,8 @@ cam:
   harmonics: 6
   stroke_tolerance_deg: 0.5
   march_steps: 360
+  max_wrap_turns: 1        # assumption: a strand wound more than a turn stacks on itself (not modelled)
+  axle_wall: 0.2           # assumption: wall round the 0.5 mm axle (loads.losses.axle_radius); r1_min 0.8 governs
 solver:
   starts: 8
   seed: 0
@@ -62,11 +64,14 @@ tolerances:                # assumption: +-0.005 mm, uniform, for small machined
   r1: 0.005                # assumption: turned roller
   r3: 0.005                # assumption: bearing bore/outer radius
   d: 0.005                 # assumption: bored roller-axle position in the frame
-  L: 0.005                 # assumption: string cut and knotted to length; only closure depends on L
+  L: 0.05                  # assumption: a string cut and knotted on a jig to +-0.05 mm; the re-phasing takes up its phase, not where a cam works
   distribution: uniform    # assumption: machined parts inside a +-t band, none favoured
   samples: 20000           # Wilson 95 % half-width ~0.3 % at 95 % yield
   seed: 0
   yield: 0.95              # assumption: a designer's usual target
+  assembly:                # model notes section 8; the article blames its phase error on manual installation (Section 6)
+    phase: adjusted        # each build re-phased to its best phase by hand
+    precision_deg: 1.0     # assumption: a hand sets the phase of a 22 mm drive to about 1 deg (issue 26), not 0.1
 plots:
   - [r1, r3]
   - [r0, r1]
