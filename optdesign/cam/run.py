@@ -56,6 +56,11 @@ def axle_min(problem: Problem) -> float:
     return max(problem.loads.losses.axle_radius + problem.cam.axle_wall, problem.manufacturing.r1_min)
 
 
+def least_axis_distance(profile: FourierSupport) -> float:
+    """The profile's least distance from its axis [mm]: its least support value (7200 normal angles)."""
+    return float(np.min(profile.h(np.linspace(0, 2 * np.pi, 7200, endpoint=False))))
+
+
 @dataclass
 class CamOutcome:
     design: Design  # with r3 = 0 under --point-bearing

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..cam.run import axle_min, cam_spec
+from ..cam.run import axle_min, cam_spec, least_axis_distance
 from ..cam.simulate import best_length, simulate_cam
 from ..cam.transcription import synthesise
 from ..design.optimize import design_search
@@ -75,10 +75,10 @@ def wound(problem: Problem, profile: FourierSupport, k) -> dict:
     simulation): each strand's largest wrap from its anchor [turns], and the
     profile's least distance from the axis [mm] against what it must clear."""
     th, pe, pc = k.taut_left
-    phi = np.linspace(0, 2 * np.pi, 7200, endpoint=False)
     return {"max_wrap_turns": float(np.max(np.maximum(th - pe, th - pc)) / (2 * np.pi)),
             "min_wrap_turns": float(np.min(np.minimum(th - pe, th - pc)) / (2 * np.pi)),
-            "least_axis_distance_mm": float(np.min(profile.h(phi))), "axle_min_mm": axle_min(problem)}
+            "least_axis_distance_mm": least_axis_distance(profile),
+            "axle_min_mm": axle_min(problem)}
 
 
 # The co-design NLP converges in 110-600 iterations on ye2023 and

@@ -3,7 +3,7 @@
 import ezdxf
 import numpy as np
 
-from ..cam.run import CamOutcome
+from ..cam.run import CamOutcome, least_axis_distance
 from ..cam.smoothing import certify
 from ..errors import SolveFailed
 from ..geometry.support import FourierSupport
@@ -18,6 +18,11 @@ def outline(profile: FourierSupport, pose: float, n: int = OUTLINE_POINTS):
     x, y = profile.point(phi)
     c, s = np.cos(pose), np.sin(pose)
     return c * x - s * y, s * x + c * y
+
+
+# The NLPs hold the axle's clearance at their sampled normal angles; between
+# them a 6-harmonic profile dips by about h'' dphi^2 / 8, a few nm at 720 angles.
+AXLE_SLACK = 1e-5  # mm
 
 
 def marks(profile: FourierSupport, k) -> dict:
@@ -93,6 +98,7 @@ def summary(o: CamOutcome, method: str, which: str, cert) -> dict:
         "peak_ratio_to_circle": k.stuck_slack_peak / o.circle.stuck_slack_peak,
         "string_length_mm": {"circle": o.circle.L, "march": o.march.L, "transcription": o.transcription.L},
         "min_radius_of_curvature_mm": float(np.min(o.profile(method).radius_of_curvature(phi))),
+        "least_axis_distance_mm": least_axis_distance(o.profile(method)), "axle_min_mm": o.spec.axle_min,
         "certificate": cert.as_dict(),
         "nodes": o.spec.nodes,
         "harmonics": o.spec.harmonics,
@@ -133,6 +139,11 @@ def write_cam(out, o: CamOutcome, method: str, which: str, title: str) -> dict:
         raise SolveFailed(f"{title}: {o.march_failure}; nothing written")
     if not cert.convex:
         raise SolveFailed(f"{title}: the {method} profile failed its convexity certificate; nothing written")
+    least = least_axis_distance(o.profile(method))
+    if least < o.spec.axle_min - AXLE_SLACK:
+        raise SolveFailed(f"{title}: the {method} profile comes {least:.4g} mm from its axis, inside the "
+                          f"{o.spec.axle_min:.4g} mm it must clear (axle radius + cam.axle_wall, "
+                          "manufacturing.r1_min); nothing written")
     out.write_csv("profile.csv", {"x_mm": x, "y_mm": y}, fmt="%.9f")
     write_dxf(out.path("profile.dxf"), x, y, marks(o.profile(method), o.kinematics(method)))
     write_svg(out.path("profile.svg"), x, y)

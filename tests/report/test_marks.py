@@ -35,3 +35,18 @@ def test_anchor_is_the_first_outline_point_and_the_spar_sweeps_the_stroke_about_
     (line,) = doc.modelspace().query("LINE")
     assert pt.dxf.layer == "ANCHOR" and line.dxf.layer == "SPAR"
     assert tuple(pt.dxf.location)[:2] == pytest.approx(m["ANCHOR"], abs=1e-12)
+
+
+def test_a_cam_inside_its_axle_is_not_exported():
+    from types import SimpleNamespace
+
+    from optdesign.errors import SolveFailed
+    from optdesign.report.cam_report import write_cam
+
+    prof = FourierSupport(A, B)
+    k = simulate_cam(prof, Design(**TABLE2), 360)
+    least = float(np.min(prof.h(np.linspace(0, 2 * np.pi, 7200, endpoint=False))))
+    spec = SimpleNamespace(min_radius_of_curvature=0.3, axle_min=least + 0.01)
+    o = SimpleNamespace(profile=lambda m: prof, kinematics=lambda m: k, spec=spec, march_failure=None)
+    with pytest.raises(SolveFailed, match="mm from its axis, inside the"):
+        write_cam(None, o, "transcription", "t", "t")  # raises before it writes anything
