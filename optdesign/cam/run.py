@@ -150,6 +150,6 @@ def march_cam(design: Design, steps: int, spec: CamSpec) -> tuple[FourierSupport
 
 def _judge(problem, name, profile, design, assemble) -> CamKinematics:
     try:
-        return simulate_cam(profile, design, assemble=assemble)
+        return simulate_cam(profile, design, assemble=assemble, max_wrap=2 * np.pi * problem.cam.max_wrap_turns)
     except ValueError as exc:
         raise SolveFailed(f"{problem.name}: the forward simulator cannot run the {name} profile: {exc}") from None

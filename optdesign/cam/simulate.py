@@ -166,19 +166,20 @@ def _best_offset(m, w):
 
 def simulate_cam(profile: FourierSupport, design: Design, points: int = 3600,
                  assemble: bool = False, right_profile: FourierSupport | None = None,
-                 right_design: Design | None = None, phase: float | None = None) -> CamKinematics:
+                 right_design: Design | None = None, phase: float | None = None,
+                 max_wrap: float | None = None) -> CamKinematics:
     """Both rollers, the left carrying ``profile`` (roller frame, E at normal angle 0).
 
     ``right_profile``/``right_design``: the right roller's own part (a built
     copy: its profile, its d and string L; the bearing's r0, r3 are
     ``design``'s); default the point-symmetric twin. The phase offset is the
     best one, or the one that holds the pair sum ``phase`` (a fixed
-    assembly: CamKinematics.phase of the nominal build). ``assemble``: also choose the
-    common string length of twins (best_length), which sets where on the
-    profile the strings work."""
+    assembly: CamKinematics.phase of the nominal build). ``assemble``: also
+    choose the common string length of twins (best_length, within
+    ``max_wrap``), which sets where on the profile the strings work."""
     if points % 2:
         raise ValueError("points must be even (the right roller is read half a turn later)")
-    L = best_length(profile, design) if assemble else design.L
+    L = best_length(profile, design, max_wrap) if assemble else design.L
     rprof = profile if right_profile is None else right_profile
     rd = design.with_(L=L) if right_design is None else right_design
     return _simulate(profile, design, points, L, rprof, rd.d, rd.L, phase)
@@ -189,13 +190,20 @@ COARSE_POINTS = 120
 BRACKET_STEP = 0.05  # of half a roller turn of string: the first step of the bracket
 
 
-def best_length(profile: FourierSupport, design: Design) -> float:
+def max_wrap_of(taut) -> float:
+    """The largest wrap of either strand from its anchor E over the turn [rad]
+    (taut: [theta; psi_e; psi_c]); the NLPs' ``wrap`` rows hold the same."""
+    return float(np.max(np.maximum(taut[0] - taut[1], taut[0] - taut[2])))
+
+
+def best_length(profile: FourierSupport, design: Design, max_wrap: float | None = None) -> float:
     """The string length of the best assembly (smallest peak stuck/slack at
     360 crank angles). A coarse look (COARSE lengths over half a roller turn
     of string each way, at COARSE_POINTS crank angles) picks the valley;
     from its best length, a downhill walk by growing steps brackets the
     minimum, and Brent's method closes in. A string too short to close
-    counts as an infinite peak."""
+    counts as an infinite peak. ``max_wrap`` [rad]: a length whose strand
+    wraps more is shortened (within_wrap)."""
     from scipy.optimize import minimize_scalar  # heavy (1-2 s): imported where used, so the CLI starts fast
     solved = {}  # L -> the left roller's taut state at 360 points: Newton's start at the next L
 
@@ -229,7 +237,35 @@ def best_length(profile: FourierSupport, design: Design) -> float:
     lo, hi = max(min(a, c), floor + 1e-9), max(a, c)  # never below the shortest string that reaches
     # bounded Brent inside the bracket (it needs no strict f(b) < f(a), f(c), which flat ends break)
     res = minimize_scalar(peak, bounds=(lo, hi), method="bounded", options={"xatol": 1e-6, "maxiter": 25})
-    return float(res.x) if res.fun <= fb else float(b)
+    best = float(res.x) if res.fun <= fb else float(b)
+    return best if max_wrap is None else within_wrap(profile, design, best, max_wrap, floor)
+
+
+def within_wrap(profile: FourierSupport, design: Design, L: float, max_wrap: float, floor: float) -> float:
+    """``L`` or, when a strand wraps more than ``max_wrap``, a shorter string:
+    whole turns less (4 pi r of string: the strings work on the same arcs, so
+    the same peak) while every strand stays wound, else the length that puts
+    the largest wrap on the limit (a strand's wrap moves 1 rad per 2 r of string)."""
+    r = float(profile.a[0])
+
+    def wrap(x):
+        return max_wrap_of(_simulate(profile, design, 360, x, mirrored=True).taut_left)
+
+    w = wrap(L)
+    if w <= max_wrap:
+        return L
+    for turns in (1, 2, 3):
+        x = L - turns * 4 * np.pi * r
+        if x <= floor:
+            break
+        k = _simulate(profile, design, 360, x, mirrored=True)
+        low = float(np.min(np.minimum(k.taut_left[0] - k.taut_left[1], k.taut_left[0] - k.taut_left[2])))
+        if max_wrap_of(k.taut_left) <= max_wrap and low >= 0:
+            return float(x)
+    for _ in range(3):  # Newton steps on the nearly linear wrap(L), ending just inside the limit
+        L -= (w - max_wrap) * 2 * r + 1e-9
+        w = wrap(L)
+    return float(L)
 
 
 def _simulate(profile, design, points, L, right_profile=None, right_d=None, right_L=None, phase=None,

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..cam.run import axle_min, cam_spec, least_axis_distance
-from ..cam.simulate import best_length, simulate_cam
+from ..cam.simulate import best_length, max_wrap_of, simulate_cam
 from ..cam.transcription import synthesise
 from ..design.optimize import design_search
 from ..design.robust import robust_search
@@ -75,7 +75,7 @@ def wound(problem: Problem, profile: FourierSupport, k) -> dict:
     simulation): each strand's largest wrap from its anchor [turns], and the
     profile's least distance from the axis [mm] against what it must clear."""
     th, pe, pc = k.taut_left
-    return {"max_wrap_turns": float(np.max(np.maximum(th - pe, th - pc)) / (2 * np.pi)),
+    return {"max_wrap_turns": max_wrap_of(k.taut_left) / (2 * np.pi),
             "min_wrap_turns": float(np.min(np.minimum(th - pe, th - pc)) / (2 * np.pi)),
             "least_axis_distance_mm": least_axis_distance(profile),
             "axle_min_mm": axle_min(problem)}
@@ -97,7 +97,7 @@ def cam_for(problem: Problem, design: Design) -> tuple[Design, FourierSupport]:
     sol = synthesise(design, spec, max_iter=problem.solver.max_iter * 5)
     if not sol.success:
         raise SolveFailed(f"{problem.name}: the cam transcription did not converge (IPOPT {sol.exit_status})")
-    return design.with_(L=best_length(sol.profile, design)), sol.profile
+    return design.with_(L=best_length(sol.profile, design, 2 * np.pi * problem.cam.max_wrap_turns)), sol.profile
 
 
 def better(a: Route, b: Route) -> bool:

@@ -251,7 +251,7 @@ def peak_first_order(problem: Problem, design: Design, kinematics=None) -> dict:
     extremes of S: envelope theorem), under the problem's tolerances.parts,
     for each build's best phase plus its phase error within +-precision_deg
     (model.assembly.p95: the circle's peak grows by 2 r1 |e|). Under
-    assembly.phase = fixed it is still the adjusted figure (``assembly``
+    assembly.phase = fixed it is still the adjusted figure (``phase_modelled``
     says so): the first order does not model the builds' off-centre phase."""
     k = kinematics or simulate(design, JUDGE_POINTS)
     p = design.as_vector()
@@ -275,7 +275,7 @@ def peak_first_order(problem: Problem, design: Design, kinematics=None) -> dict:
     how = problem.tolerances.assembly
     swing = 1e3 * 2.0 * design.r1 * np.radians(how.precision_deg) if how.precision_deg > 0 else 0
     return {"nominal_um": nominal, "sigma_um": sigma, "p95_um": float(assembly.p95(nominal, sigma, swing)),
-            "phase_swing_um": float(swing), "assembly": "adjusted" if how.phase == "fixed" else how.phase,
+            "phase_swing_um": float(swing), "phase_modelled": "adjusted",
             "gradient_um_per_mm": {n: float(v) for n, v in grad.items()},
             "share": {n: (t / total if total > 0 else 0.0) for n, t in terms.items()}}
 

@@ -98,3 +98,16 @@ def test_best_length_by_bracketing_finds_the_fine_scans_length():
     i = int(np.argmin(peaks))
     assert abs(L - Ls[i]) <= Ls[1] - Ls[0]
     assert _simulate(prof, design, 360, L).stuck_slack_peak <= min(peaks) + 1e-9
+
+
+def test_best_length_keeps_the_wrap_limit():
+    from optdesign.cam.simulate import max_wrap_of
+
+    prof, design = FourierSupport(A, B), Design(**TABLE2)
+    L0 = best_length(prof, design)
+    w0 = max_wrap_of(simulate_cam(prof, design.with_(L=L0), 360).taut_left)
+    limit = w0 - 0.3  # rad: the free best length wraps too far
+    L1 = best_length(prof, design, limit)
+    k1 = simulate_cam(prof, design.with_(L=L1), 360)
+    assert max_wrap_of(k1.taut_left) <= limit
+    assert L1 < L0 and k1.stuck_slack_peak >= simulate_cam(prof, design.with_(L=L0), 360).stuck_slack_peak
