@@ -47,7 +47,21 @@ def cam_spec(problem: Problem, design: Design, nodes=None, point_bearing=False, 
     return CamSpec(nodes=N, harmonics=c.harmonics, min_radius_of_curvature=roc, min_radius=rmin,
                    max_radius=rmax, stroke_tolerance=np.radians(c.stroke_tolerance_deg),
                    smoothing=c.smoothing, roundness=c.roundness, point_bearing=point_bearing,
-                   waveform=wave)
+                   waveform=wave, axle_min=axle_min(problem), max_wrap=2 * np.pi * c.max_wrap_turns)
+
+
+def axle_min(problem: Problem) -> float:
+    """The (pitch) profile's least distance from its axis [mm]: the axle's radius
+    (loads.losses.axle_radius) plus cam.axle_wall plus half the line (the part
+    lies t/2 inside the pitch curve), and at least manufacturing.r1_min (which
+    problem.pitch already moved out by t/2)."""
+    wall = problem.loads.losses.axle_radius + problem.cam.axle_wall + 0.5 * problem.string.diameter
+    return max(wall, problem.manufacturing.r1_min)
+
+
+def least_axis_distance(profile: FourierSupport) -> float:
+    """The profile's least distance from its axis [mm]: its least support value (7200 normal angles)."""
+    return float(np.min(profile.h(np.linspace(0, 2 * np.pi, 7200, endpoint=False))))
 
 
 @dataclass
@@ -141,6 +155,6 @@ def march_cam(design: Design, steps: int, spec: CamSpec) -> tuple[FourierSupport
 
 def _judge(problem, name, profile, design, assemble) -> CamKinematics:
     try:
-        return simulate_cam(profile, design, assemble=assemble)
+        return simulate_cam(profile, design, assemble=assemble, max_wrap=2 * np.pi * problem.cam.max_wrap_turns)
     except ValueError as exc:
         raise SolveFailed(f"{problem.name}: the forward simulator cannot run the {name} profile: {exc}") from None

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import NumericalError
 from ..geometry.support import FourierSupport
-from ..model import Design, drive_loop
+from ..model import Design, assembly, drive_loop
 from ..model.kinematics import crank_grid
 from ..model.symbolic import string_needed
 from .closure import bearing_offset, coefficients, node_function
@@ -140,6 +140,12 @@ class CamKinematics:
     def stuck_slack_peak(self) -> float:
         return float(np.max(np.abs(self.stuck_slack)))
 
+    @property
+    def phase(self) -> float:
+        """The assembly's pair sum S0 = theta_L + theta_R where the mismatch is
+        zero (mismatch = S0 - theta_L - theta_R): what a fixed assembly keeps."""
+        return float(self.theta_left[0] + self.flap_left[0] - self.offset)
+
 
 def best_offsets(m, w, iters: int = 64):
     """c minimising max |w (m - c)| along the last axis (a convex function of
@@ -160,21 +166,23 @@ def _best_offset(m, w):
 
 def simulate_cam(profile: FourierSupport, design: Design, points: int = 3600,
                  assemble: bool = False, right_profile: FourierSupport | None = None,
-                 right_design: Design | None = None, offset: float | None = None) -> CamKinematics:
+                 right_design: Design | None = None, phase: float | None = None,
+                 max_wrap: float | None = None) -> CamKinematics:
     """Both rollers, the left carrying ``profile`` (roller frame, E at normal angle 0).
 
     ``right_profile``/``right_design``: the right roller's own part (a built
     copy: its profile, its d and string L; the bearing's r0, r3 are
     ``design``'s); default the point-symmetric twin. The phase offset is the
-    best one, or ``offset`` (a fixed assembly). ``assemble``: also choose the
-    common string length of twins (best_length), which sets where on the
-    profile the strings work."""
+    best one, or the one that holds the pair sum ``phase`` (a fixed
+    assembly: CamKinematics.phase of the nominal build). ``assemble``: also
+    choose the common string length of twins (best_length, within
+    ``max_wrap``), which sets where on the profile the strings work."""
     if points % 2:
         raise ValueError("points must be even (the right roller is read half a turn later)")
-    L = best_length(profile, design) if assemble else design.L
+    L = best_length(profile, design, max_wrap) if assemble else design.L
     rprof = profile if right_profile is None else right_profile
     rd = design.with_(L=L) if right_design is None else right_design
-    return _simulate(profile, design, points, L, rprof, rd.d, rd.L, offset)
+    return _simulate(profile, design, points, L, rprof, rd.d, rd.L, phase)
 
 
 COARSE = 12  # lengths of the coarse look over half a roller turn each way (at COARSE_POINTS)
@@ -182,13 +190,20 @@ COARSE_POINTS = 120
 BRACKET_STEP = 0.05  # of half a roller turn of string: the first step of the bracket
 
 
-def best_length(profile: FourierSupport, design: Design) -> float:
+def max_wrap_of(taut) -> float:
+    """The largest wrap of either strand from its anchor E over the turn [rad]
+    (taut: [theta; psi_e; psi_c]); the NLPs' ``wrap`` rows hold the same."""
+    return float(np.max(np.maximum(taut[0] - taut[1], taut[0] - taut[2])))
+
+
+def best_length(profile: FourierSupport, design: Design, max_wrap: float | None = None) -> float:
     """The string length of the best assembly (smallest peak stuck/slack at
     360 crank angles). A coarse look (COARSE lengths over half a roller turn
     of string each way, at COARSE_POINTS crank angles) picks the valley;
     from its best length, a downhill walk by growing steps brackets the
     minimum, and Brent's method closes in. A string too short to close
-    counts as an infinite peak."""
+    counts as an infinite peak. ``max_wrap`` [rad]: a length whose strand
+    wraps more is shortened (within_wrap)."""
     from scipy.optimize import minimize_scalar  # heavy (1-2 s): imported where used, so the CLI starts fast
     solved = {}  # L -> the left roller's taut state at 360 points: Newton's start at the next L
 
@@ -222,10 +237,38 @@ def best_length(profile: FourierSupport, design: Design) -> float:
     lo, hi = max(min(a, c), floor + 1e-9), max(a, c)  # never below the shortest string that reaches
     # bounded Brent inside the bracket (it needs no strict f(b) < f(a), f(c), which flat ends break)
     res = minimize_scalar(peak, bounds=(lo, hi), method="bounded", options={"xatol": 1e-6, "maxiter": 25})
-    return float(res.x) if res.fun <= fb else float(b)
+    best = float(res.x) if res.fun <= fb else float(b)
+    return best if max_wrap is None else within_wrap(profile, design, best, max_wrap, floor)
 
 
-def _simulate(profile, design, points, L, right_profile=None, right_d=None, right_L=None, offset=None,
+def within_wrap(profile: FourierSupport, design: Design, L: float, max_wrap: float, floor: float) -> float:
+    """``L`` or, when a strand wraps more than ``max_wrap``, a shorter string:
+    whole turns less (4 pi r of string: the strings work on the same arcs, so
+    the same peak) while every strand stays wound, else the length that puts
+    the largest wrap on the limit (a strand's wrap moves 1 rad per 2 r of string)."""
+    r = float(profile.a[0])
+
+    def wrap(x):
+        return max_wrap_of(_simulate(profile, design, 360, x, mirrored=True).taut_left)
+
+    w = wrap(L)
+    if w <= max_wrap:
+        return L
+    for turns in (1, 2, 3):
+        x = L - turns * 4 * np.pi * r
+        if x <= floor:
+            break
+        k = _simulate(profile, design, 360, x, mirrored=True)
+        low = float(np.min(np.minimum(k.taut_left[0] - k.taut_left[1], k.taut_left[0] - k.taut_left[2])))
+        if max_wrap_of(k.taut_left) <= max_wrap and low >= 0:
+            return float(x)
+    for _ in range(3):  # Newton steps on the nearly linear wrap(L), ending just inside the limit
+        L -= (w - max_wrap) * 2 * r + 1e-9
+        w = wrap(L)
+    return float(L)
+
+
+def _simulate(profile, design, points, L, right_profile=None, right_d=None, right_L=None, phase=None,
               mirrored=False, warm=None):
     """Both rollers solved on their own parts; ``mirrored`` (a twin only, for
     best_length's search): the right roller from the left by point symmetry,
@@ -246,10 +289,11 @@ def _simulate(profile, design, points, L, right_profile=None, right_d=None, righ
         xr = solve_taut(rprof, alpha, "right", r0, r3, rd, rL)
         arm_r = arms(rprof, xr, "right", alpha, r0, r3, rd, rL)
     th_l, th_r = xl[0], xr[0]
-    flap_l = -(th_l - 0.5 * (th_l.max() + th_l.min()))
+    mid = 0.5 * (th_l.max() + th_l.min())
+    flap_l = -(th_l - mid)
     raw = flap_l - th_r
     w = 0.5 * (arm_l + arm_r)
-    c = _best_offset(raw, w) if offset is None else offset
+    c = _best_offset(raw, w) if phase is None else mid - phase
     mismatch = raw - c
     flap_r = th_r + c
     hi_l, lo_l = parabolic_extreme(th_l, np.argmax), parabolic_extreme(-th_l, np.argmax)
@@ -361,18 +405,25 @@ class CamBuilds:
     stroke_right: np.ndarray
     peak: np.ndarray  # peak stuck/slack [mm]
     closes: np.ndarray  # bool
+    peak_sweep: np.ndarray | None = None  # (m, n): the peak under each row of a sweep's phase errors [mm]
 
 
-def simulate_cam_builds(left: tuple, right: tuple, r0, r3, points: int = 360, offset: float | None = None,
-                        chunk: int = 18_000) -> CamBuilds:
+def simulate_cam_builds(left: tuple, right: tuple, r0, r3, points: int = 360, phase: float | None = None,
+                        chunk: int = 18_000, phase_error: np.ndarray | None = None,
+                        sweep: np.ndarray | None = None) -> CamBuilds:
     """simulate_cam's figures for n builds, vectorised over builds x crank
     angles. left, right: (A, B, d, L) of each side, A and B (K+1, n) the
     profiles' support coefficients (b[0] = 0), d and L (n,); r0, r3 (n,): the
-    bearing. ``offset``: the phase of a fixed assembly (None: each build's best)."""
+    bearing. ``phase``: the pair sum S0 a fixed assembly holds (the nominal
+    build's CamKinematics.phase; None: each build's best); ``phase_error``
+    (n,): each build's error of it [rad] (model.assembly.centres); ``sweep``
+    (m, n): other phase errors of the same builds, whose peaks go to peak_sweep."""
     alpha = crank_grid(points)
     n = left[0].shape[1]
     r0, r3 = np.broadcast_to(np.asarray(r0, float), (n,)), np.broadcast_to(np.asarray(r3, float), (n,))
     out = CamBuilds(*(np.full(n, np.nan) for _ in range(3)), np.zeros(n, bool))
+    if sweep is not None:
+        out.peak_sweep = np.full(np.shape(sweep), np.nan)
     per = max(1, chunk // points)
     start = {}  # every build starts from the mean build's taut angles (a few Newton steps away)
     for side, (A, Bc, d, L) in (("left", left), ("right", right)):
@@ -399,11 +450,22 @@ def simulate_cam_builds(left: tuple, right: tuple, r0, r3, points: int = 360, of
             th[side] = x[0].reshape(j.size, points)
             w[side] = arm.reshape(j.size, points)
         th_l, th_r = th["left"], th["right"]
-        flap_l = -(th_l - 0.5 * (th_l.max(axis=1) + th_l.min(axis=1))[:, None])
-        raw = flap_l - th_r
+        mid = 0.5 * (th_l.max(axis=1) + th_l.min(axis=1))
+        raw = -(th_l - mid[:, None]) - th_r
         ww = 0.5 * (w["left"] + w["right"])
-        c = best_offsets(raw, ww) if offset is None else np.full(j.size, offset)
-        peak = np.max(np.abs(ww * (raw - c[:, None])), axis=1)
+        best = best_offsets(raw, ww) if phase is None else None
+
+        def peak_at(err, j=j, best=best, mid=mid, raw=raw, ww=ww):  # mismatch = S0 - S: offset c = mid - S0
+            c = best
+            if phase is not None or err is not None:
+                S0 = assembly.centres("adjusted" if phase is None else "fixed", None if best is None else mid - best,
+                                      phase, 0.0 if err is None else err[j])
+                c = mid - S0
+            return np.max(np.abs(ww * (raw - c[:, None])), axis=1)
+
+        peak = peak_at(phase_error)
+        for row, err in enumerate([] if sweep is None else sweep):
+            out.peak_sweep[row, j] = np.where(ok, peak_at(err), np.nan)
         sl = parabolic_extremes(th_l, np.argmax) + parabolic_extremes(-th_l, np.argmax)
         sr = parabolic_extremes(th_r, np.argmax) + parabolic_extremes(-th_r, np.argmax)
         for name, v in (("stroke_left", sl), ("stroke_right", sr), ("peak", peak)):

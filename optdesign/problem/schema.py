@@ -281,6 +281,16 @@ class Cam(Strict):
             "1.0 costs 0.9% of peak and shrinks that part's bulge from 0.59 to 0.06 mm"
         ),
     )
+    max_wrap_turns: float = Field(
+        1.0, gt=0, le=3,
+        description=("each strand's wrap on its roller from its anchor, at most this many turns [-]: a "
+                     "longer wrap would stack the string on itself, which the model does not hold"),
+    )
+    axle_wall: float = Field(
+        0.2, ge=0, le=2,
+        description=("wall the profile keeps around its axle [mm]: the least distance from the axis is at "
+                     "least loads.losses.axle_radius + this, and at least manufacturing.r1_min"),
+    )
     march_steps: int = Field(360, ge=MARCH_STEPS.lower, le=MARCH_STEPS.upper, description="steps of the article's march (baseline)")
     waveform_tolerance_deg: float = Field(
         1.0, gt=0, le=WAVEFORM_TOLERANCE_MAX_DEG,
@@ -380,6 +390,21 @@ class Loads(Strict):
     motor: MotorBlock = MotorBlock()
     operating: Operating = Operating()
 
+class Assembly(Strict):
+    """The phase a person sets between the two rollers: each build's best or the nominal one, within +-P."""
+
+    phase: Literal["adjusted", "fixed"] = Field(
+        "adjusted",
+        description=("adjusted: each build is re-phased to its best phase (its strings' lengths taken up); "
+                     "fixed: the nominal phase and string lengths stay, no build is re-centred"),
+    )
+    precision_deg: float = Field(
+        0.0, ge=0, le=10,
+        description=("P: the phase set by hand lands uniformly within +-P of the aimed one [deg]; "
+                     "0 is perfect adjustment"),
+    )
+
+
 class Tolerances(Strict):
     """Manufacturing tolerances of the built parts: Monte Carlo yield and the robust search."""
 
@@ -404,11 +429,17 @@ class Tolerances(Strict):
         description=("independent: the bearing (r0, r3) is one part, each roller draws its own r1 and d, each "
                      "string its own L; shared: one error per dimension for both sides (the older model)"),
     )
-    assembly: Literal["adjusted", "fixed"] = Field(
-        "adjusted",
-        description=("adjusted: a tensioner re-centres each build (its best assembly); fixed: the nominal "
-                     "string lengths and phase stay, so an off-centre mismatch counts"),
+    assembly: Assembly = Field(
+        Assembly(),
+        description=("how each build's rollers are phased (model notes, section 8); the plain forms "
+                     "'adjusted' and 'fixed' read as {phase: adjusted or fixed, precision_deg: 0}"),
     )
+
+    @field_validator("assembly", mode="before")
+    @classmethod
+    def _plain_assembly(cls, v):
+        return {"phase": v} if isinstance(v, str) else v
+
     cam_form: float = Field(
         0.0, ge=0, le=0.5,
         description=("a cam's form error: each roller's profile gets random harmonics 2..cam_form_harmonics "

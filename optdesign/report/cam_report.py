@@ -3,7 +3,7 @@
 import ezdxf
 import numpy as np
 
-from ..cam.run import CamOutcome
+from ..cam.run import CamOutcome, least_axis_distance
 from ..cam.smoothing import certify
 from ..errors import SolveFailed
 from ..geometry.support import FourierSupport
@@ -20,6 +20,26 @@ def outline(profile: FourierSupport, pose: float, n: int = OUTLINE_POINTS):
     return c * x - s * y, s * x + c * y
 
 
+# The NLPs hold the axle's clearance at their sampled normal angles; between
+# them a 6-harmonic profile dips by about h'' dphi^2 / 8, a few nm at 720 angles.
+AXLE_SLACK = 1e-5  # mm
+
+
+def marks(profile: FourierSupport, k) -> dict:
+    """Where to fix the string and the spar on an outline at its crank-0 pose
+    (``k``: the cam's CamKinematics): the anchor E (normal angle 0, the
+    outline's first point, so profile.csv's first row) and the spar's line from
+    the axis, at the angle it has at crank 0 (pi at mid-stroke, turning with
+    the roller), three mean radii long."""
+    pose = float(k.theta_left[0])
+    ex, ey = profile.point(0.0)
+    c, s = np.cos(pose), np.sin(pose)
+    spar = np.pi - float(k.flap_left[0])
+    r = 3.0 * float(profile.a[0])
+    return {"ANCHOR": (float(c * ex - s * ey), float(s * ex + c * ey)),
+            "SPAR": ((0.0, 0.0), (r * np.cos(spar), r * np.sin(spar)))}
+
+
 def part_and_pitch(profile: FourierSupport, pose: float, string_diameter: float):
     """(x, y) of the part outline to machine, the pitch curve (the string's
     centre line) offset inward by t/2, and (x, y) of the pitch curve (None at t = 0)."""
@@ -33,20 +53,22 @@ def certify_part(part, min_radius_of_curvature_pitch: float, string_diameter: fl
     return certify(*part, (min_radius_of_curvature_pitch - 0.5 * string_diameter) * (1 - 1e-3))
 
 
-def write_profile(out, part, pitch=None, prefix: str = "") -> None:
+def write_profile(out, part, pitch=None, prefix: str = "", marks: dict | None = None) -> None:
     """profile.csv/.dxf/.svg: the part outline; beside it, when the line has a
-    diameter, the pitch curve (columns pitch_x_mm, pitch_y_mm; layer PITCH)."""
+    diameter, the pitch curve (columns pitch_x_mm, pitch_y_mm; layer PITCH);
+    ``marks`` (cam_report.marks): the string's anchor and the spar in the DXF."""
     cols = {"x_mm": part[0], "y_mm": part[1]}
     if pitch is not None:
         cols.update({"pitch_x_mm": pitch[0], "pitch_y_mm": pitch[1]})
     out.write_csv(f"{prefix}profile.csv", cols, fmt="%.9f")
-    write_dxf(out.path(f"{prefix}profile.dxf"), *part, pitch)
+    write_dxf(out.path(f"{prefix}profile.dxf"), *part, pitch, marks)
     write_svg(out.path(f"{prefix}profile.svg"), *part, pitch)
 
 
-def write_dxf(path, x, y, pitch=None) -> None:
+def write_dxf(path, x, y, pitch=None, marks: dict | None = None) -> None:
     """One closed LWPOLYLINE, R2000, mm (with a pitch curve: the part on layer
-    PART, the pitch curve on PITCH). Dates, GUIDs and ezdxf's marker are its
+    PART, the pitch curve on PITCH); ``marks``: a POINT on layer ANCHOR and a
+    LINE on layer SPAR. Dates, GUIDs and ezdxf's marker are its
     fixed ones, so the same outline always gives the same bytes."""
     before = ezdxf.options.write_fixed_meta_data_for_testing
     ezdxf.options.write_fixed_meta_data_for_testing = True
@@ -61,6 +83,11 @@ def write_dxf(path, x, y, pitch=None) -> None:
             for layer, (px, py) in (("PART", (x, y)), ("PITCH", pitch)):
                 doc.layers.add(layer)
                 msp.add_lwpolyline(list(zip(map(float, px), map(float, py))), close=True, dxfattribs={"layer": layer})
+        if marks:
+            for layer in ("ANCHOR", "SPAR"):
+                doc.layers.add(layer)
+            msp.add_point(marks["ANCHOR"], dxfattribs={"layer": "ANCHOR"})
+            msp.add_line(*marks["SPAR"], dxfattribs={"layer": "SPAR"})
         doc.saveas(path)
     finally:
         ezdxf.options.write_fixed_meta_data_for_testing = before
@@ -113,6 +140,7 @@ def summary(o: CamOutcome, method: str, which: str, cert) -> dict:
         "peak_ratio_to_circle": k.stuck_slack_peak / o.circle.stuck_slack_peak,
         "string_length_mm": {"circle": o.circle.L, "march": o.march.L, "transcription": o.transcription.L},
         "min_radius_of_curvature_mm": float(np.min(o.profile(method).radius_of_curvature(phi))) - 0.5 * t,  # the part's
+        "least_axis_distance_mm": least_axis_distance(o.profile(method)), "axle_min_mm": o.spec.axle_min,
         "certificate": cert.as_dict(),
         "nodes": o.spec.nodes,
         "harmonics": o.spec.harmonics,
@@ -156,7 +184,12 @@ def write_cam(out, o: CamOutcome, method: str, which: str, title: str) -> dict:
         raise SolveFailed(f"{title}: {o.march_failure}; nothing written")
     if not cert.convex:
         raise SolveFailed(f"{title}: the {method} profile failed its convexity certificate; nothing written")
-    write_profile(out, (x, y), pitch)
+    least = least_axis_distance(o.profile(method))
+    if least < o.spec.axle_min - AXLE_SLACK:
+        raise SolveFailed(f"{title}: the {method} profile comes {least:.4g} mm from its axis, inside the "
+                          f"{o.spec.axle_min:.4g} mm it must clear (axle radius + cam.axle_wall, "
+                          "manufacturing.r1_min); nothing written")
+    write_profile(out, (x, y), pitch, marks=marks(o.profile(method), o.kinematics(method)))
     rec = summary(o, method, which, cert)
     out.write_json("summary.json", rec)
     with pdf_pages(out.path("cam.pdf")) as pages:

@@ -8,7 +8,7 @@ from ..cam.simulate import simulate_cam
 from ..codesign import CodesignResult, Route
 from ..design.yield_ import part_errors
 from ..errors import SolveFailed
-from .cam_report import certify_part, part_and_pitch, write_profile
+from .cam_report import certify_part, marks, part_and_pitch, write_profile
 from .style import new_figure, pdf_pages, save
 
 
@@ -30,7 +30,8 @@ def record(result: CodesignResult) -> dict:
         "two_bodies": result.two_bodies,
         "nlp": {k: v for k, v in result.nlp.items() if k != "time_s"},  # no clocks: two runs, the same bytes
         "judged_by": (f"cam Monte Carlo: {result.codesign.mc.samples} builds, forward simulator at 360 crank angles, "
-                      f"parts {tol.parts}, assembly {tol.assembly}, {tol.distribution} errors"),
+                      f"parts {tol.parts}, assembly {tol.assembly.phase} within +-{tol.assembly.precision_deg:g} deg, "
+                      f"{tol.distribution} errors"),
         "tolerances": tol.model_dump(by_alias=True),
         "sequential": result.sequential.record(),
         "article": result.article.record() if result.article else None,
@@ -45,7 +46,8 @@ def write_codesign(result: CodesignResult, out) -> dict:
     cert = certify_part(part, result.problem.manufacturing.min_radius_of_curvature, t)
     if not cert.convex:
         raise SolveFailed(f"{result.problem.name}: the co-design's profile failed its convexity certificate; nothing written")
-    write_profile(out, part, pitch)
+    write_profile(out, part, pitch, marks=marks(result.codesign.profile,
+                                                simulate_cam(result.codesign.profile, result.codesign.design, 720)))
     (sx, sy), spitch = _outline(result.sequential, t)
     seq = {"x_mm": sx, "y_mm": sy, **({"pitch_x_mm": spitch[0], "pitch_y_mm": spitch[1]} if spitch else {})}
     out.write_csv("sequential/profile.csv", seq, fmt="%.9f")
@@ -53,8 +55,26 @@ def write_codesign(result: CodesignResult, out) -> dict:
     out.write_json("codesign.json", rec)
     with pdf_pages(out.path("codesign.pdf")) as pages:
         _distributions(pages, result)
+        _precision(pages, result)
         _scatter(pages, result)
     return rec
+
+
+def _precision(pages, result):
+    """p95 and yield of each route against the assembly precision P (the same builds at every P)."""
+    fig, (a1, a2) = new_figure(1, 2)
+    for r in _routes(result):
+        sw = r.mc.precision_sweep()
+        P = [s["precision_deg"] for s in sw]
+        a1.plot(P, [s["p95_um"] for s in sw], "o-", label=r.name)
+        a2.plot(P, [100 * s["yield"] for s in sw], "o-", label=r.name)
+    a1.set_xlabel("assembly precision P, phase within ±P [deg]")
+    a1.set_ylabel("p95 peak stuck/slack [µm]")
+    a2.set_xlabel("assembly precision P, phase within ±P [deg]")
+    a2.set_ylabel("yield [%] (no judged rule reads the phase)")
+    a1.legend(fontsize=7)
+    fig.suptitle(f"{result.problem.name}: how carefully to assemble (cam Monte Carlo, the same builds at each P)")
+    save(pages, fig)
 
 
 def _routes(result):
