@@ -1,17 +1,31 @@
 # `make optimize`, `make test` and `make quick` are all the set-up a fresh
-# machine needs: each (re)builds .venv/ from pyproject.toml when it is missing
-# or older.
+# machine needs: each (re)builds .venv/ from requirements.lock (the pinned
+# versions the committed results were made with) when it is missing or older.
+# `make lock` refreshes the lock from pyproject.toml's ranges.
 PYTHON ?= python3
 VENV := .venv
 STAMP := $(VENV)/.installed
 BIN := $(VENV)/bin
 
-.PHONY: optimize test quick benchmark clean-venv schema mutants
+.PHONY: optimize test quick benchmark clean-venv schema mutants lock
 
-$(STAMP): pyproject.toml
+PIP := $(BIN)/python -m pip install --quiet --disable-pip-version-check
+
+$(STAMP): requirements.lock pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[test]'
+	$(PIP) -r requirements.lock
+	$(PIP) --no-deps -e .
 	touch $@
+
+# requirements.lock: the runtime and test dependencies, pinned (pip-tools).
+# Pins already in the lock are kept; `make lock UPGRADE=--upgrade` moves each
+# to the newest version pyproject.toml's ranges allow (then regenerate results/).
+UPGRADE ?=
+lock:
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(PIP) 'pip-tools>=7.4,<8'
+	$(BIN)/pip-compile --quiet --strip-extras --no-emit-index-url --no-emit-find-links --extra test \
+		$(UPGRADE) --output-file requirements.lock pyproject.toml
 
 # One worker per problem, up to twice the cores: with three problems on two
 # cores the default (min(cores, problems)) leaves a core idle while the last
