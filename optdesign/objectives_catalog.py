@@ -11,6 +11,7 @@ Adding an objective: a row here, and its behaviour in design/objectives.py
 
 from dataclasses import dataclass
 
+from . import precision
 from .errors import UserError
 
 STAGES = ("search", "optimize", "cam")
@@ -27,8 +28,8 @@ class ObjectiveInfo:
     stages: tuple = STAGES  # the stages that accept it as the problem's objective
 
     def better(self, a: float, b: float | None) -> bool:
-        """Is value ``a`` better than ``b`` (None: nothing yet)?"""
-        return b is None or (a > b if self.sense == "max" else a < b)
+        """Is value ``a`` better than ``b`` (None: nothing yet) beyond precision.TIE?"""
+        return b is None or precision.beats(a, b, self.sense)
 
 
 CATALOG = (

@@ -29,7 +29,8 @@ holding it that is a results folder or being written, so a run into
 overlap either); a second run into a folder that is being written is refused
 before any work, never silently the later commit.
 
-This module is the package's floor (layer 0): it imports only ``errors``.
+This module is the package's floor (layer 0): it imports only ``errors`` and
+``precision`` (the one rounding of every number it writes).
 """
 
 import csv
@@ -49,6 +50,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import precision
 from .errors import UserError
 
 STAGING, OLD, LOCK = ".staging-", ".old-", ".lock-"
@@ -108,16 +110,17 @@ class OutputDir:
         self.failed = True
 
     def write_json(self, name: str, data) -> None:
-        text = json.dumps(data, indent=2, sort_keys=False, default=_json_default)
+        text = json.dumps(precision.tree(data), indent=2, sort_keys=False, default=_json_default)
         self.path(name).write_text(text + "\n", encoding="utf-8")
 
-    def write_csv(self, name: str, columns: dict, fmt: str = "%.10g") -> None:
+    def write_csv(self, name: str, columns: dict) -> None:
+        """Columns of equal length, each at the precision its name states (precision.py)."""
         header = list(columns)
-        rows = np.column_stack([np.asarray(columns[c], dtype=float) for c in header])
+        cells = [precision.column(c, columns[c]) for c in header]
         with open(self.path(name), "w", newline="", encoding="utf-8") as fh:
             w = csv.writer(fh, lineterminator="\n")
             w.writerow(header)
-            w.writerows([[fmt % v for v in row] for row in rows])
+            w.writerows(zip(*cells, strict=True))
 
     # --- opening: checks before any work ----------------------------------
 

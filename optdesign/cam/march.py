@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model import JUDGE_POINTS, Design, drive_loop, simulate
+from ..precision import ANGLE_TIE
 
 
 @dataclass(frozen=True)
@@ -91,7 +92,7 @@ def march(design: Design, steps: int) -> March:
     # Roller frame as the simulator has it: E at normal angle 0, turned by theta.
     x, y = _rot(-theta[0], np.array(bx), np.array(by))
     ang = np.unwrap(np.arctan2(y, x))
-    retreats = int(np.sum(np.diff(ang) * np.sign(ang[-1] - ang[0]) < 0))
+    retreats = int(np.sum(np.diff(ang) * np.sign(ang[-1] - ang[0]) < -ANGLE_TIE))  # not by noise
     return March(x, y, alpha, retreats, misses)
 
 

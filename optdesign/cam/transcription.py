@@ -22,6 +22,7 @@ import numpy as np
 from ..geometry.support import FourierSupport
 from ..model import JUDGE_POINTS, Design, simulate
 from ..model.kinematics import crank_grid
+from ..precision import ANGLE_TIE
 from ..solvers import DERIVATIVES, Opti
 from .closure import node_function
 from .simulate import circle_start
@@ -273,11 +274,12 @@ def untouched(X0, phi, margin=np.pi / 6) -> np.ndarray:
 def retreat_nodes(X) -> list:
     """Nodes where the contact runs backwards along the profile: it moves
     with the roller's turn instead of against it (the article's "tangent
-    point retreat")."""
+    point retreat"), both by more than precision.ANGLE_TIE: a node where the
+    roller or the contact stands still is not a retreat by noise."""
     theta, contact = X[0], X[1] - X[0]
     dth = np.roll(theta, -1) - np.roll(theta, 1)
     dct = np.roll(contact, -1) - np.roll(contact, 1)
-    return [int(i) for i in np.flatnonzero(dth * dct > 0)]
+    return [int(i) for i in np.flatnonzero((np.abs(dth) > ANGLE_TIE) & (np.sign(dth) * dct > ANGLE_TIE))]
 
 
 __all__ = ["CamSpec", "CamSolution", "synthesise"]

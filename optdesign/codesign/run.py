@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import precision
 from ..cam.run import cam_spec
 from ..cam.simulate import best_length, simulate_cam
 from ..cam.transcription import synthesise
@@ -83,8 +84,8 @@ def cam_for(problem: Problem, design: Design) -> tuple[Design, FourierSupport]:
 
 def better(a: Route, b: Route) -> bool:
     """a is at least as good as b as the Monte Carlo judges: a yield not
-    lower (within one build) and a p95 stuck/slack not larger."""
-    return a.mc.value >= b.mc.value - 0.5 / a.mc.samples and a.p95() <= b.p95()
+    lower (within one build) and a p95 stuck/slack not larger (beyond precision.TIE)."""
+    return a.mc.value >= b.mc.value - 0.5 / a.mc.samples and not precision.beats(b.p95(), a.p95())
 
 
 def codesign(problem: Problem, robust_design: Design | None = None, samples: int | None = None,

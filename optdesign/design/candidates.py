@@ -3,6 +3,7 @@ from the NLP's unknowns (with its string length)."""
 
 import numpy as np
 
+from .. import precision
 from ..model import Design, GeometryError
 from ..model.symbolic import string_needed
 from ..problem import design_of
@@ -48,8 +49,8 @@ def starts(problem: Problem) -> list[dict]:
 
 def design_from(problem: Problem, x: dict) -> Design | None:
     """The design of the unknowns ``x`` (r0, r1, r3, d) with its string length; None where no loop closes."""
-    r0, r1, r3, d = (float(x[n]) for n in VARIABLES)
+    r0, r1, r3, d = (precision.solved(x[n]) for n in VARIABLES)  # not the solver's last digits
     try:
-        return Design(r0, r1, r3, d, string_length(problem, r0, r1, r3, d))
+        return Design(r0, r1, r3, d, precision.solved(string_length(problem, r0, r1, r3, d)))
     except GeometryError:
         return None

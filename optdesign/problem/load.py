@@ -7,7 +7,7 @@ from pathlib import Path
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from .. import limits
+from .. import limits, precision
 from ..errors import UserError
 from ..model import PARAMS, Design, GeometryError
 from .schema import Problem
@@ -162,7 +162,8 @@ def load_problem(path, overrides: dict | None = None) -> Problem:
 
 
 def design_of(problem: Problem) -> Design:
-    return Design(**problem.design.model_dump())
+    """The problem's design, its lengths at precision.SOLVED decimals (1e-9 mm)."""
+    return Design(**{k: precision.solved(v) for k, v in problem.design.model_dump().items()})
 
 
 def parse_overrides(items: list[str] | None) -> dict:

@@ -3,6 +3,7 @@
 import ezdxf
 import numpy as np
 
+from .. import precision
 from ..cam.run import CamOutcome
 from ..cam.smoothing import certify
 from ..errors import SolveFailed
@@ -29,7 +30,7 @@ def write_dxf(path, x, y) -> None:
         doc = ezdxf.new("R2000", setup=False)
         doc.units = ezdxf.units.MM
         doc.header["$MEASUREMENT"] = 1  # metric
-        doc.modelspace().add_lwpolyline(list(zip(map(float, x), map(float, y))), close=True)
+        doc.modelspace().add_lwpolyline(list(zip(precision.lengths(x), precision.lengths(y))), close=True)
         doc.saveas(path)
     finally:
         ezdxf.options.write_fixed_meta_data_for_testing = before
@@ -40,15 +41,16 @@ SVG_MARGIN = 0.5  # mm round the outline
 
 def write_svg(path, x, y) -> None:
     """One closed path, 1 user unit = 1 mm (width and height in mm, viewBox in
-    mm), y turned to point down as SVG's does; fixed number format."""
+    mm), y turned to point down as SVG's does; mm at precision.py's 6 decimals."""
     x, sy = np.asarray(x, float), -np.asarray(y, float)
     x0, y0 = x.min() - SVG_MARGIN, sy.min() - SVG_MARGIN
     w, h = np.ptp(x) + 2 * SVG_MARGIN, np.ptp(sy) + 2 * SVG_MARGIN
-    pts = " L ".join(f"{a:.6f} {b:.6f}" for a, b in zip(x, sy))
+    x0, y0, w, h = (precision.fixed(v, "mm") for v in (x0, y0, w, h))
+    pts = " L ".join(f"{precision.fixed(a, 'mm')} {precision.fixed(b, 'mm')}" for a, b in zip(x, sy))
     with open(path, "w", encoding="utf-8", newline="\n") as fh:
         fh.write('<?xml version="1.0" encoding="UTF-8"?>\n'
-                 f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{w:.6f}mm" height="{h:.6f}mm" '
-                 f'viewBox="{x0:.6f} {y0:.6f} {w:.6f} {h:.6f}">\n'
+                 f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{w}mm" height="{h}mm" '
+                 f'viewBox="{x0} {y0} {w} {h}">\n'
                  f'  <path d="M {pts} Z" fill="none" stroke="black" stroke-width="0.02"/>\n</svg>\n')
 
 
@@ -111,7 +113,7 @@ def write_cam(out, o: CamOutcome, method: str, which: str, title: str) -> dict:
         raise SolveFailed(f"{title}: {o.march_failure}; nothing written")
     if not cert.convex:
         raise SolveFailed(f"{title}: the {method} profile failed its convexity certificate; nothing written")
-    out.write_csv("profile.csv", {"x_mm": x, "y_mm": y}, fmt="%.9f")
+    out.write_csv("profile.csv", {"x_mm": x, "y_mm": y})
     write_dxf(out.path("profile.dxf"), x, y)
     write_svg(out.path("profile.svg"), x, y)
     rec = summary(o, method, which, cert)

@@ -44,11 +44,11 @@ def write_codesign(result: CodesignResult, out) -> dict:
     cert = certify(x, y, result.problem.manufacturing.min_radius_of_curvature * (1 - 1e-3))
     if not cert.convex:
         raise SolveFailed(f"{result.problem.name}: the co-design's profile failed its convexity certificate; nothing written")
-    out.write_csv("profile.csv", {"x_mm": x, "y_mm": y}, fmt="%.9f")
+    out.write_csv("profile.csv", {"x_mm": x, "y_mm": y})
     write_dxf(out.path("profile.dxf"), x, y)
     write_svg(out.path("profile.svg"), x, y)
     sx, sy = _outline(result.sequential)
-    out.write_csv("sequential/profile.csv", {"x_mm": sx, "y_mm": sy}, fmt="%.9f")
+    out.write_csv("sequential/profile.csv", {"x_mm": sx, "y_mm": sy})
     rec = record(result)
     out.write_json("codesign.json", rec)
     with pdf_pages(out.path("codesign.pdf")) as pages:

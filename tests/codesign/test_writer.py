@@ -5,6 +5,7 @@ import json
 import numpy as np
 import pytest
 
+from optdesign import precision
 from optdesign.cam.simulate import simulate_cam
 from optdesign.codesign import CodesignResult, Route
 from optdesign.design.yield_ import cam_monte_carlo
@@ -48,11 +49,11 @@ def test_write_codesign_files(tmp_path):
     # the record's figures are the judges', not restated: the forward simulator's nominal
     # peak, the Monte Carlo's yield, and the percentiles of its builds' peaks
     for got, r in ((rec, cam), (rec["sequential"], circle)):
-        assert got["stuck_slack_um"]["nominal"] == pytest.approx(r.nominal_um, rel=1e-12)
+        assert got["stuck_slack_um"]["nominal"] == precision.rounded(r.nominal_um, "um")  # as written
         assert got["yield"]["yield"] == r.mc.value
         peaks = r.mc.builds.peak_um
         for q in (50, 95, 99):
-            assert got["stuck_slack_um"][f"p{q}"] == pytest.approx(np.nanpercentile(peaks, q), rel=1e-12)
+            assert got["stuck_slack_um"][f"p{q}"] == precision.rounded(np.nanpercentile(peaks, q), "um")
     xy = np.loadtxt(folder / "profile.csv", delimiter=",", skiprows=1)
     area = 0.5 * np.sum(xy[:, 0] * np.roll(xy[:, 1], -1) - np.roll(xy[:, 0], -1) * xy[:, 1])
     assert xy.shape[0] >= 720 and area > 0  # counter-clockwise
