@@ -23,6 +23,7 @@ from ..geometry.support import FourierSupport
 from ..model import JUDGE_POINTS, Design, simulate
 from ..model.kinematics import crank_grid
 from ..precision import ANGLE_TIE
+from ..problem.schema import ROUNDNESS
 from ..solvers import DERIVATIVES, Opti
 from .closure import node_function
 from .simulate import circle_start
@@ -49,7 +50,7 @@ class CamSpec:
     smoothing: float = 1e-3  # weight of sum k^4 (a_k^2 + b_k^2), relative to the peak in um
     point_bearing: bool = False  # r3 = 0 (the article's simplification)
     waveform: np.ndarray | None = None  # left flapping angle at the nodes [rad]: track it instead
-    roundness: float = 0.0  # weight pulling the untouched part of the profile to the circle
+    roundness: float = ROUNDNESS  # weight pulling the untouched part of the profile to the circle
     tolerance: float = 1e-6  # IPOPT's, on an objective in units of 100 um: finer adds iterations, not microns
 
 

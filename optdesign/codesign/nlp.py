@@ -30,13 +30,13 @@ from ..cam.transcription import basis
 from ..design.constraints import DEG, constraints_for, required_stroke
 from ..design.margins import judged, margins
 from ..design.propagation import sigmas
+from ..design.yield_ import Z_ONE_SIDED_95
 from ..geometry.support import FourierSupport
 from ..model import PARAMS, Design
 from ..model.kinematics import crank_grid
 from ..problem.schema import Problem
 from ..solvers import Opti
 
-Z95 = NormalDist().inv_cdf(0.95)
 CLEARANCE = 0.1  # mm between the cam's envelope and the bearing (as cam.run)
 SHARED = ("r0", "r3")  # the bearing: one part for both loops
 # The profile's shape (curvature, envelope) is held at PROFILE_SAMPLES normal
@@ -211,7 +211,7 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
     opti.constrain("peak_epigraph_lo", (z + err).T, lower=0.0, scale=10.0)
     kk = np.arange(1, K + 1) ** 2 / K**2
     smooth = ca.sumsqr(np.concatenate([kk, kk]) * c[1:])
-    robust = Z95 * sigma_peak if objective == "p95" else 0.0
+    robust = Z_ONE_SIDED_95 * sigma_peak if objective == "p95" else 0.0
     opti.minimize((z + robust) / 100.0 + problem.cam.smoothing * smooth / (r1**2))
     geometry = {"r0": r0, "r1": r1, "r3": r3, "d": d, "L": L}
     return CodesignNLP(opti, geometry, c, X, z, sigma_peak, stroke, sigma_stroke, K, N)

@@ -23,7 +23,9 @@ from .propagation import first_order, judged, sigmas
 
 MC_POINTS = 180  # crank grid that locates the extremes; values are exact (see batch._vertex)
 CHUNK = 1 << 16  # builds x crank angles per chunk: 0.5 MB working arrays stay in cache
-Z95 = 1.959963984540054
+# The normal quantiles, each by what it is (one home: codesign imports them).
+Z_TWO_SIDED_95 = 1.959963984540054  # P(|Z| <= z) = 0.95: the half-width of a 95 % interval (Wilson's)
+Z_ONE_SIDED_95 = NormalDist().inv_cdf(0.95)  # P(Z <= z) = 0.95, 1.645: a 95th percentile, mean + z sigma
 PERCENTILES = (1, 50, 95, 99)
 
 
@@ -71,7 +73,7 @@ def part_errors(PL: np.ndarray, PR: np.ndarray, design: Design) -> dict:
     return out
 
 
-def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float]:
+def wilson(k: int, n: int, z: float = Z_TWO_SIDED_95) -> tuple[float, float]:
     """Wilson score interval of a proportion k / n."""
     if n == 0:
         return 0.0, 1.0
@@ -230,9 +232,6 @@ def regression_shares(builds: Builds, values: np.ndarray, design: Design) -> dic
     }
 
 
-Z_P95 = NormalDist().inv_cdf(0.95)
-
-
 def peak_first_order(problem: Problem, design: Design, kinematics=None) -> dict:
     """First-order p95 of the built peak stuck/slack [um]: nominal + z95 sigma,
     sigma from the exact CasADi gradient of the peak with respect to every
@@ -258,7 +257,7 @@ def peak_first_order(problem: Problem, design: Design, kinematics=None) -> dict:
     sigma = float(np.sqrt(sum(terms.values())))
     nominal = 1e3 * float(peak)
     total = sum(terms.values())
-    return {"nominal_um": nominal, "sigma_um": sigma, "p95_um": nominal + Z_P95 * sigma,
+    return {"nominal_um": nominal, "sigma_um": sigma, "p95_um": nominal + Z_ONE_SIDED_95 * sigma,
             "gradient_um_per_mm": {n: float(v) for n, v in grad.items()},
             "share": {n: (t / total if total > 0 else 0.0) for n, t in terms.items()}}
 

@@ -29,7 +29,7 @@ from ..limits import (
 
 VARIABLES = ("r0", "r1", "r3", "d")  # the design search's unknowns
 TRADEOFF_YIELDS = (0.5, 0.7, 0.8, 0.9, 0.95, 0.99, 0.999)  # tolerances.tradeoff_yields' default
-OBJECTIVES = objectives_catalog.NAMES  # the table in objectives_catalog.py
+ROUNDNESS = 1.0  # cam.roundness' default, and CamSpec's
 
 
 class Strict(BaseModel):
@@ -183,7 +183,7 @@ class Cam(Strict):
     )
     smoothing: float = Field(1e-3, ge=0, description="weight of the smoothness term [-]")
     roundness: float = Field(
-        1.0, ge=0,
+        ROUNDNESS, ge=0,
         description=(
             "weight keeping the part no string touches on the circle [-]; at ye2023's Table 2, "
             "1.0 costs 0.9% of peak and shrinks that part's bulge from 0.59 to 0.06 mm"
@@ -370,7 +370,7 @@ class Problem(Strict):
     )
     manufacturing: Manufacturing = Manufacturing()
     bounds: Bounds = Bounds()
-    objective: Literal[OBJECTIVES] = Field(
+    objective: Literal[objectives_catalog.NAMES] = Field(
         "min_mismatch", description=objectives_catalog.describe())
     solver: Solver = Solver()
     cam: Cam = Cam()

@@ -30,7 +30,8 @@ def recover(truth, design, nodes, harmonics, tolerance=1e-10):
     profile: contact curve [mm] and re-simulated waveform [rad]."""
     ck = simulate_cam(truth, design, nodes)
     spec = CamSpec(nodes=nodes, harmonics=harmonics, min_radius=0.3, max_radius=2.5,
-                   min_radius_of_curvature=0.05, smoothing=0.0, waveform=ck.flap_left, tolerance=tolerance)
+                   min_radius_of_curvature=0.05, smoothing=0.0, roundness=0.0, waveform=ck.flap_left,
+                   tolerance=tolerance)
     sol = synthesise(design, spec)
     assert sol.success
     alpha = np.linspace(0, 2 * np.pi, 720, endpoint=False)
@@ -67,7 +68,7 @@ def test_error_falls_geometrically_with_nodes():
 
 
 def test_cam_beats_the_circle_at_equal_stroke(table2):
-    spec = CamSpec(nodes=120, harmonics=4, min_radius=0.6, max_radius=1.8)
+    spec = CamSpec(nodes=120, harmonics=4, min_radius=0.6, max_radius=1.8, roundness=0.0)
     sol = synthesise(table2, spec)
     assert sol.success
     cam, circle = simulate_cam(sol.profile, table2, 720), simulate_cam(FourierSupport.circle(1.2), table2, 720)
@@ -135,3 +136,9 @@ def test_a_failures_node_is_a_crank_node_and_a_waveform_fits_the_nodes():
     design = Design(r0=1.7, r1=1.2, r3=1.9, d=10.15, L=34.7)
     with pytest.raises(ValueError, match="the waveform has 41 values for 40 nodes"):
         synthesise(design, CamSpec(nodes=40, harmonics=3, waveform=np.zeros(41)))
+
+
+def test_camspec_and_the_schema_share_one_roundness_default():
+    from optdesign.problem.schema import Cam
+
+    assert CamSpec().roundness == Cam().roundness == 1.0  # what users get

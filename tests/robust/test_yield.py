@@ -141,3 +141,14 @@ def test_a_build_that_turns_a_full_turn_fails_as_beyond_the_model(ye2023):
     b = judge_builds(ye2023, P)
     assert b.stroke_deg[1] > 360.0
     assert list(b.closes) == [True, False] and not b.passed[1]
+
+
+def test_each_normal_quantile_is_named_by_what_it_is():
+    """A 95 % interval's half-width (Wilson) and a 95th percentile are two numbers."""
+    from statistics import NormalDist
+
+    from optdesign.design.yield_ import Z_ONE_SIDED_95, Z_TWO_SIDED_95
+
+    assert NormalDist().cdf(Z_ONE_SIDED_95) == pytest.approx(0.95, abs=1e-12)
+    assert NormalDist().cdf(Z_TWO_SIDED_95) - NormalDist().cdf(-Z_TWO_SIDED_95) == pytest.approx(0.95, abs=1e-12)
+
