@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from optdesign import precision
 from optdesign.cli import main
 from optdesign.model import Design, simulate
 from optdesign.model.sweep import fit_line, sweep
@@ -19,8 +20,8 @@ def test_simulate_summary_has_the_library_figures_of_table2(tmp_path):
     assert main(["simulate", str(YE), "--points", "720", "-o", str(out)]) == 0
     s = json.loads((out / "summary.json").read_text())
     k = simulate(TABLE2, 720)
-    assert s["stroke_left_deg"] == pytest.approx(np.degrees(k.stroke_left), abs=1e-12)
-    assert s["stuck_slack_peak_um"] == pytest.approx(1e3 * k.stuck_slack_peak, abs=1e-9)
+    assert s["stroke_left_deg"] == precision.rounded(np.degrees(k.stroke_left), "deg")  # as docs/outputs.md states
+    assert s["stuck_slack_peak_um"] == precision.rounded(1e3 * k.stuck_slack_peak, "um")
     # And the figures themselves (README, closing note of issue 2): 159.338 deg,
     # 269.2 um, extremes at 173.03 and 353.12 deg of crank.
     assert s["stroke_left_deg"] == pytest.approx(159.338, abs=5e-4)
@@ -38,7 +39,6 @@ def test_sweep_k_r_fit_is_the_library_fit_and_near_eq14(tmp_path):
     fit = json.loads((out / "fit.json").read_text())
     kr = np.linspace(1.0, 2.0, 11)
     lib = fit_line(kr, np.degrees(sweep(TABLE2, "k_r", kr).stroke_left))
-    assert fit["K"] == pytest.approx(lib["K"], abs=1e-9)
-    assert fit["B"] == pytest.approx(lib["B"], abs=1e-9)
+    assert fit["K"] == precision.rounded(lib["K"]) and fit["B"] == precision.rounded(lib["B"])  # 8 digits
     assert fit["K"] == pytest.approx(112.5, abs=0.55)
     assert fit["B"] == pytest.approx(0.3, abs=0.27)

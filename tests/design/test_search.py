@@ -24,8 +24,8 @@ def test_min_width_optimum_is_the_hand_derived_vertex(ye2023):
     # IPOPT's optimum against the vertex, today: r1, r3 3e-12 and 4.5e-12, d 9.9e-9
     # (IPOPT's tolerance), r0 1.4e-11, width 3.6e-11 mm; tolerances about 3x.
     assert (got.r1, got.r3, got.d) == pytest.approx((0.8, 0.8, d), abs=3e-8)
-    assert got.r0 == pytest.approx(r0, abs=5e-11)
-    assert r.objective["value"] == pytest.approx(2 * (r0 + 0.8), abs=1.1e-10)
+    assert got.r0 == pytest.approx(r0, abs=5e-10)  # the solved design is taken at 1e-9 mm
+    assert r.objective["value"] == pytest.approx(2 * (r0 + 0.8), abs=2.1e-9)
 
 
 def test_min_mismatch_optimum_is_the_vertex_of_its_four_active_constraints(ye2023):
@@ -38,7 +38,7 @@ def test_min_mismatch_optimum_is_the_vertex_of_its_four_active_constraints(ye202
     d = 12.5 - 0.8
     r0 = brentq(lambda r0: stroke_deg(r0, 0.8, 3.75 - r0, d) - 159.0, 1.0, 1.3, xtol=1e-12)
     # Today 2.0e-12 and 3.7e-10 mm from the vertex; tolerances about 3x.
-    assert r.design.r0 == pytest.approx(r0, abs=6e-12)
+    assert r.design.r0 == pytest.approx(r0, abs=5e-10)  # the solved design is taken at 1e-9 mm
     assert r.design.r3 == pytest.approx(3.75 - r0, abs=1.2e-9)
     base = 1e3 * simulate(Design(**ye2023.design.model_dump())).stuck_slack_peak
     assert r.objective["value"] < 0.5 * base
@@ -75,7 +75,7 @@ def test_full_rule_at_redundancy_0_7_is_infeasible_and_says_why(ye2023):
     broken = {row["name"]: -row["margin"] for row in r.violated()}
     assert set(broken) == {"wingtip_clearance"}
     allowed = 0.7 * (360 - 2 * np.degrees(np.arccos(11.7 / (65 + 0.8))))
-    assert broken["wingtip_clearance"] == pytest.approx(159.0 - allowed, abs=1.5e-8)  # 4.7e-9 deg today
+    assert broken["wingtip_clearance"] == pytest.approx(159.0 - allowed, abs=1.5e-7)  # 8.8e-8 deg (design at 1e-9 mm)
     assert "wingtip_clearance (Eqs. 7-8" in r.message and "violated by 18.66" in r.message
 
 
