@@ -44,7 +44,7 @@ def test_an_unreachable_waveform_exits_3_and_says_by_how_much(small, capsys, nam
     assert w["peak_error_deg"] > 30 and w["rms_error_deg"] > 20  # 1/3 ... 1/2 of the measured
     assert w["target"]["alpha_deg"][:2] == [0.0, 5.0]  # at the 72 nodes
     np.testing.assert_allclose(w["target"]["flap_deg"], np.interp(np.arange(0, 360, 5.0), ALPHA, flap_deg),
-                               rtol=0, atol=1e-9)
+                               rtol=0, atol=5e-7)  # written at 1e-6 deg
     assert (out / "cam.pdf").stat().st_size > 0
 
 

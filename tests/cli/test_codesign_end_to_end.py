@@ -62,7 +62,8 @@ def test_codesign_writes_its_folder_and_is_never_worse_than_the_sequential_route
     # The record's nominal figure is the forward simulator's for the design and support function it names.
     sf = rec["support_function"]
     k = simulate_cam(FourierSupport(np.array(sf["a"]), np.array(sf["b"])), Design(**rec["design"]), 720)
-    assert 1e3 * k.stuck_slack_peak == pytest.approx(rec["stuck_slack_um"]["nominal"], rel=1e-6)
+    # (The record holds lengths at 1e-6 mm and the peak at 1e-4 um: 2.8e-5 um apart today.)
+    assert 1e3 * k.stuck_slack_peak == pytest.approx(rec["stuck_slack_um"]["nominal"], abs=1e-3)
     # The profile in the cam's conventions: at least 720 points, counter-clockwise.
     xy = np.loadtxt(out / "profile.csv", delimiter=",", skiprows=1)
     assert len(xy) >= 720
