@@ -22,6 +22,8 @@ import numpy as np
 from ..geometry.support import FourierSupport
 from ..model import JUDGE_POINTS, Design, simulate
 from ..model.kinematics import crank_grid
+from ..precision import ANGLE_TIE
+from ..problem.schema import ROUNDNESS
 from ..solvers import DERIVATIVES, Opti
 from .closure import node_function
 from .simulate import circle_start
@@ -48,7 +50,7 @@ class CamSpec:
     smoothing: float = 1e-3  # weight of sum k^4 (a_k^2 + b_k^2), relative to the peak in um
     point_bearing: bool = False  # r3 = 0 (the article's simplification)
     waveform: np.ndarray | None = None  # left flapping angle at the nodes [rad]: track it instead
-    roundness: float = 0.0  # weight pulling the untouched part of the profile to the circle
+    roundness: float = ROUNDNESS  # weight pulling the untouched part of the profile to the circle
     axle_min: float = 0.0  # the profile's least distance from the axis: max(axle radius + wall, r1_min) [mm]
     max_wrap: float = 2 * np.pi  # each strand's wrap from its anchor E, at most this [rad] (cam.max_wrap_turns)
     tolerance: float = 1e-6  # IPOPT's, on an objective in units of 100 um: finer adds iterations, not microns
@@ -292,11 +294,12 @@ def untouched(X0, phi, margin=np.pi / 6) -> np.ndarray:
 def retreat_nodes(X) -> list:
     """Nodes where the contact runs backwards along the profile: it moves
     with the roller's turn instead of against it (the article's "tangent
-    point retreat")."""
+    point retreat"), both by more than precision.ANGLE_TIE: a node where the
+    roller or the contact stands still is not a retreat by noise."""
     theta, contact = X[0], X[1] - X[0]
     dth = np.roll(theta, -1) - np.roll(theta, 1)
     dct = np.roll(contact, -1) - np.roll(contact, 1)
-    return [int(i) for i in np.flatnonzero(dth * dct > 0)]
+    return [int(i) for i in np.flatnonzero((np.abs(dth) > ANGLE_TIE) & (np.sign(dth) * dct > ANGLE_TIE))]
 
 
 __all__ = ["CamSpec", "CamSolution", "synthesise"]

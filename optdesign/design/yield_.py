@@ -22,7 +22,9 @@ from .propagation import first_order, judged, sigmas
 
 MC_POINTS = 180  # crank grid that locates the extremes; values are exact (see batch._vertex)
 CHUNK = 1 << 16  # builds x crank angles per chunk: 0.5 MB working arrays stay in cache
-Z95 = 1.959963984540054
+# The normal quantiles, each by what it is: the one-sided 95th percentile lives
+# with the assembly model (model/assembly.py), which every p95 goes through.
+Z_TWO_SIDED_95 = 1.959963984540054  # P(|Z| <= z) = 0.95: the half-width of a 95 % interval (Wilson's)
 PERCENTILES = (1, 50, 95, 99)
 
 
@@ -82,7 +84,7 @@ def part_errors(PL: np.ndarray, PR: np.ndarray, design: Design) -> dict:
     return out
 
 
-def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float]:
+def wilson(k: int, n: int, z: float = Z_TWO_SIDED_95) -> tuple[float, float]:
     """Wilson score interval of a proportion k / n."""
     if n == 0:
         return 0.0, 1.0

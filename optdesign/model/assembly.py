@@ -13,7 +13,7 @@ from statistics import NormalDist
 import numpy as np
 
 PHASE_STREAM = 29  # the phase errors' own random stream: the part draws stay as they were
-Z95 = NormalDist().inv_cdf(0.95)
+Z_ONE_SIDED_95 = NormalDist().inv_cdf(0.95)  # P(Z <= z) = 0.95, 1.645: a 95th percentile, mean + z sigma
 UNIFORM_TAIL = 0.45  # 0.95 - 0.5: the p95 of U(0, 1) above its mean
 
 
@@ -46,5 +46,5 @@ def p95(nominal, sigma, swing):
     sigma = 0 (nominal + 0.95 swing), within 1.2 % between (a test). Works on
     numbers and CasADi symbols alike."""
     if isinstance(swing, (int, float)) and swing == 0:  # perfect adjustment: the normal tail alone
-        return nominal + Z95 * sigma
-    return nominal + 0.5 * swing + ((Z95 * sigma) ** 2 + (UNIFORM_TAIL * swing) ** 2 + 1e-18) ** 0.5
+        return nominal + Z_ONE_SIDED_95 * sigma
+    return nominal + 0.5 * swing + ((Z_ONE_SIDED_95 * sigma) ** 2 + (UNIFORM_TAIL * swing) ** 2 + 1e-18) ** 0.5

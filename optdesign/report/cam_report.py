@@ -3,6 +3,7 @@
 import ezdxf
 import numpy as np
 
+from .. import precision
 from ..cam.run import CamOutcome, least_axis_distance
 from ..cam.smoothing import certify
 from ..errors import SolveFailed
@@ -60,7 +61,7 @@ def write_profile(out, part, pitch=None, prefix: str = "", marks: dict | None = 
     cols = {"x_mm": part[0], "y_mm": part[1]}
     if pitch is not None:
         cols.update({"pitch_x_mm": pitch[0], "pitch_y_mm": pitch[1]})
-    out.write_csv(f"{prefix}profile.csv", cols, fmt="%.9f")
+    out.write_csv(f"{prefix}profile.csv", cols)
     write_dxf(out.path(f"{prefix}profile.dxf"), *part, pitch, marks)
     write_svg(out.path(f"{prefix}profile.svg"), *part, pitch)
 
@@ -78,16 +79,16 @@ def write_dxf(path, x, y, pitch=None, marks: dict | None = None) -> None:
         doc.header["$MEASUREMENT"] = 1  # metric
         msp = doc.modelspace()
         if pitch is None:
-            msp.add_lwpolyline(list(zip(map(float, x), map(float, y))), close=True)
+            msp.add_lwpolyline(list(zip(precision.lengths(x), precision.lengths(y))), close=True)
         else:
             for layer, (px, py) in (("PART", (x, y)), ("PITCH", pitch)):
                 doc.layers.add(layer)
-                msp.add_lwpolyline(list(zip(map(float, px), map(float, py))), close=True, dxfattribs={"layer": layer})
+                msp.add_lwpolyline(list(zip(precision.lengths(px), precision.lengths(py))), close=True, dxfattribs={"layer": layer})
         if marks:
             for layer in ("ANCHOR", "SPAR"):
                 doc.layers.add(layer)
-            msp.add_point(marks["ANCHOR"], dxfattribs={"layer": "ANCHOR"})
-            msp.add_line(*marks["SPAR"], dxfattribs={"layer": "SPAR"})
+            msp.add_point(precision.lengths(marks["ANCHOR"]), dxfattribs={"layer": "ANCHOR"})
+            msp.add_line(*(precision.lengths(p) for p in marks["SPAR"]), dxfattribs={"layer": "SPAR"})
         doc.saveas(path)
     finally:
         ezdxf.options.write_fixed_meta_data_for_testing = before
@@ -98,16 +99,17 @@ SVG_MARGIN = 0.5  # mm round the outline
 
 def write_svg(path, x, y, pitch=None) -> None:
     """One closed path, 1 user unit = 1 mm (width and height in mm, viewBox in
-    mm), y turned to point down as SVG's does; fixed number format. With a
+    mm), y turned to point down as SVG's does; mm at precision.py's 6 decimals. With a
     pitch curve, a second path (id pitch, dashed) and the part's id part."""
     x, sy = np.asarray(x, float), -np.asarray(y, float)
     ex = x if pitch is None else np.concatenate([x, pitch[0]])
     ey = sy if pitch is None else np.concatenate([sy, -np.asarray(pitch[1], float)])
     x0, y0 = ex.min() - SVG_MARGIN, ey.min() - SVG_MARGIN
     w, h = np.ptp(ex) + 2 * SVG_MARGIN, np.ptp(ey) + 2 * SVG_MARGIN
+    x0, y0, w, h = (precision.fixed(v, "mm") for v in (x0, y0, w, h))
 
     def path_of(px, py):
-        return "M " + " L ".join(f"{a:.6f} {b:.6f}" for a, b in zip(px, py)) + " Z"
+        return "M " + " L ".join(f"{precision.fixed(a, 'mm')} {precision.fixed(b, 'mm')}" for a, b in zip(px, py)) + " Z"
 
     part = f'  <path d="{path_of(x, sy)}" fill="none" stroke="black" stroke-width="0.02"/>\n'
     if pitch is not None:
@@ -116,8 +118,8 @@ def write_svg(path, x, y, pitch=None) -> None:
                   'stroke="grey" stroke-width="0.01" stroke-dasharray="0.1 0.05"/>\n')
     with open(path, "w", encoding="utf-8", newline="\n") as fh:
         fh.write('<?xml version="1.0" encoding="UTF-8"?>\n'
-                 f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{w:.6f}mm" height="{h:.6f}mm" '
-                 f'viewBox="{x0:.6f} {y0:.6f} {w:.6f} {h:.6f}">\n'
+                 f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{w}mm" height="{h}mm" '
+                 f'viewBox="{x0} {y0} {w} {h}">\n'
                  f'{part}</svg>\n')
 
 

@@ -50,7 +50,7 @@ def write_codesign(result: CodesignResult, out) -> dict:
                                                 simulate_cam(result.codesign.profile, result.codesign.design, 720)))
     (sx, sy), spitch = _outline(result.sequential, t)
     seq = {"x_mm": sx, "y_mm": sy, **({"pitch_x_mm": spitch[0], "pitch_y_mm": spitch[1]} if spitch else {})}
-    out.write_csv("sequential/profile.csv", seq, fmt="%.9f")
+    out.write_csv("sequential/profile.csv", seq)
     rec = record(result)
     out.write_json("codesign.json", rec)
     with pdf_pages(out.path("codesign.pdf")) as pages:

@@ -34,7 +34,7 @@ def test_anchor_is_the_first_outline_point_and_the_spar_sweeps_the_stroke_about_
     (pt,) = doc.modelspace().query("POINT")
     (line,) = doc.modelspace().query("LINE")
     assert pt.dxf.layer == "ANCHOR" and line.dxf.layer == "SPAR"
-    assert tuple(pt.dxf.location)[:2] == pytest.approx(m["ANCHOR"], abs=1e-12)
+    assert tuple(pt.dxf.location)[:2] == pytest.approx(m["ANCHOR"], abs=5e-7)  # DXF coordinates at 1e-6 mm (precision.py)
 
 
 def test_a_cam_inside_its_axle_is_not_exported():
