@@ -19,6 +19,8 @@ class _Loader(yaml.SafeLoader):
     def construct_mapping(self, node, deep=False):
         seen = set()
         for key_node, _ in node.value:
+            if key_node.tag == _MERGE:  # '<<: *base': its keys are the defaults the node's own ones override
+                continue
             key = self.construct_object(key_node, deep=True)
             if isinstance(key, (str, int, float, bool)) and key in seen:
                 m = key_node.start_mark
@@ -27,34 +29,70 @@ class _Loader(yaml.SafeLoader):
         return super().construct_mapping(node, deep)
 
 
-# Numbers as YAML 1.2 (its core schema) reads them, as the JSON Schema that
+# Scalars as YAML 1.2 (its core schema) reads them, as the JSON Schema that
 # problem files name does; PyYAML reads YAML 1.1, where 5e-3 is text, 012 is
-# octal (10), 1:30 is base 60 (90) and 0b11 is 3. Here 5e-3 is a number, 012
-# is twelve, 0o17 and 0x1F are octal and hex, and 1:30, 0b11 and 1_000 are text
-# (so the schema refuses them, one line).
-_INT, _FLOAT = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
+# octal (10), 1:30 is base 60 (90), 0b11 is 3, 1_0 is 10 and yes is true. Here
+# 5e-3 is a number, 012 is twelve, 0o17 and 0x1F are octal and hex, only
+# true/false are booleans, and 1:30, 0b11, 1_000, yes and 2001-12-14 are text
+# (so the schema refuses them, one line). An explicit tag (!!int, !!float,
+# !!bool) reads only what YAML 1.2 reads under it; !!timestamp is refused.
+_INT, _FLOAT, _BOOL = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float", "tag:yaml.org,2002:bool"
+_TIMESTAMP, _MERGE = "tag:yaml.org,2002:timestamp", "tag:yaml.org,2002:merge"
+INT_12 = re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$")
+FLOAT_12 = re.compile(
+    r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$")
+BOOL_12 = re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$")
 _Loader.yaml_implicit_resolvers = {
-    first: [(tag, regexp) for tag, regexp in resolvers if tag not in (_INT, _FLOAT)]
+    first: [(tag, regexp) for tag, regexp in resolvers if tag not in (_INT, _FLOAT, _BOOL, _TIMESTAMP)]
     for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
 }
-_Loader.add_implicit_resolver(_INT, re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$"), list("-+0123456789"))
-_Loader.add_implicit_resolver(
-    _FLOAT, re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$"),
-    list("-+0123456789."))
+_Loader.add_implicit_resolver(_INT, INT_12, list("-+0123456789"))
+_Loader.add_implicit_resolver(_FLOAT, FLOAT_12, list("-+0123456789."))
+_Loader.add_implicit_resolver(_BOOL, BOOL_12, list("tTfF"))
+
+
+def _refused(node, text, what):
+    return yaml.constructor.ConstructorError(None, None, f"{text!r} is not a YAML 1.2 {what}", node.start_mark)
+
+
+def _scalar(loader, node) -> str:
+    text = loader.construct_scalar(node)
+    if not isinstance(text, str):
+        raise yaml.constructor.ConstructorError(None, None, "expected a scalar", node.start_mark)
+    return text
 
 
 def _int(loader, node) -> int:
-    text = loader.construct_scalar(node)
+    text = _scalar(loader, node)
+    if not INT_12.match(text):  # an explicit !!int on text YAML 1.2 does not read as one (0b11, 1_000)
+        raise _refused(node, text, "integer")
     digits, sign = text.lstrip("+-"), -1 if text.startswith("-") else 1
     base = {"0o": 8, "0x": 16}.get(digits[:2], 10)
-    try:
-        return sign * int(digits[2:] if base != 10 else digits, base)
-    except ValueError:  # an explicit !!int on text YAML 1.2 does not read as one (0b11, 1_000)
-        raise yaml.constructor.ConstructorError(None, None, f"{text!r} is not a YAML 1.2 integer",
-                                                node.start_mark) from None
+    return sign * int(digits[2:] if base != 10 else digits, base)
 
 
-_Loader.add_constructor(_INT, _int)
+def _float(loader, node) -> float:
+    text = _scalar(loader, node)
+    if INT_12.match(text):
+        return float(_int(loader, node))
+    if not FLOAT_12.match(text):  # !!float abc, !!float '', !!float 1:30
+        raise _refused(node, text, "float")
+    return yaml.SafeLoader.construct_yaml_float(loader, node)
+
+
+def _bool(loader, node) -> bool:
+    text = _scalar(loader, node)
+    if not BOOL_12.match(text):  # !!bool maybe, !!bool yes
+        raise _refused(node, text, "boolean (true or false)")
+    return text.lower() == "true"
+
+
+def _timestamp(loader, node):
+    raise _refused(node, loader.construct_scalar(node), "value a problem file reads (no !!timestamp)")
+
+
+for _tag, _make in ((_INT, _int), (_FLOAT, _float), (_BOOL, _bool), (_TIMESTAMP, _timestamp)):
+    _Loader.add_constructor(_tag, _make)
 
 NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")  # what --set reads: no '1_7', 'nan', 'inf'
 
@@ -152,7 +190,10 @@ def load_problem(path, overrides: dict | None = None) -> Problem:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         what = getattr(exc, "problem", None) or "invalid YAML"
-        raise UserError(f"{path}: YAML syntax error{where}: {what}") from None
+        kind = "value" if isinstance(exc, yaml.constructor.ConstructorError) else "syntax"
+        raise UserError(f"{path}: YAML {kind} error{where}: {what}") from None
+    except (ValueError, TypeError, KeyError, AttributeError, OverflowError) as exc:  # a constructor's own failure
+        raise UserError(f"{path}: YAML value error: {exc}") from None
     if overrides and isinstance(data, dict) and isinstance(data.get("design"), dict):
         data = {**data, "design": {**data["design"], **overrides}}
     try:

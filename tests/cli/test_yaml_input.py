@@ -22,7 +22,7 @@ def run(tmp_path, capsys, text, *args):
      "duplicate key 'r0' at line 4"),
     ("name: p\n" + DESIGN + DESIGN, "duplicate key 'design' at line 3"),
     ("name: p\ndesign: {r0: true, r1: 1.2, r3: 1.9, d: 10.15, L: 34.7}\n", "design.r0: Value error, booleans are not numbers"),
-    ("name: p\n" + DESIGN + "solver: {starts: yes}\n", "solver.starts: Value error, booleans are not numbers"),
+    ("name: p\n" + DESIGN + "solver: {starts: true}\n", "solver.starts: Value error, booleans are not numbers"),
 ])
 def test_bad_problem_files_exit_2_naming_the_key(tmp_path, capsys, text, message):
     code, err = run(tmp_path, capsys, text)
@@ -168,3 +168,35 @@ def test_options_that_would_be_ignored_are_refused(tmp_path, capsys, args, messa
     err = capsys.readouterr().err
     assert message in err and len(err.strip().splitlines()) == 1, err
     assert not (tmp_path / "x").exists() and not (tmp_path / "y").exists()
+
+
+@pytest.mark.parametrize("value, message", [
+    ("!!float abc", "'abc' is not a YAML 1.2 float"),
+    ("!!float ''", "'' is not a YAML 1.2 float"),
+    ("!!float '1:30'", "'1:30' is not a YAML 1.2 float"),  # YAML 1.1: 90 (base 60)
+    ("!!int 1_0", "'1_0' is not a YAML 1.2 integer"),  # Python's int(): 10
+    ("!!bool maybe", "'maybe' is not a YAML 1.2 boolean"),
+    ("!!bool yes", "'yes' is not a YAML 1.2 boolean"),
+    ("!!timestamp 'x'", "'x' is not a YAML 1.2 value"),
+])
+def test_explicit_tags_read_only_what_yaml_1_2_reads(tmp_path, capsys, value, message):
+    """Found by a hostile user (issue 27, items 7 and 15): explicit tags crashed
+    the loader (exit 1) or read YAML 1.1 forms (!!float '1:30' was 90)."""
+    code, err = run(tmp_path, capsys, f"name: p\n{DESIGN}solver: {{seed: {value}}}\n")
+    assert code == 2 and message in err and "line 3" in err and err.count("\n") == 1, err
+
+
+def test_yes_is_text_not_true_as_in_yaml_1_2(tmp_path, capsys):
+    """regenerative: yes was read as true (YAML 1.1); YAML 1.2 reads text, which the schema refuses."""
+    code, err = run(tmp_path, capsys, f"name: p\n{DESIGN}loads: {{motor: {{regenerative: yes}}}}\n")
+    assert code == 2 and "loads.motor.regenerative" in err and err.count("\n") == 1, err
+
+
+def test_merge_keys_give_defaults_the_mapping_overrides(tmp_path):
+    """YAML merge keys got 'could not determine a constructor' (issue 27's leftovers)."""
+    from optdesign.problem import load_problem
+
+    f = tmp_path / "p.yaml"
+    f.write_text("name: p\ndesign:\n  <<: {r0: 1.7, r1: 1.2, r3: 1.9, d: 10.15, L: 34.7}\n  d: 10.2\n")
+    p = load_problem(f)
+    assert (p.design.r0, p.design.d) == (1.7, 10.2)
