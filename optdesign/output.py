@@ -49,7 +49,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import UserError
+from .errors import SolveFailed, UserError
 
 STAGING, OLD, LOCK = ".staging-", ".old-", ".lock-"
 SLOW_COMMIT = "OPTDESIGN_TEST_SLOW_COMMIT"  # test only: pause (s) after each commit step
@@ -65,13 +65,16 @@ class OutputDir:
     exit (or after ``fail_with``) the new set replaces the target as one unit.
     ``keep(name)``: which top-level entries of the old set carry over."""
 
-    def __init__(self, target, keep=None, owns=None, ours=None):
+    def __init__(self, target, keep=None, owns=None, ours=None, inside=None):
         if str(target) == "":
             raise UserError("output folder: empty path")
         self.target = Path(target)
+        if self.target.name in ("", ".", ".."):  # its staging folder's name would end in '..' (a 4 KB error at the end)
+            raise UserError(f"{target}: ends in {self.target.name or '/'!r}; name the folder itself")
         self.keep = keep or (lambda name: False)
         self.owns = owns  # patterns of the top-level names the command writes (None: unchecked)
         self.ours = ours  # names that mark a folder as optdesign's results (None: unchecked)
+        self.inside = inside or {}  # subfolder -> patterns of what a command writes in it (baseline/, sequential/)
         self._lock = None
         self.stage: Path | None = None
         self.files: list[str] = []
@@ -122,12 +125,13 @@ class OutputDir:
     # --- opening: checks before any work ----------------------------------
 
     def __enter__(self) -> "OutputDir":
-        check_target(self.target, self.owns, self.keep, self.ours)
+        self._check()
         parent = self.target.parent
         self._made = _make_parents(parent, self.target)
         try:
             self._lock = FolderLock(self.target, self.ours or ())
             recover(parent)
+            self._check()  # again: the recovery may have put back an old set that a killed run had moved aside
             self.stage = parent / f"{STAGING}{os.getpid()}-{secrets.token_hex(4)}-{self.target.name}"
             self.stage.mkdir()
         except OSError as exc:
@@ -140,6 +144,9 @@ class OutputDir:
             raise
         return self
 
+    def _check(self) -> None:
+        check_target(self.target, self.owns, self.keep, self.ours, self.inside)
+
     def _release(self) -> None:
         if self._lock is not None:
             self._lock.release()
@@ -149,6 +156,8 @@ class OutputDir:
 
     def __exit__(self, exc_type, exc, tb):
         swallowed = bool(INTERRUPTS) and not isinstance(exc, KeyboardInterrupt)  # a Ctrl-C a library caught
+        # the failure a full disk must not hide: the exception, or the one whose record could not be written
+        failure = exc if isinstance(exc, SolveFailed) else getattr(exc, "__context__", None)
         try:
             if not swallowed and (exc_type is None or self.failed):
                 with _no_interrupts(self.target):
@@ -161,6 +170,9 @@ class OutputDir:
                 shutil.rmtree(self.stage, ignore_errors=True)
                 self._unmake()
         if isinstance(exc, OSError) and self._ours(exc.filename):
+            if isinstance(failure, SolveFailed):  # a full disk keeps the failure's reason: exit 3
+                head, sep, _ = str(failure).rpartition(" (details: ")  # the record is not there
+                raise SolveFailed(f"{head if sep else failure}; {self._write_error(exc)}") from None
             raise self._write_error(exc) from None  # a full disk, say: one line, exit 2
         if swallowed:
             raise KeyboardInterrupt
@@ -218,13 +230,17 @@ class SubDir(OutputDir):
 # --- checks ----------------------------------------------------------------
 
 
-def check_target(target: Path, owns=None, keep=None, ours=None) -> None:
+def check_target(target: Path, owns=None, keep=None, ours=None, inside=None) -> None:
     """UserError unless ``target`` can become an output folder: a folder or
     nothing, under folders, not the working folder, writable, and (when it
     holds files, with ``ours``) a folder of optdesign's own: one of ``ours``
     in it or in a subfolder; with ``owns``, every entry in it is one the
-    command writes (``owns`` patterns) or keeps (``keep``)."""
+    command writes (``owns`` patterns) or keeps (``keep``), and every entry of
+    a subfolder it writes (``inside``: name -> patterns) one the command
+    writes there; not a subfolder of ``inside`` within a results folder (it
+    belongs to the command that writes that folder)."""
     target = Path(target)
+    inside = inside or {}
     if target.is_symlink():  # the commit renames the link, not the folder it names
         raise UserError(f"{target}: is a symbolic link (to {os.readlink(target)}); name the folder itself")
     for up in [target, *target.parents]:
@@ -234,6 +250,9 @@ def check_target(target: Path, owns=None, keep=None, ours=None) -> None:
     here = Path.cwd().resolve()
     if target.resolve() == here or target.resolve() in here.parents:
         raise UserError(f"{target}: is the working folder or holds it; name a folder for the results")
+    if target.name in inside and ours and any((target.parent / r).exists() for r in ours):
+        raise UserError(f"{target}: is the {target.name}/ subfolder of the results in {target.parent}, which "
+                        "another command writes; refusing to replace it (name a folder of this command's own)")
     if target.is_dir():
         shown = [p for p in target.iterdir() if not p.name.startswith(".")]
         marked = ours is None or any((target / r).exists() or any(target.glob(f"*/{r}")) for r in ours)
@@ -248,6 +267,15 @@ def check_target(target: Path, owns=None, keep=None, ours=None) -> None:
                 more = f" and {len(foreign) - 3} more" if len(foreign) > 3 else ""
                 raise UserError(f"{target}: holds {', '.join(foreign[:3])}{more}, which this command neither "
                                 "writes nor keeps; refusing to replace it (name the command's own folder)")
+            for name, patterns in inside.items():
+                sub = target / name
+                if not (sub.is_dir() and keep_matching(*owns)(name)) or keep(name):
+                    continue
+                foreign = sorted(f"{name}/{p.name}" for p in sub.iterdir() if not keep_matching(*patterns)(p.name))
+                if foreign:
+                    more = f" and {len(foreign) - 3} more" if len(foreign) > 3 else ""
+                    raise UserError(f"{target}: holds {', '.join(foreign[:3])}{more}, which this command does not "
+                                    "write; refusing to replace it (move it out of the results folder)")
         for d in [target, *(p for p in target.rglob("*") if p.is_dir())]:
             if not os.access(d, os.W_OK | os.X_OK):
                 raise UserError(f"{d}: not writable, so the old results could not be replaced")

@@ -53,6 +53,11 @@ UNITS = tuple(sorted({w.folder.split("{")[0] + "*" if "{" in w.folder else w.fol
 # run-all's row (optimize's files and its steps' subfolders: cam-<design>/, loads-<design>-<roller>/, codesign/)
 # is the union of what its steps write: pipeline/runall.py adds it beside the step table.
 
+# The subfolders a command writes inside its own folder (not units of their own),
+# and what each holds: a user's file in one is refused, not deleted, and no
+# other command may write into one (found by a hostile user, issue 27 items 2, 3).
+INSIDE = {"baseline": WRITES["simulate"].files, "sequential": ("profile.csv",)}
+
 # What each command carries over from its old folder (the rest of the old set goes).
 KEEPS = {
     # it shares a problem's folder (optimize's files, every command's subfolder): those stay, its own are new;
@@ -85,7 +90,7 @@ def results_folder(command: str, target, problem: str | None = None) -> OutputDi
     ``problem``, a folder whose records name another problem is refused."""
     if problem is not None:
         check_same_problem(Path(target), problem)
-    return OutputDir(target, keep=KEEPS.get(command), owns=owns(command), ours=MARKERS)
+    return OutputDir(target, keep=KEEPS.get(command), owns=owns(command), ours=MARKERS, inside=INSIDE)
 
 
 def check_same_problem(target: Path, problem: str) -> None:

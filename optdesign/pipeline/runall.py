@@ -29,7 +29,7 @@ from ..errors import SolveFailed, UserError
 from ..model import GeometryError
 from ..output import OutputDir, keep_matching
 from ..problem import Problem, load_problem
-from .outputs import FAILURE, MARKERS, UNITS, WRITES, Writes
+from .outputs import FAILURE, INSIDE, MARKERS, UNITS, WRITES, Writes
 from .stages import codesign, loads, made_cam, optimize, synthesise_cam
 
 
@@ -134,7 +134,7 @@ def run_problem(path, results_root, steps=None) -> list[str]:
     steps = list(steps or STEPS)
     lines = []
     with OutputDir(Path(results_root) / problem.name, keep=_keep(steps), owns=WRITES["run-all"].files,
-                   ours=MARKERS) as out:
+                   ours=MARKERS, inside=INSIDE) as out:
         run = Run(problem, out)
         for step in steps:
             try:
