@@ -131,6 +131,7 @@ def cmd_cam(args) -> int:
     check_waveform_tolerance(args.waveform_tolerance)
     if args.nodes is not None:
         limits.CAM_NODES.check(args.nodes, "--nodes")
+        limits.check_cam_memory(args.nodes, problem.cam.harmonics, "--nodes")
     wave = load_waveform(args.waveform) if args.waveform else None
     with _results("cam", _folder(args, problem, "cam", design=args.design), problem) as out:
         r = pipeline.synthesise_cam(problem, args.design, method=args.method, nodes=args.nodes,

@@ -86,6 +86,31 @@ LOADS_NODES = Limit(16, 20_000, even=True)  # loads.operating.nodes: collocation
 YIELD_SAMPLES = Limit(100, 1_000_000)
 KEEP_SAMPLES = Limit(0, 1_000_000)  # yield --keep-samples: rows of samples.csv (and points of its scatter)
 
+# --- memory of a cam NLP -------------------------------------------------------
+# Every crank node of the transcription depends on every Fourier coefficient:
+# its derivatives' graph grows as nodes x harmonics, and its dense parts as
+# harmonics^3. Peaks measured (RSS, ye2023, nodes/harmonics: MB): 360/6: 258,
+# 360/12: 499, 360/20: 926, 720/6: 397, 120/24: 870, 360/30: about 2000; the
+# estimate lies above each. At the 120 harmonics cam.harmonics allows, a cam
+# reached 18.5 GB and was still growing (issue 27): so the product is checked
+# before any cam is made (the problem file, --nodes, every stage that makes one).
+CAM_MEMORY_MB = 4096
+
+
+def cam_memory_mb(nodes: int, harmonics: int) -> float:
+    """Estimated peak memory of one cam NLP (build and solve) [MB]."""
+    return 110 + 0.08 * nodes * harmonics + 0.045 * harmonics**3
+
+
+def check_cam_memory(nodes: int, harmonics: int, what: str) -> None:
+    """UserError naming ``what`` when a cam of ``nodes`` x ``harmonics`` would need more than CAM_MEMORY_MB."""
+    need = cam_memory_mb(nodes, harmonics)
+    if need > CAM_MEMORY_MB:
+        raise UserError(f"{what}: a cam of {harmonics} harmonics at {nodes} nodes would need about "
+                        f"{need / 1024:.1f} GB, more than the {CAM_MEMORY_MB // 1024} GB a cam may use; "
+                        "lower cam.harmonics or the nodes")
+
+
 # --- physical ranges (the loads model answers inside them in bounded time) ----
 # (the numbers the loads branch proposes in docs/notes-loads.md)
 LOADS_FREQUENCY = Limit(0.5, 100.0, unit="Hz")  # loads.operating.frequency_hz, --frequency, --sweep-frequency

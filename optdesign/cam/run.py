@@ -7,6 +7,7 @@ import numpy as np
 
 from ..errors import SolveFailed, UserError
 from ..geometry.support import FourierSupport
+from ..limits import check_cam_memory
 from ..model import Design
 from ..model.kinematics import crank_grid
 from ..problem.schema import Problem
@@ -34,6 +35,10 @@ def cam_spec(problem: Problem, design: Design, nodes=None, point_bearing=False, 
         raise UserError(f"cam.max_radius: {rmax:g} mm reaches the bearing (d - r0 - r3 - {CLEARANCE:g} = {reach:.4g} mm)")
     if rmax <= rmin:
         raise UserError(f"cam.max_radius: envelope too small for any profile: max_radius {rmax:g} <= min_radius {rmin:g} mm")
+    if rmax < roc and c.max_radius is None:  # named by the field the file sets (issue 27 item 17)
+        raise UserError(f"manufacturing.min_radius_of_curvature: {roc:g} mm is more than the cam's envelope "
+                        f"(cam.max_radius, by default min(1.5 r1, d - r0 - r3 - {CLEARANCE:g}) = {rmax:g} mm): "
+                        "no profile fits")
     if rmax < roc:
         raise UserError("cam.max_radius: envelope too small for any profile: "
                         f"{rmax:g} mm < the minimum radius of curvature {roc:g} mm")
@@ -43,6 +48,7 @@ def cam_spec(problem: Problem, design: Design, nodes=None, point_bearing=False, 
     N = nodes or c.nodes
     if N % 2 or N < 16:
         raise UserError(f"--nodes: must be even and >= 16, got {N}")
+    check_cam_memory(N, c.harmonics, "--nodes" if nodes else "cam.nodes")
     wave = None if waveform is None else at_nodes(*waveform, crank_grid(N))
     return CamSpec(nodes=N, harmonics=c.harmonics, min_radius_of_curvature=roc, min_radius=rmin,
                    max_radius=rmax, stroke_tolerance=np.radians(c.stroke_tolerance_deg),

@@ -166,6 +166,11 @@ def cross_field_problems(problem: Problem):
         v = getattr(problem.design, name)
         if not b.lower <= v <= b.upper:
             yield f"design.{name}", f"baseline {v:g} lies outside bounds.{name} [{b.lower:g}, {b.upper:g}]"
+    for path, nodes in (("cam.harmonics", problem.cam.nodes), ("robust.nodes", problem.robust.nodes)):
+        try:
+            limits.check_cam_memory(nodes, problem.cam.harmonics, path)
+        except UserError as exc:
+            yield path, str(exc).removeprefix(f"{path}: ")
     for i, (x, y) in enumerate(problem.plots):
         if x == y:
             yield f"plots.{i}", f"pair ({x}, {y}) needs two different variables"

@@ -33,3 +33,57 @@ def test_the_schema_states_the_same_limits_as_the_options():
                                   ("Solver", "nodes", limits.SOLVER_NODES), ("Solver", "starts", limits.SOLVER_STARTS)):
         prop = defs[section]["properties"][field]
         assert (prop["minimum"], prop["maximum"]) == (limit.lower, limit.upper), (section, field)
+
+
+# Peak RSS of one cam (build and solve), measured on ye2023 with /tmp scripts
+# at ab1560f (nodes, harmonics, MB); 360/30 from issue 27 (2.0 GB).
+MEASURED_CAM_MB = [(360, 6, 258), (360, 12, 499), (360, 20, 926), (720, 6, 397), (120, 24, 870), (360, 30, 2000)]
+
+
+@pytest.mark.parametrize("nodes, harmonics, mb", MEASURED_CAM_MB)
+def test_the_cam_memory_estimate_lies_above_each_measured_peak(nodes, harmonics, mb):
+    assert mb <= limits.cam_memory_mb(nodes, harmonics) <= 1.5 * mb
+
+
+@pytest.mark.parametrize("setting, args, message", [
+    ("cam: {harmonics: 120}", [], "cam.harmonics: a cam of 120 harmonics at 360 nodes would need about"),
+    ("cam: {harmonics: 60}", [], "cam.harmonics: a cam of 60 harmonics at 360 nodes would need about"),
+    ("cam: {harmonics: 20}", ["--nodes", "4000"], "--nodes: a cam of 20 harmonics at 4000 nodes would need about"),
+    ("robust: {nodes: 4000}\ncam: {harmonics: 20}", [], "robust.nodes: a cam of 20 harmonics at 4000 nodes"),
+])
+def test_a_cam_beyond_the_memory_limit_is_refused_before_any_work(tmp_path, capsys, setting, args, message):
+    """Issue 27 item 1: at cam.harmonics 120 a cam reached 18.5 GB of 23 GB, still running at 600 s."""
+    f = tmp_path / "p.yaml"
+    f.write_text(_with(YE.read_text(), setting))
+    assert main(["cam", str(f), *args, "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "o").exists()
+
+
+def _with(text, setting):
+    """ye2023's file with the sections of ``setting`` updated."""
+    import yaml
+
+    data = yaml.safe_load(text)
+    for key, value in yaml.safe_load(setting).items():
+        data[key] = {**data.get(key, {}), **value}
+    return yaml.safe_dump(data)
+
+
+def test_the_default_cam_is_well_inside_the_memory_limit():
+    assert limits.cam_memory_mb(360, 6) < limits.CAM_MEMORY_MB / 10
+
+
+def test_a_curvature_radius_beyond_the_default_envelope_names_the_field_the_file_sets():
+    """Issue 27 item 17: min_radius_of_curvature 5 blamed cam.max_radius, which the file never sets."""
+    from optdesign.cam.run import cam_spec
+    from optdesign.errors import UserError
+    from optdesign.problem import load_problem
+    from optdesign.problem.load import design_of
+
+    p = load_problem(YE)
+    p = p.model_copy(update={"manufacturing": p.manufacturing.model_copy(update={"min_radius_of_curvature": 5.0}),
+                             "cam": p.cam.model_copy(update={"max_radius": None})})
+    with pytest.raises(UserError, match=r"^manufacturing\.min_radius_of_curvature: 5 mm is more than the cam's"):
+        cam_spec(p, design_of(p))
