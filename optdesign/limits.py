@@ -84,6 +84,9 @@ LOADS_NODES = Limit(16, 20_000, even=True)  # loads.operating.nodes: collocation
 # tolerances.samples and yield --samples: 1,000,000 builds take about 1 GB and a minute (issue 16);
 # the 10,000,000 allowed before would have needed about 10 GB.
 YIELD_SAMPLES = Limit(100, 1_000_000)
+# Lists: a 4 MiB file held a million plots through one alias (19 CPU-hours); these are every pair and design.
+PLOT_PAIRS = 12  # plots: every ordered pair of the four design variables
+CAM_DESIGNS = 3  # cam.designs: baseline, optimum, robust
 KEEP_SAMPLES = Limit(0, 1_000_000)  # yield --keep-samples: rows of samples.csv (and points of its scatter)
 
 # --- memory of a cam NLP -------------------------------------------------------
@@ -111,9 +114,18 @@ def check_cam_memory(nodes: int, harmonics: int, what: str) -> None:
                         "lower cam.harmonics or the nodes")
 
 
+# --- time of an ODE --------------------------------------------------------------
+# solve_ivp has no step limit: each integration (the loads' judge, its starts)
+# stops after this many right-hand side calls (exit 3, naming it). ye2023's
+# loads need at most 25,000 (at 0.5, 10 Hz and 3 V); a string smoothed over 1e-300 um ran for ever.
+ODE_EVALUATIONS = 1_000_000
+
 # --- physical ranges (the loads model answers inside them in bounded time) ----
 # (the numbers the loads branch proposes in docs/notes-loads.md)
 LOADS_FREQUENCY = Limit(0.5, 100.0, unit="Hz")  # loads.operating.frequency_hz, --frequency, --sweep-frequency
 LOADS_VOLTAGE = Limit(0.001, 24.0, unit="V")  # loads.operating.voltage, --voltage (below V/R = I0 the stage says stall at once)
 STRING_STIFFNESS = Limit(0.1, 1000.0, unit="N/mm")  # loads.string.stiffness
+# loads.string.smoothing_um: the width of the smooth max(s, 0); at 1e-300 or 1e300 the judge's ODE never
+# ended, at 1e-6 scipy warned (issue 27 items 6, 14); 0.01 um to 100 um (pretensions are tens of um)
+LOADS_SMOOTHING = Limit(0.01, 100.0, unit="um")
 WAVEFORM_FLAP_DEG = Limit(-360.0, 360.0, unit="deg")  # flap_deg values of a --waveform file

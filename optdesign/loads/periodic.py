@@ -15,6 +15,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
+from .. import limits
 from ..model.kinematics import crank_grid
 from ..solvers import Header, ParametricNLP
 from ..solvers.buffered import Buffered
@@ -202,7 +203,7 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     # solve_ivp calls these thousands of times: buffered, not converted to DM and back
     F = Buffered(ca.Function("aug", [y, arg], [dy]))  # the step's calls: no Jacobian made with each
     at = (lambda t: jetf(t)[:, 0]) if numeric else (lambda t: t)  # noqa: E731
-    rhs = lambda t, z: F(z, at(t)).ravel()  # noqa: E731
+    rhs = _counted(lambda t, z: F(z, at(t)).ravel())
     if m.drive == "frequency" and not stiff(m):
         kw = {"method": "DOP853"}
     else:  # Radau, with the exact Jacobian (made only here)
@@ -216,6 +217,21 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     if not res.success:
         raise RuntimeError(f"solve_ivp failed: {res.message}")
     return res, Outputs(roller, m, jetf)
+
+
+def _counted(rhs):
+    """``rhs``, refusing (RuntimeError) its call after limits.ODE_EVALUATIONS: solve_ivp has no step limit of its
+    own, and a stiff string (loads.string.smoothing_um at 1e-300) kept it running for ever (issue 27 item 6)."""
+    calls = [0]
+
+    def counted(t, z):
+        calls[0] += 1
+        if calls[0] > limits.ODE_EVALUATIONS:
+            raise RuntimeError(f"more than {limits.ODE_EVALUATIONS} evaluations of the right-hand side "
+                               f"(limits.ODE_EVALUATIONS), at crank angle {np.degrees(t):.4g} deg")
+        return rhs(t, z)
+
+    return counted
 
 
 def judge(roller, m: LoadModel, p: PeriodicState, turns: int = 4) -> LoadsJudgement:

@@ -12,7 +12,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from .. import objectives_catalog
+from .. import limits, objectives_catalog
 from ..limits import (
     CAM_HARMONICS,
     CAM_NODES,
@@ -172,7 +172,8 @@ class Cam(Strict):
     """Settings of the cam synthesis (`optdesign cam`)."""
 
     designs: list[Literal["optimum", "baseline", "robust"]] = Field(
-        default_factory=lambda: ["optimum"], description="designs that make optimize gives a cam"
+        default_factory=lambda: ["optimum"], max_length=limits.CAM_DESIGNS,
+        description="designs that make optimize gives a cam"
     )
     nodes: int = Field(360, **CAM_NODES.bounds(), description="crank nodes of the transcription (even)")
     harmonics: int = Field(6, ge=CAM_HARMONICS.lower, le=CAM_HARMONICS.upper, description="Fourier order K of the support function")
@@ -208,7 +209,7 @@ class StringLoad(Strict):
                              description="one loop's stiffness k = EA / length, frame compliance in series [N/mm]")
     pretension_um: float = Field(20.0, description="assembly pretension s0: stretch at the taut angle [um]")
     loss_factor: float = Field(0.05, ge=0, description="hysteresis loss factor of the string (viscous, at twice the crank frequency) [-]")
-    smoothing_um: float = Field(0.5, gt=0, description="width of the smooth max(s, 0) [um]")
+    smoothing_um: float = Field(0.5, **limits.LOADS_SMOOTHING.bounds(), description="width of the smooth max(s, 0) [um]")
 
 
 class WingLoad(Strict):
@@ -378,6 +379,6 @@ class Problem(Strict):
     tolerances: Tolerances = Tolerances()
     robust: RobustSettings = RobustSettings()
     plots: list[tuple[Literal[VARIABLES], Literal[VARIABLES]]] = Field(
-        default_factory=lambda: [("r1", "r3"), ("r0", "r1")],
+        default_factory=lambda: [("r1", "r3"), ("r0", "r1")], max_length=limits.PLOT_PAIRS,
         description="variable pairs of the feasible-region plots",
     )

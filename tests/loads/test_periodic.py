@@ -86,3 +86,14 @@ def test_jets_match_the_roller(circle):
     th = lambda x: float(np.asarray(circle.taut(np.array([x]), "left")[0])[0])  # noqa: E731
     assert j[0] == pytest.approx(th(0.7), abs=1e-13)
     assert j[1] == pytest.approx((th(0.7 + h) - th(0.7 - h)) / (2 * h), rel=1e-7)
+
+
+def test_every_integration_stops_at_the_stated_number_of_evaluations(circle, model, monkeypatch):
+    """solve_ivp had no step or time limit: smoothing_um 1e-300 kept loads running past 600 s (issue 27 item 6)."""
+    from optdesign import limits
+    from optdesign.loads.periodic import warm_start
+
+    monkeypatch.setattr(limits, "ODE_EVALUATIONS", 50)
+    x0 = warm_start(circle, model, np.linspace(0, 2 * np.pi, 16, endpoint=False))[:, 0]
+    with pytest.raises(RuntimeError, match=r"more than 50 evaluations of the right-hand side \(limits.ODE_EVALUATIONS\)"):
+        integrate(circle, model, x0, 1)
