@@ -84,6 +84,9 @@ LOADS_NODES = Limit(16, 20_000, even=True)  # loads.operating.nodes: collocation
 # tolerances.samples and yield --samples: 1,000,000 builds take about 1 GB and a minute (issue 16);
 # the 10,000,000 allowed before would have needed about 10 GB.
 YIELD_SAMPLES = Limit(100, 1_000_000)
+# name: a folder name, and its staging folder's (.staging-<pid>-<token>-<name>) must fit the 255 bytes of one
+# (a longer one raised a raw OSError once the results root existed, and stopped run-all)
+NAME_CHARS = 200
 # Lists: a 4 MiB file held a million plots through one alias (19 CPU-hours); these are every pair and design.
 PLOT_PAIRS = 12  # plots: every ordered pair of the four design variables
 CAM_DESIGNS = 3  # cam.designs: baseline, optimum, robust

@@ -115,7 +115,7 @@ def steps_named(names) -> list[Step]:
     if isinstance(names, str):
         names = [n.strip() for n in names.split(",")]
     known = [s.name for s in STEPS]
-    unknown = [n for n in names if n not in known]
+    unknown = [n or "(an empty name)" for n in names if n not in known]  # 'optimize,' said '(none given)'
     if unknown or not names:
         raise UserError(f"--stages {','.join(names)!s}: unknown stage {', '.join(unknown) or '(none given)'}; "
                         f"use some of {','.join(known)}")
@@ -162,6 +162,9 @@ def _one(path, results_root, steps) -> tuple[list[str], Exception | None]:
         return run_problem(path, results_root, steps), None
     except (UserError, SolveFailed, GeometryError) as exc:
         return [], _named(path, exc)
+    except OSError as exc:  # the file system refused a path: this problem's one line, the others still run
+        where = f"{exc.filename}: " if exc.filename else ""
+        return [], UserError(f"{path}: {where}{exc.strerror or exc}")
 
 
 def _worker_start() -> None:
@@ -197,7 +200,7 @@ def run_all(folder, results_root, echo=print, *, jobs: int | None = None, stages
     if not Path(folder).is_dir():
         raise UserError(f"{folder}: {'not a folder' if Path(folder).exists() else 'no such folder'} "
                         "(run-all takes the folder of the problem files)")
-    files = sorted(Path(folder).glob("*.yaml"))
+    files = sorted(p for p in Path(folder).glob("*.yaml") if not p.name.startswith("."))  # not .hidden.yaml
     if not files:
         raise UserError(f"{folder}: no *.yaml problem files")
     jobs = default_jobs(len(files)) if jobs is None else jobs

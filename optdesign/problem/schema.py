@@ -358,7 +358,7 @@ class Problem(Strict):
     """A prototype: what it must do, and the baseline design."""
 
     name: str = Field(
-        pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", description="results go to results/<name>/"
+        pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", max_length=limits.NAME_CHARS, description="results go to results/<name>/"
     )
     sources: list[str] = Field(default_factory=list, description="citations for the numbers")
     notes: str | None = Field(default=None, description="free text")

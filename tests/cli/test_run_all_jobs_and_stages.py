@@ -119,3 +119,28 @@ def test_run_all_of_a_file_or_a_missing_folder_says_which(tmp_path, capsys):
         err = capsys.readouterr().err
         assert message in err and len(err.strip().splitlines()) == 1, err
     assert not (tmp_path / "r").exists()
+
+
+def test_a_stage_list_with_an_empty_name_says_so(capsys):
+    """Issue 27 item 17: --stages 'optimize,' said '(none given)'."""
+    assert main(["run-all", "problems", "--stages", "optimize,"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown stage (an empty name)" in err and err.count("\n") == 1, err
+
+
+def test_run_all_skips_hidden_files_and_a_name_too_long_stops_only_its_problem(tmp_path, capsys, monkeypatch):
+    """Issue 27 items 8 and 17: run-all ran .hidden.yaml; a name over 255 characters raised a raw
+    OSError once the results root existed, and the later problems never ran."""
+    folder = tmp_path / "problems"
+    folder.mkdir()
+    text = (PROBLEMS / "ye2023.yaml").read_text()
+    (folder / ".hidden.yaml").write_text(text.replace("name: ye2023", "name: hidden"))
+    (folder / "a.yaml").write_text(text.replace("name: ye2023", "name: " + "a" * 300))
+    (folder / "b.yaml").write_text(text.replace("name: ye2023", "name: b"))
+    (tmp_path / "r").mkdir()
+    ran = []
+    monkeypatch.setattr(run_all_module, "STEPS", [run_all_module.Step("note", lambda run: ran.append(run.problem.name) or "")])
+    assert main(["run-all", str(folder), "--results", str(tmp_path / "r"), "-j", "1"]) == 2
+    err = capsys.readouterr().err
+    assert ran == ["b"], ran
+    assert "a.yaml: name: String should have at most 200 characters" in err and err.count("\n") == 1, err
