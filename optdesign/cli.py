@@ -180,14 +180,14 @@ def cmd_codesign(args) -> int:
 def add_codesign(sub, common) -> None:
     p = common(sub.add_parser("codesign", help="robust co-design of geometry and cam in one NLP, "
                                                "judged by the cam Monte Carlo"))
-    p.add_argument("--samples", type=int,
+    p.add_argument("--samples", type=INT,
                    help=f"Monte Carlo builds that judge each route (default: robust.samples; "
                         f"{limits.YIELD_SAMPLES.lower} to {limits.YIELD_SAMPLES.upper})")
     p.set_defaults(run=cmd_codesign)
 
 
 def add_waveform_tolerance(p) -> None:
-    p.add_argument("--waveform-tolerance", type=float, metavar="DEG",
+    p.add_argument("--waveform-tolerance", type=FLOAT, metavar="DEG",
                    help="largest peak tracking error of --waveform [deg] (default: cam.waveform_tolerance_deg, 1)")
 
 
@@ -267,6 +267,22 @@ def cmd_schema(args) -> int:
     return EXIT_OK
 
 
+def _number(kind):
+    """An argparse type: ``kind`` of the text, but not Python's own forms (1_0 is not 10; issue 27 item 17)."""
+    def read(text: str):
+        if "_" in text:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number")
+        try:
+            return kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not {'an integer' if kind is int else 'a number'}") from None
+
+    return read
+
+
+FLOAT, INT = _number(float), _number(int)
+
+
 def results_root(text: str) -> str:
     """--results: a folder name (an empty one would write into the working folder)."""
     if text == "":
@@ -303,14 +319,14 @@ def build_parser() -> argparse.ArgumentParser:
         return p
 
     p = common(sub.add_parser("simulate", help="kinematics of the problem's design"))
-    p.add_argument("--points", type=int, default=DEFAULT_SIMULATE_POINTS,
+    p.add_argument("--points", type=INT, default=DEFAULT_SIMULATE_POINTS,
                    help=f"crank angles (default {DEFAULT_SIMULATE_POINTS})")
     p.set_defaults(run=cmd_simulate)
 
     p = common(sub.add_parser("sweep", help="stroke and trajectory against one parameter"))
     p.add_argument("--param", required=True, choices=SWEEP_PARAMS)
     p.add_argument("--values", required=True, metavar="START:STOP:COUNT")
-    p.add_argument("--points", type=int, default=DEFAULT_SWEEP_POINTS,
+    p.add_argument("--points", type=INT, default=DEFAULT_SWEEP_POINTS,
                    help=f"crank angles per run (default {DEFAULT_SWEEP_POINTS})")
     p.set_defaults(run=cmd_sweep)
 
@@ -323,7 +339,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="whose profile is exported (both are always judged)")
     p.add_argument("--point-bearing", action="store_true", help="bearing as a point (the article's simplification)")
     p.add_argument("--waveform", metavar="FILE.csv", help="prescribed left flapping angle: alpha_deg,flap_deg")
-    p.add_argument("--nodes", type=int, help="crank nodes of the transcription (default: problem's cam.nodes)")
+    p.add_argument("--nodes", type=INT, help="crank nodes of the transcription (default: problem's cam.nodes)")
     add_waveform_tolerance(p)
     p.set_defaults(run=cmd_cam)
 
@@ -332,16 +348,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--roller", choices=["circle", "cam"], default="circle",
                    help="cam: the transcription cam that `optdesign cam` designs for the design")
     drive = p.add_mutually_exclusive_group()
-    drive.add_argument("--frequency", type=float, metavar="HZ", help="set crank frequency")
-    drive.add_argument("--voltage", type=float, metavar="V", help="set motor voltage (crank speed is an output)")
+    drive.add_argument("--frequency", type=FLOAT, metavar="HZ", help="set crank frequency")
+    drive.add_argument("--voltage", type=FLOAT, metavar="V", help="set motor voltage (crank speed is an output)")
     drive.add_argument("--sweep-frequency", metavar="A:B:N", help="a frequency sweep: sweep.csv and sweep.pdf")
     p.set_defaults(run=cmd_loads)
 
     p = common(sub.add_parser("yield", help="Monte Carlo yield of a design under the problem's tolerances"))
     p.add_argument("--design", choices=["baseline", "optimum", "robust"], default="optimum")
-    p.add_argument("--samples", type=int,
+    p.add_argument("--samples", type=INT,
                    help=f"Monte Carlo samples (default: tolerances.samples; at most {limits.YIELD_SAMPLES.upper})")
-    p.add_argument("--keep-samples", type=int, metavar="N",
+    p.add_argument("--keep-samples", type=INT, metavar="N",
                    help="builds kept in samples.csv and yield.pdf's scatter (default 100000; all are counted)")
     p.set_defaults(run=cmd_yield)
 
@@ -350,7 +366,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--results", default="results", type=results_root,
                        help="results root (default: results)")
     p.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS)
-    p.add_argument("-j", "--jobs", type=int, metavar="N",
+    p.add_argument("-j", "--jobs", type=INT, metavar="N",
                    help="problems at once, in worker processes (default: min(cores, problems))")
     p.add_argument("--stages", metavar="A,B,...",
                    help="run only these stages, in run-all's order (default: all: optimize,cam,loads,codesign)")
@@ -371,7 +387,7 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     COMMITTED.clear()  # what this command commits (an interrupt's message lists it)
     try:
-        with using(Options(verbose=args.verbose, progress=True)), interrupts_noted():
+        with using(Options(verbose=args.verbose, progress=True)), interrupts_noted(), _quiet(args.verbose):
             code = args.run(args)
         return _interrupted() if INTERRUPTS else code  # a Ctrl-C some library caught
     except (UserError, SolveFailed, GeometryError) as exc:
@@ -388,6 +404,41 @@ def main(argv=None) -> int:
         if not caused_by_interrupt(exc):
             raise
         return _interrupted()
+
+
+class _WithoutLibraryWarnings:
+    """sys.stderr without CasADi's log lines ("CasADi - <date> WARNING(...)"): an
+    exit 3 is one line (issue 27 item 14); -v shows them."""
+
+    def __init__(self, stream):
+        self.stream, self.dropping = stream, False
+
+    def write(self, text):
+        if self.dropping or text.startswith("CasADi - "):
+            self.dropping = not text.endswith("\n")  # its line may come in pieces
+            return len(text)
+        return self.stream.write(text)
+
+    def __getattr__(self, name):
+        return getattr(self.stream, name)
+
+
+@contextmanager
+def _quiet(verbose: bool):
+    """Library warnings (CasADi's log, Python warnings from scipy or numpy) unshown unless -v."""
+    import warnings
+
+    if verbose:
+        yield
+        return
+    stream = sys.stderr
+    sys.stderr = _WithoutLibraryWarnings(stream)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            yield
+    finally:
+        sys.stderr = stream
 
 
 def _named(args, exc) -> str:

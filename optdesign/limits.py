@@ -13,7 +13,10 @@ from .errors import UserError
 
 
 def _num(x) -> str:
-    return str(x) if isinstance(x, int) else f"{x:g}"
+    """``x`` short, but never rounded (100.0001 was shown as 100)."""
+    if isinstance(x, int) or float(f"{x:g}") != x:
+        return repr(x)
+    return f"{x:g}"
 
 
 @dataclass(frozen=True)

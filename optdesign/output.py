@@ -49,7 +49,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import SolveFailed, UserError
+from .errors import NumericalError, SolveFailed, UserError
 
 STAGING, OLD, LOCK = ".staging-", ".old-", ".lock-"
 SLOW_COMMIT = "OPTDESIGN_TEST_SLOW_COMMIT"  # test only: pause (s) after each commit step
@@ -111,7 +111,13 @@ class OutputDir:
         self.failed = True
 
     def write_json(self, name: str, data) -> None:
-        text = json.dumps(data, indent=2, sort_keys=False, default=_json_default)
+        """``data`` as JSON; a NaN or infinity (which JSON cannot hold) is a NumericalError naming its key."""
+        try:
+            text = json.dumps(data, indent=2, sort_keys=False, default=_json_default, allow_nan=False)
+        except ValueError:
+            key, value = _non_finite(json.loads(json.dumps(data, default=_json_default)))
+            raise NumericalError(f"{self.target / name}: {key} came out {value}, not a finite number; "
+                                 "nothing written") from None
         self.path(name).write_text(text + "\n", encoding="utf-8")
 
     def write_csv(self, name: str, columns: dict, fmt: str = "%.10g") -> None:
@@ -568,6 +574,18 @@ def _pause(step: str) -> None:
     if delay:
         print(f"optdesign-test: {step}", file=sys.stderr, flush=True)
         time.sleep(float(delay))
+
+
+def _non_finite(data, key=""):
+    """(dotted key, value) of the first NaN or infinity in ``data``, or None."""
+    if isinstance(data, float) and not np.isfinite(data):
+        return key or "<top level>", data
+    items = data.items() if isinstance(data, dict) else enumerate(data) if isinstance(data, list) else ()
+    for k, v in items:
+        found = _non_finite(v, f"{key}.{k}" if key else str(k))
+        if found:
+            return found
+    return None
 
 
 def _json_default(o):

@@ -220,9 +220,19 @@ def beyond_model(j: LoadsJudgement) -> str:
     stroke of a full turn or more (the string would wrap onto itself, as for a
     kinematic stroke that large; near the string-wing mode the swing grows so)."""
     stroke = float(np.ptp(j.x[0]))
-    if stroke < FULL_TURN:
-        return ""
-    return f"a loaded stroke of {np.degrees(stroke):.1f} deg, a full turn or more, beyond the closure model"
+    if stroke >= FULL_TURN:
+        return f"a loaded stroke of {np.degrees(stroke):.1f} deg, a full turn or more, beyond the closure model"
+    # a voltage drive's crank speed is an output: 24 V ran ye2023 at 117.5 Hz with exit 0 (issue 27 item 10)
+    hz, band = judged_frequency(j), limits.LOADS_FREQUENCY
+    if not band.lower <= hz <= band.upper:
+        return (f"a crank frequency of {hz:.4g} Hz, beyond the {band.lower:g} to {band.upper:g} Hz the loads "
+                "model is stated for")
+    return ""
+
+
+def judged_frequency(j: LoadsJudgement) -> float:
+    """The judged turn's crank frequency [Hz]."""
+    return 1.0 / float(np.sum(j.series("dt_dalpha")) * (2 * np.pi / j.alpha.size))
 
 
 def check_judge(problem: Problem, j: LoadsJudgement, nodes: int | None = None):
@@ -231,7 +241,9 @@ def check_judge(problem: Problem, j: LoadsJudgement, nodes: int | None = None):
     if why := judge_failure(j):
         raise SolveFailed(f"{problem.name}: the loads judge (solve_ivp) differs from the periodic NLP by "
                           f"{why}{f' at {nodes} nodes' if nodes else ''}")
-    if why := beyond_model(j):
+    if (why := beyond_model(j)) and "crank frequency" in why:
+        raise SolveFailed(f"{problem.name}: the judged turn has {why} (a lower voltage)")
+    if why:
         raise SolveFailed(f"{problem.name}: the judged turn has {why} (a swing grows so near the string-wing "
                           "mode, or at a kinematic stroke near a full turn; a lower frequency, a stiffer "
                           "string or a smaller r0 / r1)")

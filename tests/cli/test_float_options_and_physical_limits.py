@@ -96,3 +96,28 @@ def test_a_waveform_of_huge_values_is_exit_2_not_an_ipopt_failure(tmp_path, caps
     err = capsys.readouterr().err
     assert "flap_deg must lie in [-360, 360] deg, got 1e+300" in err and len(err.strip().splitlines()) == 1, err
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("args,message", [
+    (["loads", YE, "--frequency", "100.0001"], "--frequency: must be between 0.5 and 100 Hz, got 100.0001"),  # 'got 100'
+    (["loads", YE, "--frequency", "1_0"], "argument --frequency: '1_0' is not a number"),  # read as 10
+    (["simulate", YE, "--points", "1_000"], "argument --points: '1_000' is not a number"),
+    (["simulate", YE, "--points", "ten"], "argument --points: 'ten' is not an integer"),
+])
+def test_float_options_are_shown_unrounded_and_read_without_python_forms(tmp_path, capsys, args, message):
+    """Issue 27 item 17."""
+    try:
+        code = main([*args, "-o", str(tmp_path / "o")])
+    except SystemExit as exc:  # argparse's usage error
+        code = exc.code
+    assert code == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_a_voltage_that_drives_the_crank_beyond_the_stated_frequencies_is_exit_3(tmp_path, capsys):
+    """Issue 27 item 10: --voltage 24 ran ye2023 at 117.5 Hz, past the stated 0.5-100 Hz, with exit 0."""
+    assert main(["loads", YE, "--voltage", "24", "-o", str(tmp_path / "o")]) == 3
+    err = capsys.readouterr().err
+    assert "crank frequency of 117.5 Hz, beyond the 0.5 to 100 Hz" in err and err.count("\n") == 1, err
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["failure.json"]

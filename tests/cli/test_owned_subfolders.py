@@ -100,3 +100,21 @@ def test_a_full_disk_keeps_the_reason_of_the_failure(tmp_path, monkeypatch):
     assert "min_radius_of_curvature violated by 0.2 mm" in text and "No space left on device" in text, text
     assert "details:" not in text  # the record was not written
     assert (target / "summary.json").read_text() == "summary.json\n"
+
+
+def test_a_non_finite_figure_is_exit_3_not_infinity_in_a_json_file(tmp_path, capsys):
+    """Issue 27 item 9: loads.motor.kt 1e-300 printed 'RMS current inf mA' and wrote Infinity into summary.json."""
+    import yaml
+
+    from optdesign.cli import main
+    from tests.conftest import PROBLEMS
+
+    data = yaml.safe_load((PROBLEMS / "ye2023.yaml").read_text())
+    data["loads"]["motor"]["kt"] = 1e-300
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump(data))
+    assert main(["loads", str(f), "-o", str(tmp_path / "o")]) == 3
+    err = capsys.readouterr()
+    assert "summary.json: current_rms_mA came out inf, not a finite number" in err.err, err.err
+    assert err.out == "" and err.err.count("\n") == 1, err
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["failure.json"]
