@@ -170,7 +170,7 @@ def cmd_codesign(args) -> int:
 
     problem = _load(args)
     if args.samples is not None:
-        limits.YIELD_SAMPLES.check(args.samples, "--samples")
+        limits.CODESIGN_SAMPLES.check(args.samples, "--samples")
     with _results("codesign", _folder(args, problem, "codesign"), problem) as out:  # checked before any work
         line = write_codesign_result(out, pipeline.codesign(problem, samples=args.samples))
     print(line)
@@ -182,7 +182,7 @@ def add_codesign(sub, common) -> None:
                                                "judged by the cam Monte Carlo"))
     p.add_argument("--samples", type=INT,
                    help=f"Monte Carlo builds that judge each route (default: robust.samples; "
-                        f"{limits.YIELD_SAMPLES.lower} to {limits.YIELD_SAMPLES.upper})")
+                        f"{limits.CODESIGN_SAMPLES.lower} to {limits.CODESIGN_SAMPLES.upper})")
     p.set_defaults(run=cmd_codesign)
 
 

@@ -93,6 +93,9 @@ NAME_CHARS = 200
 # Lists: a 4 MiB file held a million plots through one alias (19 CPU-hours); these are every pair and design.
 PLOT_PAIRS = 12  # plots: every ordered pair of the four design variables
 CAM_DESIGNS = 3  # cam.designs: baseline, optimum, robust
+# robust.samples and codesign --samples: each route's Monte Carlo simulates every build's cam;
+# 1,000,000 cost about 35 CPU-minutes (issue 27 item 13), 100,000 about 3.5
+CODESIGN_SAMPLES = Limit(100, 100_000)
 KEEP_SAMPLES = Limit(0, 1_000_000)  # yield --keep-samples: rows of samples.csv (and points of its scatter)
 
 # --- memory of a cam NLP -------------------------------------------------------

@@ -8,8 +8,10 @@ Logs and progress bars follow ``optdesign.options`` (set once, by the CLI or
 a notebook's ``with using(Options(verbose=True)):``), not arguments.
 """
 
+import numbers
 from dataclasses import dataclass
 
+from .. import limits
 from ..design.optimize import Outcome
 from ..design.optimize import design_search as design_search  # the design search and optimize stages, as they are
 from ..design.optimize import optimize as optimize
@@ -20,10 +22,27 @@ from ..model.sweep import DEFAULT_SWEEP_POINTS
 from ..problem import Problem, design_of
 
 
+def checked(problem, **sizes):
+    """The API checks its arguments as the CLI does, by the same limits (issue 27 item 11):
+    ``problem`` a Problem, each size (name=(value, Limit)) an integer within its limit, or None."""
+    if not isinstance(problem, Problem):
+        raise UserError(f"problem: expected a Problem (optdesign.load_problem(path)), got {type(problem).__name__}")
+    for name, (value, limit) in sizes.items():
+        if value is None:
+            continue
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            raise UserError(f"{name}: must be a number, got {value!r}")
+        if isinstance(limit.lower, int) and not float(value).is_integer():
+            raise UserError(f"{name}: must be an integer, got {value!r}")
+        limit.check(value, name)
+    return problem
+
+
 def simulate(problem: Problem, design: Design | None = None, points: int = DEFAULT_SIMULATE_POINTS) -> Kinematics:
     """Kinematics of ``design`` (default: the problem's baseline)."""
     from ..model import simulate as simulate_design
 
+    checked(problem, points=(points, limits.SIMULATE_POINTS))
     return simulate_design(design or design_of(problem), points)
 
 
@@ -31,6 +50,7 @@ def sweep(problem: Problem, param: str, values, points: int = DEFAULT_SWEEP_POIN
     """Simulate the design (default: the baseline) over values of one parameter."""
     from ..model.sweep import sweep as sweep_design
 
+    checked(problem, points=(points, limits.SWEEP_POINTS))
     return sweep_design(design or design_of(problem), param, values, points)
 
 
@@ -71,6 +91,7 @@ def yield_of(problem: Problem, which: str = "optimum", samples: int | None = Non
     problem's tolerances, with first-order variance shares (design.yield_.YieldStudy)."""
     from ..design.yield_ import yield_study
 
+    checked(problem, samples=(samples, limits.YIELD_SAMPLES))
     design = design_for(problem, which, upstream)
     return yield_study(problem, design, which, samples)
 
@@ -84,6 +105,7 @@ def synthesise_cam(problem: Problem, which: str = "baseline", upstream: Outcome 
     cam.waveform_tolerance_deg (the verdict: ``result.outcome.check_waveform``)."""
     from ..cam.run import cam_spec, run_cam
 
+    checked(problem, nodes=(nodes, limits.CAM_NODES))
     design = design_for(problem, which, upstream)
     spec = cam_spec(problem, design, nodes, point_bearing, waveform)
     return CamResult(problem, which, method, run_cam(problem, design, spec, waveform_tolerance))
@@ -94,8 +116,13 @@ def with_settings(problem: Problem, **sections) -> Problem:
     e.g. with_settings(p, solver={"starts": 2}, cam={"nodes": 72})."""
     from ..problem import parse_problem
 
-    data = problem.model_dump(exclude_unset=True)
+    checked(problem)
+    data = problem.model_dump(exclude_unset=True, by_alias=True)  # as a file says it: tolerances.yield
     for section, changes in sections.items():
+        if isinstance(changes, dict):  # a field by its name or its alias, once (target_yield or yield)
+            fields = getattr(type(problem).model_fields.get(section), "annotation", None)
+            alias = {n: f.alias for n, f in getattr(fields, "model_fields", {}).items() if f.alias}
+            changes = {alias.get(k, k): v for k, v in changes.items()}
         data[section] = {**data.get(section, {}), **changes} if isinstance(changes, dict) else changes
     return parse_problem(data, f"{problem.name} (with_settings)")
 
@@ -118,6 +145,7 @@ def loads(problem: Problem, which: str = "baseline", roller: str = "circle", ups
     from ..loads.run import loads as run_loads
     from ..loads.run import sweep_frequency
 
+    checked(problem, frequency=(frequency, limits.LOADS_FREQUENCY), voltage=(voltage, limits.LOADS_VOLTAGE))
     design = design_for(problem, which, upstream)
     if sweep is not None:
         return sweep_frequency(problem, design, sweep, which, roller)
@@ -141,6 +169,7 @@ def animate(problem: Problem, which: str = "baseline", roller: str = "circle",
     """The animate stage: the frames of mechanism.gif (the writer is report.stages.write_animation_result)."""
     from ..report.animate import animation_frames
 
+    checked(problem)
     design = design_for(problem, which, upstream)
     return AnimationResult(problem, which, roller, animation_frames(problem, design, roller))
 
@@ -155,6 +184,7 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
     that cam is already made (run-all's cam step), so no cam is made twice."""
     from ..codesign import codesign as run_codesign
 
+    checked(problem, samples=(samples, limits.CODESIGN_SAMPLES))  # before its cam is made
     if article is True:  # the article's route starts from the problem's design: refused as every command refuses it
         simulate(problem, points=JUDGE_POINTS)
     if robust_design is None and sequential is None and upstream is not None:

@@ -350,7 +350,7 @@ class RobustSettings(Strict):
     )
     nodes: int = Field(72, ge=16, le=CAM_NODES.upper, multiple_of=2,
                        description="crank nodes of the co-design NLP over a turn (even); the forward simulator judges at 360")
-    samples: int = Field(2000, ge=YIELD_SAMPLES.lower, le=YIELD_SAMPLES.upper,
+    samples: int = Field(2000, **limits.CODESIGN_SAMPLES.bounds(),
                          description="Monte Carlo builds that judge each co-design route (forward simulator)")
 
 

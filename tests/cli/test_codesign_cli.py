@@ -45,12 +45,12 @@ def stubbed(monkeypatch):
     return calls
 
 
-@pytest.mark.parametrize("samples", ["5", "99", "1000001"])
+@pytest.mark.parametrize("samples", ["5", "99", "100001", "1000000"])  # 1000000: 35 CPU-minutes (issue 27 item 13)
 def test_samples_beyond_the_limit_is_exit_2_in_one_line_before_any_work(tmp_path, capsys, stubbed, samples):
     f = problem_file(tmp_path)
     assert main(["codesign", str(f), "--samples", samples, "--results", str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("optdesign: error: --samples: must be between 100 and 1000000") and \
+    assert err.startswith("optdesign: error: --samples: must be between 100 and 100000,") and \
         len(err.strip().splitlines()) == 1, err
     assert stubbed == [] and not (tmp_path / "r").exists()
 

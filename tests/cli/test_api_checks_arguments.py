@@ -1,0 +1,45 @@
+"""The Python API checks its arguments as the CLI does, by the same limits
+(issue 27 items 11-13)."""
+
+import time
+
+import pytest
+
+import optdesign as od
+from optdesign.errors import UserError
+from tests.conftest import PROBLEMS
+
+YE = PROBLEMS / "ye2023.yaml"
+
+
+@pytest.fixture(scope="module")
+def ye():
+    return od.load_problem(YE)
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda p: od.yield_of(p, "baseline", samples=10**9), "samples: must be between 100 and 1000000, got 1000000000"),
+    (lambda p: od.yield_of(p, "baseline", samples=-1), "samples: must be between 100 and 1000000, got -1"),
+    (lambda p: od.yield_of(p, "baseline", samples=1.5), "samples: must be an integer, got 1.5"),
+    (lambda p: od.yield_of(p, "baseline", samples=0), "samples: must be between 100"),  # was the default, silently
+    (lambda p: od.yield_of(p, "baseline", samples="200"), "samples: must be a number, got '200'"),
+    (lambda p: od.codesign(p, samples=-5), "samples: must be between 100 and 100000, got -5"),
+    (lambda p: od.codesign(p, samples=10**6), "samples: must be between 100 and 100000"),  # 35 CPU-minutes
+    (lambda p: od.loads(None), "problem: expected a Problem (optdesign.load_problem(path)), got NoneType"),
+    (lambda p: od.loads(p, frequency=1e6), "frequency: must be between 0.5 and 100 Hz"),
+    (lambda p: od.simulate(p, points=10**9), "points: must be between 8 and 100000"),
+    (lambda p: od.synthesise_cam(p, nodes=101), "nodes: must be even, got 101"),
+    (lambda p: od.with_settings("problems/ye2023.yaml"), "problem: expected a Problem"),
+])
+def test_the_api_refuses_what_the_cli_refuses_before_any_work(ye, call, message):
+    t = time.perf_counter()
+    with pytest.raises(UserError, match="^" + message.replace("(", r"\(").replace(")", r"\)")):
+        call(ye)
+    assert time.perf_counter() - t < 2  # nothing made first (codesign's cam, 59.6 GiB of samples)
+
+
+def test_with_settings_takes_a_field_by_its_alias_on_a_file_that_sets_it(ye):
+    """Issue 27 item 12: tolerances={'yield': 0.9} failed with 'tolerances.target_yield: unknown key'."""
+    assert "target_yield" in ye.tolerances.model_fields_set  # ye2023.yaml sets tolerances.yield
+    assert od.with_settings(ye, tolerances={"yield": 0.9}).tolerances.target_yield == 0.9
+    assert od.with_settings(ye, tolerances={"target_yield": 0.8}).tolerances.target_yield == 0.8
