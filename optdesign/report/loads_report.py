@@ -84,6 +84,11 @@ SWEEP_COLUMNS = ("frequency_hz", "stroke_loaded_deg", "stroke_kinematic_deg", "t
                  "crank_torque_rms_Nmm", "current_rms_mA", "power_mean_mW", "slack_fraction")
 
 
+def mode_marks(mode: float, frequencies) -> list[int]:
+    """The n whose mode/n lies within the swept frequencies, in either order (30:12:3 lost them)."""
+    return [n for n in range(1, HARMONICS + 1) if min(frequencies) <= mode / n <= max(frequencies)]
+
+
 def write_loads_sweep(out, results) -> str:
     rows = [r.summary() for r in results]
     cols = {c: [row[c] for row in rows] for c in SWEEP_COLUMNS}
@@ -107,7 +112,7 @@ def write_loads_sweep(out, results) -> str:
             ax.set_ylabel(label)
             ax.grid(True, alpha=0.3)
         mode = rows[0]["mode_frequency_hz"]
-        marks = [n for n in range(1, HARMONICS + 1) if f[0] <= mode / n <= f[-1]]
+        marks = mode_marks(mode, f)
         for ax in axes:  # the string-wing mode and its sub-harmonics mode/n (crank harmonic n meets it)
             for n in marks:
                 ax.axvline(mode / n, color="tab:red", ls="-" if n == 1 else ":", alpha=0.6,
