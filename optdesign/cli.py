@@ -2,15 +2,13 @@
 
 import argparse
 import re
+import signal
 import sys
 from contextlib import contextmanager
 from pathlib import Path
 
-import numpy as np
-
 from . import limits
 from .errors import SolveFailed, UserError
-from .model import GeometryError
 
 EXIT_OK, EXIT_USER, EXIT_INTERRUPTED = 0, 2, 130
 
@@ -63,8 +61,10 @@ def cmd_simulate(args) -> int:
     return EXIT_OK
 
 
-def parse_values(text: str, option: str = "--values", limit: limits.Limit | None = None) -> np.ndarray:
-    """START:STOP:COUNT, each end finite (and within ``limit``)."""
+def parse_values(text: str, option: str = "--values", limit: limits.Limit | None = None):
+    """START:STOP:COUNT as an array, each end finite (and within ``limit``)."""
+    import numpy as np
+
     parts = text.split(":")
     try:
         start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
@@ -381,6 +381,27 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    """The command's exit status. A Ctrl-C at any moment of it, its imports
+    included, is exit 130 and one line (this module imports only light ones)."""
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        return _interrupted()
+
+
+def run() -> None:
+    """The console script: main, then a Ctrl-C while the interpreter shuts down (its
+    atexit handlers) is ignored: the result's line and files are out already."""
+    try:
+        code = main()
+    except KeyboardInterrupt:
+        code = EXIT_INTERRUPTED
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    sys.exit(code)
+
+
+def _main(argv) -> int:
+    from .model import GeometryError
     from .options import Options, using
     from .output import COMMITTED, INTERRUPTS, caused_by_interrupt, interrupts_noted
 
@@ -467,9 +488,8 @@ def _relaxing(text) -> str:
 
 def _interrupted() -> int:
     """One line that says what is on disk: the folders committed before the interrupt, or nothing."""
-    from .output import COMMITTED
-
-    done = list(dict.fromkeys(str(p) for p in COMMITTED))
+    output = sys.modules.get("optdesign.output")  # not imported yet (a Ctrl-C during the imports): nothing committed
+    done = list(dict.fromkeys(str(p) for p in (output.COMMITTED if output else [])))
     if done:
         shown = ", ".join(done[:3]) + (f" and {len(done) - 3} more" if len(done) > 3 else "")
         print(f"optdesign: interrupted; committed before the interrupt, complete: {shown}; "
@@ -480,4 +500,4 @@ def _interrupted() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run()
