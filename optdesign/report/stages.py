@@ -103,6 +103,19 @@ def write_animation_result(out, r) -> str:
     return f"{r.problem.name}: {n} frames, {r.roller} rollers ({r.which}) -> {out.target / 'mechanism.gif'}"
 
 
+def codesign_notes(rec: dict) -> str:
+    """What the co-design line adds: why the sequential route is kept (an NLP that did
+    not converge did not lose: sjtu2022's hit its iteration limit), and a missed target."""
+    notes = ""
+    if rec["fell_back_to_sequential"] and rec["nlp"]["success"]:
+        notes = "; the NLP lost to the sequential route, which is kept"
+    elif rec["fell_back_to_sequential"]:
+        notes = f"; the NLP did not converge (IPOPT {rec['nlp']['exit_status']}): the sequential route is kept"
+    if not rec["meets_target"]:
+        notes += f"; below the target yield of {100 * rec['target_yield']:g} %"
+    return notes
+
+
 def write_codesign_result(out, result) -> str:
     """The co-design's folder (report.codesign_report.write_codesign) and its
     line: the yield with its interval and the p95 stuck/slack, against the
@@ -112,10 +125,7 @@ def write_codesign_result(out, result) -> str:
     rec = write_codesign(result, out)
     y, seq = rec["yield"], rec["sequential"]
     lo, hi = y["interval_95"]
-    notes = "; the NLP lost to the sequential route, which is kept" if rec["fell_back_to_sequential"] else ""
-    if not rec["meets_target"]:
-        notes += f"; below the target yield of {100 * rec['target_yield']:g} %"
     return (f"{result.problem.name} codesign: yield {100 * y['yield']:.2f} % [{100 * lo:.2f}, {100 * hi:.2f}] "
             f"of {y['samples']} builds, p95 stuck/slack {rec['stuck_slack_um']['p95']:.1f} um "
-            f"(sequential {seq['stuck_slack_um']['p95']:.1f} um at {100 * seq['yield']['yield']:.2f} %){notes} "
+            f"(sequential {seq['stuck_slack_um']['p95']:.1f} um at {100 * seq['yield']['yield']:.2f} %){codesign_notes(rec)} "
             f"-> {out.target}")
