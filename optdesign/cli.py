@@ -124,7 +124,6 @@ def cmd_run_all(args) -> int:
 def cmd_cam(args) -> int:
     from . import pipeline
     from .cam.waveform import load_waveform
-    from .pipeline.outputs import FAILURE
     from .report.stages import write_cam_result
 
     problem = _load(args)
@@ -142,8 +141,7 @@ def cmd_cam(args) -> int:
             r.outcome.check_waveform(problem.name)
             missed = None
         except SolveFailed as exc:  # the cam is written (summary and cam.pdf say by how much), then exit 3
-            missed = SolveFailed(f"{exc} (details: {out.target / FAILURE})")
-            out.write_json(FAILURE, {"problem": problem.name, "success": False, "stage": "cam", "message": str(exc)})
+            missed = out.record_failure(problem.name, "cam", str(exc), beside=True)
     print(line)
     if missed is not None:
         raise missed
@@ -216,7 +214,6 @@ def add_version(parser) -> None:
 def cmd_loads(args) -> int:
     from . import pipeline
     from .loads.run import unjudged
-    from .pipeline.outputs import FAILURE
     from .report.stages import write_loads_result
 
     problem = _load(args)
@@ -234,11 +231,11 @@ def cmd_loads(args) -> int:
         line = write_loads_result(out, r)
         missed = unjudged(r) if sweep is not None else ""
         if missed:  # every point is written (sweep.csv's judged_ok, marked on sweep.pdf), then exit 3
-            out.write_json(FAILURE, {"problem": problem.name, "success": False, "stage": "loads", "message": missed,
-                                     "frequencies_hz": [x.model.frequency for x in r if not x.judged_ok]})
+            missed = out.record_failure(problem.name, "loads", missed, beside=True,
+                                        frequencies_hz=[x.model.frequency for x in r if not x.judged_ok])
     print(line)
     if missed:
-        raise SolveFailed(f"{missed} (details: {out.target / FAILURE})")
+        raise missed
     return EXIT_OK
 
 

@@ -52,6 +52,7 @@ import numpy as np
 from .errors import NumericalError, SolveFailed, UserError
 
 STAGING, OLD, LOCK = ".staging-", ".old-", ".lock-"
+FAILURE = "failure.json"  # what every command writes when it exits 3: record_failure, its one writer
 SLOW_COMMIT = "OPTDESIGN_TEST_SLOW_COMMIT"  # test only: pause (s) after each commit step
 
 
@@ -109,6 +110,19 @@ class OutputDir:
         self.keep = lambda n: True
         self.write_json(name, data)
         self.failed = True
+
+    def record_failure(self, problem: str, stage: str, message: str, *, say: str | None = None,
+                       beside: bool = False, **extra) -> SolveFailed:
+        """Write failure.json, the one record of an exit 3 (``problem``, ``success``,
+        ``stage``, ``message``, then ``extra``): over the old set, or ``beside``
+        the files this run wrote. Returns the SolveFailed to raise: ``say`` (or
+        the message), ending with where the record is."""
+        record = {"problem": problem, "success": False, "stage": stage, "message": message, **extra}
+        if beside:
+            self.write_json(FAILURE, record)
+        else:
+            self.fail_with(FAILURE, record)
+        return SolveFailed(f"{say or message} (details: {self.target / FAILURE})")
 
     def write_json(self, name: str, data) -> None:
         """``data`` as JSON; a NaN or infinity (which JSON cannot hold) is a NumericalError naming its key."""

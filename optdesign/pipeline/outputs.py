@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import SolveFailed, UserError
-from ..output import OutputDir, keep_matching
+from ..output import FAILURE, OutputDir, keep_matching
 
 
 @dataclass(frozen=True)
@@ -30,8 +30,6 @@ class Writes:
     folder: str
     files: tuple[str, ...]
 
-
-FAILURE = "failure.json"  # what every command writes instead when it exits 3
 
 WRITES = {
     "simulate": Writes("", ("kinematics.csv", "kinematics.pdf", "summary.json")),
@@ -117,6 +115,5 @@ def failing_with_record(out: OutputDir, problem: str, stage: str):
         yield out
     except SolveFailed as exc:
         if not out.failed:
-            out.fail_with(FAILURE, {"problem": problem, "success": False, "stage": stage, "message": str(exc)})
-            raise SolveFailed(f"{exc} (details: {out.target / FAILURE})") from exc
+            raise out.record_failure(problem, stage, str(exc)) from exc
         raise

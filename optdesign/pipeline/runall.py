@@ -29,7 +29,7 @@ from ..errors import SolveFailed, UserError
 from ..model import GeometryError
 from ..output import OutputDir, keep_matching
 from ..problem import Problem, load_problem
-from .outputs import FAILURE, INSIDE, MARKERS, UNITS, WRITES, Writes
+from .outputs import INSIDE, MARKERS, UNITS, WRITES, Writes
 from .stages import codesign, loads, made_cam, optimize, synthesise_cam
 
 
@@ -141,8 +141,7 @@ def run_problem(path, results_root, steps=None) -> list[str]:
                 lines.append(step.run(run))
             except SolveFailed as exc:
                 if not out.failed:  # the old set stays, with what broke
-                    out.fail_with(FAILURE, {"problem": problem.name, "success": False,
-                                            "stage": step.name, "message": str(exc)})
+                    out.record_failure(problem.name, step.name, str(exc))
                 raise
     return lines
 

@@ -1,7 +1,6 @@
 """Writers of the pipeline's stage results: each writes one result into an
 OutputDir and returns the one line the CLI prints."""
 
-from ..errors import SolveFailed
 
 
 def write_simulate(out, problem, k) -> str:
@@ -30,14 +29,12 @@ def write_optimize(out, o) -> str:
     from .design_report import failure_record, write_design_outputs
 
     r, name = o.result, o.problem.name
-    if not r.success:
-        out.fail_with("failure.json", failure_record(o))
-        raise SolveFailed(f"{name}: {r.message} (details: {out.target / 'failure.json'})")
+    if not r.success:  # the search's record: why, what is violated, the least violating design
+        rec = {k: v for k, v in failure_record(o).items() if k not in ("problem", "success")}
+        raise out.record_failure(name, "optimize", rec.pop("message"), say=f"{name}: {r.message}", **rec)
     rb = o.robust.search if o.robust is not None else None
     if rb is not None and not rb.success:  # no design reaches the yield: the stage failed
-        out.fail_with("failure.json", {"problem": name, "success": False, "stage": "robust",
-                                       "message": rb.message, "target_yield": rb.target})
-        raise SolveFailed(f"{name}: {rb.message} (details: {out.target / 'failure.json'})")
+        raise out.record_failure(name, "robust", rb.message, say=f"{name}: {rb.message}", target_yield=rb.target)
     write_design_outputs(out, o)
     out.remove("failure.json")
     f = o.optimum.figures()

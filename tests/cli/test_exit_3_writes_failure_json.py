@@ -61,3 +61,20 @@ def test_a_missed_waveform_writes_the_cam_and_failure_json(tmp_path, capsys, mon
     assert main(["cam", str(f), "-o", str(tmp_path / "o")]) == 3
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["failure.json", "summary.json"]
     assert "misses the prescribed waveform" in capsys.readouterr().err
+
+
+def test_a_failed_search_writes_failure_json_with_its_stage(tmp_path, capsys, monkeypatch):
+    """Issue 27 item 17: optimize's failure.json had no `stage` key, though the docs promise one."""
+    from types import SimpleNamespace
+
+    result = SimpleNamespace(success=False, exit_status="Infeasible_Problem_Detected", message="no feasible start",
+                             violated=lambda: [], design=None, constraints=[], iterations=3, starts=1)
+    monkeypatch.setattr(pipeline, "optimize", lambda problem: SimpleNamespace(result=result, problem=problem))
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump({"name": "p", "design": TABLE2}))
+    assert main(["optimize", str(f), "-o", str(tmp_path / "o")]) == 3
+    rec = json.loads((tmp_path / "o" / "failure.json").read_text())
+    assert list(rec)[:4] == ["problem", "success", "stage", "message"], rec
+    assert (rec["stage"], rec["message"], rec["exit_status"]) == ("optimize", "no feasible start",
+                                                                  "Infeasible_Problem_Detected")
+    assert "no feasible start (details:" in capsys.readouterr().err
