@@ -48,14 +48,14 @@ def test_ctrl_c_during_the_commit_says_the_new_set_is_in_place(tmp_path, capsys,
     f = problem_file(tmp_path)
     out = tmp_path / "o"
     assert main(["simulate", str(f), "--points", "64", "-o", str(out)]) == 0
-    real = output._pause
+    real = output.commit._pause
 
     def pause(step):
         if step == "old-moved-aside":
             os.kill(os.getpid(), signal.SIGINT)
         real(step)
 
-    monkeypatch.setattr(output, "_pause", pause)
+    monkeypatch.setattr(output.commit, "_pause", pause)
     capsys.readouterr()
     assert main(["simulate", str(f), "--points", "64", "--set", "r0=1.6", "-o", str(out)]) == 130
     err = capsys.readouterr().err

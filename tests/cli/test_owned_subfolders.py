@@ -7,7 +7,6 @@ import os
 
 import pytest
 
-import optdesign.output as output
 from optdesign.errors import SolveFailed, UserError
 from optdesign.output import OLD
 from optdesign.pipeline import WRITES, results_folder
@@ -92,7 +91,7 @@ def test_a_full_disk_keeps_the_reason_of_the_failure(tmp_path, monkeypatch):
 
     target = tmp_path / "cam-optimum"
     fill(target, ["summary.json"])
-    monkeypatch.setattr(output.os, "rename", full)
+    monkeypatch.setattr(os, "rename", full)
     with pytest.raises(SolveFailed) as got:
         with results_folder("cam", target) as out, failing_with_record(out, "p", "cam"):
             raise SolveFailed("p: min_radius_of_curvature violated by 0.2 mm")
