@@ -39,7 +39,8 @@ def fake_stage(monkeypatch, beta_error_at):
 
     monkeypatch.setattr(run, "robust_collocation", collocation)
     monkeypatch.setattr(run, "judge", lambda roller, m, p, turns: SimpleNamespace(
-        beta_error_deg=beta_error_at[p.alpha.size], tension_error=0.0, alpha=p.alpha, x=p.x))
+        beta_error_deg=beta_error_at[p.alpha.size], tension_error=0.0, alpha=p.alpha, x=p.x,
+        series=lambda name: np.full(p.alpha.size, 1 / (2 * np.pi * 10.0))))  # dt/dalpha at 10 Hz
     monkeypatch.setattr(run, "check_stall", lambda *a, **k: None)
     monkeypatch.setattr(run, "attracted_start", lambda *a: None)
     return calls

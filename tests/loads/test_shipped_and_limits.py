@@ -74,6 +74,7 @@ def test_the_judge_is_enforced(ye2023):
     class J:
         beta_error_deg, tension_error = 0.2, 0.001
         x = np.array([[0.0, np.radians(170.0)]])  # a loaded stroke within the model
+        alpha, series = np.zeros(2), staticmethod(lambda name: np.full(2, 1 / (2 * np.pi * 10.0)))  # 10 Hz
 
     with pytest.raises(SolveFailed, match=r"0.2 deg of beta \(limit 0.1 deg\)"):
         check_judge(ye2023, J)
@@ -91,6 +92,7 @@ def test_a_loaded_stroke_of_a_full_turn_is_beyond_the_model(ye2023):
     class J:
         beta_error_deg, tension_error = 0.001, 0.001
         x = np.array([[-np.radians(200.0), np.radians(160.0)]])
+        alpha, series = np.zeros(2), staticmethod(lambda name: np.full(2, 1 / (2 * np.pi * 10.0)))  # 10 Hz
 
     with pytest.raises(SolveFailed, match=r"a loaded stroke of 360.0 deg, a full turn or more, beyond the closure"):
         check_judge(ye2023, J)
