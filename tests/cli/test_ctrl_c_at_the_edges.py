@@ -21,6 +21,7 @@ def start(args):
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("after_s", [0.4, 0.8, 1.6])
 def test_ctrl_c_during_the_imports_is_one_line(tmp_path, after_s):
     p = start(["loads", str(PROBLEMS / "ye2023.yaml"), "-o", str(tmp_path / "out")])
@@ -32,6 +33,7 @@ def test_ctrl_c_during_the_imports_is_one_line(tmp_path, after_s):
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_ctrl_c_just_after_the_result_line_is_no_traceback(tmp_path):
     p = start(["simulate", str(PROBLEMS / "ye2023.yaml"), "-o", str(tmp_path / "out")])
     line = p.stdout.readline()
@@ -41,3 +43,16 @@ def test_ctrl_c_just_after_the_result_line_is_no_traceback(tmp_path):
     assert "Traceback" not in err and "Exception ignored" not in err and len(err.strip().splitlines()) <= 1, err
     assert p.returncode in (0, 130), (p.returncode, err)
     assert (tmp_path / "out" / "summary.json").is_file()
+
+
+def test_main_turns_a_ctrl_c_in_its_imports_into_one_line(monkeypatch, capsys):
+    """The quick tier's check of the guard: a KeyboardInterrupt before any stage runs (the imports)."""
+    import optdesign.cli as cli
+
+    def importing(argv):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "_main", importing)
+    assert cli.main(["simulate", "x.yaml"]) == 130
+    err = capsys.readouterr().err
+    assert err == "optdesign: interrupted; nothing written, the old results are unchanged\n", err
