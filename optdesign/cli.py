@@ -2,15 +2,13 @@
 
 import argparse
 import re
+import signal
 import sys
 from contextlib import contextmanager
 from pathlib import Path
 
-import numpy as np
-
 from . import limits
 from .errors import SolveFailed, UserError
-from .model import GeometryError
 
 EXIT_OK, EXIT_USER, EXIT_INTERRUPTED = 0, 2, 130
 
@@ -63,8 +61,10 @@ def cmd_simulate(args) -> int:
     return EXIT_OK
 
 
-def parse_values(text: str, option: str = "--values", limit: limits.Limit | None = None) -> np.ndarray:
-    """START:STOP:COUNT, each end finite (and within ``limit``)."""
+def parse_values(text: str, option: str = "--values", limit: limits.Limit | None = None):
+    """START:STOP:COUNT as an array, each end finite (and within ``limit``)."""
+    import numpy as np
+
     parts = text.split(":")
     try:
         start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
@@ -124,13 +124,13 @@ def cmd_run_all(args) -> int:
 def cmd_cam(args) -> int:
     from . import pipeline
     from .cam.waveform import load_waveform
-    from .pipeline.outputs import FAILURE
     from .report.stages import write_cam_result
 
     problem = _load(args)
     check_waveform_tolerance(args.waveform_tolerance)
     if args.nodes is not None:
         limits.CAM_NODES.check(args.nodes, "--nodes")
+        limits.check_cam_memory(args.nodes, problem.cam.harmonics, "--nodes")
     wave = load_waveform(args.waveform) if args.waveform else None
     with _results("cam", _folder(args, problem, "cam", design=args.design), problem) as out:
         r = pipeline.synthesise_cam(problem, args.design, method=args.method, nodes=args.nodes,
@@ -141,8 +141,7 @@ def cmd_cam(args) -> int:
             r.outcome.check_waveform(problem.name)
             missed = None
         except SolveFailed as exc:  # the cam is written (summary and cam.pdf say by how much), then exit 3
-            missed = SolveFailed(f"{exc} (details: {out.target / FAILURE})")
-            out.write_json(FAILURE, {"problem": problem.name, "success": False, "stage": "cam", "message": str(exc)})
+            missed = out.record_failure(problem.name, "cam", str(exc), beside=True)
     print(line)
     if missed is not None:
         raise missed
@@ -169,7 +168,7 @@ def cmd_codesign(args) -> int:
 
     problem = _load(args)
     if args.samples is not None:
-        limits.YIELD_SAMPLES.check(args.samples, "--samples")
+        limits.CODESIGN_SAMPLES.check(args.samples, "--samples")
     with _results("codesign", _folder(args, problem, "codesign"), problem) as out:  # checked before any work
         line = write_codesign_result(out, pipeline.codesign(problem, samples=args.samples))
     print(line)
@@ -179,14 +178,14 @@ def cmd_codesign(args) -> int:
 def add_codesign(sub, common) -> None:
     p = common(sub.add_parser("codesign", help="robust co-design of geometry and cam in one NLP, "
                                                "judged by the cam Monte Carlo"))
-    p.add_argument("--samples", type=int,
+    p.add_argument("--samples", type=INT,
                    help=f"Monte Carlo builds that judge each route (default: robust.samples; "
-                        f"{limits.YIELD_SAMPLES.lower} to {limits.YIELD_SAMPLES.upper})")
+                        f"{limits.CODESIGN_SAMPLES.lower} to {limits.CODESIGN_SAMPLES.upper})")
     p.set_defaults(run=cmd_codesign)
 
 
 def add_waveform_tolerance(p) -> None:
-    p.add_argument("--waveform-tolerance", type=float, metavar="DEG",
+    p.add_argument("--waveform-tolerance", type=FLOAT, metavar="DEG",
                    help="largest peak tracking error of --waveform [deg] (default: cam.waveform_tolerance_deg, 1)")
 
 
@@ -215,7 +214,6 @@ def add_version(parser) -> None:
 def cmd_loads(args) -> int:
     from . import pipeline
     from .loads.run import unjudged
-    from .pipeline.outputs import FAILURE
     from .report.stages import write_loads_result
 
     problem = _load(args)
@@ -233,11 +231,11 @@ def cmd_loads(args) -> int:
         line = write_loads_result(out, r)
         missed = unjudged(r) if sweep is not None else ""
         if missed:  # every point is written (sweep.csv's judged_ok, marked on sweep.pdf), then exit 3
-            out.write_json(FAILURE, {"problem": problem.name, "success": False, "stage": "loads", "message": missed,
-                                     "frequencies_hz": [x.model.frequency for x in r if not x.judged_ok]})
+            missed = out.record_failure(problem.name, "loads", missed, beside=True,
+                                        frequencies_hz=[x.model.frequency for x in r if not x.judged_ok])
     print(line)
     if missed:
-        raise SolveFailed(f"{missed} (details: {out.target / FAILURE})")
+        raise missed
     return EXIT_OK
 
 
@@ -264,6 +262,22 @@ def cmd_schema(args) -> int:
 
     print(json.dumps(Problem.model_json_schema(), indent=2))
     return EXIT_OK
+
+
+def _number(kind):
+    """An argparse type: ``kind`` of the text, but not Python's own forms (1_0 is not 10; issue 27 item 17)."""
+    def read(text: str):
+        if "_" in text:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number")
+        try:
+            return kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not {'an integer' if kind is int else 'a number'}") from None
+
+    return read
+
+
+FLOAT, INT = _number(float), _number(int)
 
 
 def results_root(text: str) -> str:
@@ -302,14 +316,14 @@ def build_parser() -> argparse.ArgumentParser:
         return p
 
     p = common(sub.add_parser("simulate", help="kinematics of the problem's design"))
-    p.add_argument("--points", type=int, default=DEFAULT_SIMULATE_POINTS,
+    p.add_argument("--points", type=INT, default=DEFAULT_SIMULATE_POINTS,
                    help=f"crank angles (default {DEFAULT_SIMULATE_POINTS})")
     p.set_defaults(run=cmd_simulate)
 
     p = common(sub.add_parser("sweep", help="stroke and trajectory against one parameter"))
     p.add_argument("--param", required=True, choices=SWEEP_PARAMS)
     p.add_argument("--values", required=True, metavar="START:STOP:COUNT")
-    p.add_argument("--points", type=int, default=DEFAULT_SWEEP_POINTS,
+    p.add_argument("--points", type=INT, default=DEFAULT_SWEEP_POINTS,
                    help=f"crank angles per run (default {DEFAULT_SWEEP_POINTS})")
     p.set_defaults(run=cmd_sweep)
 
@@ -322,7 +336,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="whose profile is exported (both are always judged)")
     p.add_argument("--point-bearing", action="store_true", help="bearing as a point (the article's simplification)")
     p.add_argument("--waveform", metavar="FILE.csv", help="prescribed left flapping angle: alpha_deg,flap_deg")
-    p.add_argument("--nodes", type=int, help="crank nodes of the transcription (default: problem's cam.nodes)")
+    p.add_argument("--nodes", type=INT, help="crank nodes of the transcription (default: problem's cam.nodes)")
     add_waveform_tolerance(p)
     p.set_defaults(run=cmd_cam)
 
@@ -331,16 +345,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--roller", choices=["circle", "cam"], default="circle",
                    help="cam: the transcription cam that `optdesign cam` designs for the design")
     drive = p.add_mutually_exclusive_group()
-    drive.add_argument("--frequency", type=float, metavar="HZ", help="set crank frequency")
-    drive.add_argument("--voltage", type=float, metavar="V", help="set motor voltage (crank speed is an output)")
+    drive.add_argument("--frequency", type=FLOAT, metavar="HZ", help="set crank frequency")
+    drive.add_argument("--voltage", type=FLOAT, metavar="V", help="set motor voltage (crank speed is an output)")
     drive.add_argument("--sweep-frequency", metavar="A:B:N", help="a frequency sweep: sweep.csv and sweep.pdf")
     p.set_defaults(run=cmd_loads)
 
     p = common(sub.add_parser("yield", help="Monte Carlo yield of a design under the problem's tolerances"))
     p.add_argument("--design", choices=["baseline", "optimum", "robust"], default="optimum")
-    p.add_argument("--samples", type=int,
+    p.add_argument("--samples", type=INT,
                    help=f"Monte Carlo samples (default: tolerances.samples; at most {limits.YIELD_SAMPLES.upper})")
-    p.add_argument("--keep-samples", type=int, metavar="N",
+    p.add_argument("--keep-samples", type=INT, metavar="N",
                    help="builds kept in samples.csv and yield.pdf's scatter (default 100000; all are counted)")
     p.set_defaults(run=cmd_yield)
 
@@ -349,7 +363,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--results", default="results", type=results_root,
                        help="results root (default: results)")
     p.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS)
-    p.add_argument("-j", "--jobs", type=int, metavar="N",
+    p.add_argument("-j", "--jobs", type=INT, metavar="N",
                    help="problems at once, in worker processes (default: min(cores, problems))")
     p.add_argument("--stages", metavar="A,B,...",
                    help="run only these stages, in run-all's order (default: all: optimize,cam,loads,codesign)")
@@ -364,13 +378,34 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    """The command's exit status. A Ctrl-C at any moment of it, its imports
+    included, is exit 130 and one line (this module imports only light ones)."""
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        return _interrupted()
+
+
+def run() -> None:
+    """The console script: main, then a Ctrl-C while the interpreter shuts down (its
+    atexit handlers) is ignored: the result's line and files are out already."""
+    try:
+        code = main()
+    except KeyboardInterrupt:
+        code = EXIT_INTERRUPTED
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    sys.exit(code)
+
+
+def _main(argv) -> int:
+    from .model import GeometryError
     from .options import Options, using
     from .output import COMMITTED, INTERRUPTS, caused_by_interrupt, interrupts_noted
 
     args = build_parser().parse_args(argv)
     COMMITTED.clear()  # what this command commits (an interrupt's message lists it)
     try:
-        with using(Options(verbose=args.verbose, progress=True)), interrupts_noted():
+        with using(Options(verbose=args.verbose, progress=True)), interrupts_noted(), _quiet(args.verbose):
             code = args.run(args)
         return _interrupted() if INTERRUPTS else code  # a Ctrl-C some library caught
     except (UserError, SolveFailed, GeometryError) as exc:
@@ -387,6 +422,41 @@ def main(argv=None) -> int:
         if not caused_by_interrupt(exc):
             raise
         return _interrupted()
+
+
+class _WithoutLibraryWarnings:
+    """sys.stderr without CasADi's log lines ("CasADi - <date> WARNING(...)"): an
+    exit 3 is one line (issue 27 item 14); -v shows them."""
+
+    def __init__(self, stream):
+        self.stream, self.dropping = stream, False
+
+    def write(self, text):
+        if self.dropping or text.startswith("CasADi - "):
+            self.dropping = not text.endswith("\n")  # its line may come in pieces
+            return len(text)
+        return self.stream.write(text)
+
+    def __getattr__(self, name):
+        return getattr(self.stream, name)
+
+
+@contextmanager
+def _quiet(verbose: bool):
+    """Library warnings (CasADi's log, Python warnings from scipy or numpy) unshown unless -v."""
+    import warnings
+
+    if verbose:
+        yield
+        return
+    stream = sys.stderr
+    sys.stderr = _WithoutLibraryWarnings(stream)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            yield
+    finally:
+        sys.stderr = stream
 
 
 def _named(args, exc) -> str:
@@ -415,9 +485,8 @@ def _relaxing(text) -> str:
 
 def _interrupted() -> int:
     """One line that says what is on disk: the folders committed before the interrupt, or nothing."""
-    from .output import COMMITTED
-
-    done = list(dict.fromkeys(str(p) for p in COMMITTED))
+    output = sys.modules.get("optdesign.output")  # not imported yet (a Ctrl-C during the imports): nothing committed
+    done = list(dict.fromkeys(str(p) for p in (output.COMMITTED if output else [])))
     if done:
         shown = ", ".join(done[:3]) + (f" and {len(done) - 3} more" if len(done) > 3 else "")
         print(f"optdesign: interrupted; committed before the interrupt, complete: {shown}; "
@@ -428,4 +497,4 @@ def _interrupted() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run()

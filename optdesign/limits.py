@@ -13,7 +13,10 @@ from .errors import UserError
 
 
 def _num(x) -> str:
-    return str(x) if isinstance(x, int) else f"{x:g}"
+    """``x`` short, but never rounded (100.0001 was shown as 100)."""
+    if isinstance(x, int) or float(f"{x:g}") != x:
+        return repr(x)
+    return f"{x:g}"
 
 
 @dataclass(frozen=True)
@@ -84,11 +87,54 @@ LOADS_NODES = Limit(16, 20_000, even=True)  # loads.operating.nodes: collocation
 # tolerances.samples and yield --samples: 1,000,000 builds take about 1 GB and a minute (issue 16);
 # the 10,000,000 allowed before would have needed about 10 GB.
 YIELD_SAMPLES = Limit(100, 1_000_000)
+# name: a folder name, and its staging folder's (.staging-<pid>-<token>-<name>) must fit the 255 bytes of one
+# (a longer one raised a raw OSError once the results root existed, and stopped run-all)
+NAME_CHARS = 200
+# Lists: a 4 MiB file held a million plots through one alias (19 CPU-hours); these are every pair and design.
+PLOT_PAIRS = 12  # plots: every ordered pair of the four design variables
+CAM_DESIGNS = 3  # cam.designs: baseline, optimum, robust
+# robust.samples and codesign --samples: each route's Monte Carlo simulates every build's cam;
+# 1,000,000 cost about 35 CPU-minutes (issue 27 item 13), 100,000 about 3.5
+CODESIGN_SAMPLES = Limit(100, 100_000)
 KEEP_SAMPLES = Limit(0, 1_000_000)  # yield --keep-samples: rows of samples.csv (and points of its scatter)
+
+# --- memory of a cam NLP -------------------------------------------------------
+# Every crank node of the transcription depends on every Fourier coefficient:
+# its derivatives' graph grows as nodes x harmonics, and its dense parts as
+# harmonics^3. Peaks measured (RSS, ye2023, nodes/harmonics: MB): 360/6: 258,
+# 360/12: 499, 360/20: 926, 720/6: 397, 120/24: 870, 360/30: about 2000; the
+# estimate lies above each. At the 120 harmonics cam.harmonics allows, a cam
+# reached 18.5 GB and was still growing (issue 27): so the product is checked
+# before any cam is made (the problem file, --nodes, every stage that makes one).
+CAM_MEMORY_MB = 4096
+
+
+def cam_memory_mb(nodes: int, harmonics: int) -> float:
+    """Estimated peak memory of one cam NLP (build and solve) [MB]."""
+    return 110 + 0.08 * nodes * harmonics + 0.045 * harmonics**3
+
+
+def check_cam_memory(nodes: int, harmonics: int, what: str) -> None:
+    """UserError naming ``what`` when a cam of ``nodes`` x ``harmonics`` would need more than CAM_MEMORY_MB."""
+    need = cam_memory_mb(nodes, harmonics)
+    if need > CAM_MEMORY_MB:
+        raise UserError(f"{what}: a cam of {harmonics} harmonics at {nodes} nodes would need about "
+                        f"{need / 1024:.1f} GB, more than the {CAM_MEMORY_MB // 1024} GB a cam may use; "
+                        "lower cam.harmonics or the nodes")
+
+
+# --- time of an ODE --------------------------------------------------------------
+# solve_ivp has no step limit: each integration (the loads' judge, its starts)
+# stops after this many right-hand side calls (exit 3, naming it). ye2023's
+# loads need at most 25,000 (at 0.5, 10 Hz and 3 V); a string smoothed over 1e-300 um ran for ever.
+ODE_EVALUATIONS = 1_000_000
 
 # --- physical ranges (the loads model answers inside them in bounded time) ----
 # (the numbers the loads branch proposes in docs/notes-loads.md)
 LOADS_FREQUENCY = Limit(0.5, 100.0, unit="Hz")  # loads.operating.frequency_hz, --frequency, --sweep-frequency
 LOADS_VOLTAGE = Limit(0.001, 24.0, unit="V")  # loads.operating.voltage, --voltage (below V/R = I0 the stage says stall at once)
 STRING_STIFFNESS = Limit(0.1, 1000.0, unit="N/mm")  # loads.string.stiffness
+# loads.string.smoothing_um: the width of the smooth max(s, 0); at 1e-300 or 1e300 the judge's ODE never
+# ended, at 1e-6 scipy warned (issue 27 items 6, 14); 0.01 um to 100 um (pretensions are tens of um)
+LOADS_SMOOTHING = Limit(0.01, 100.0, unit="um")
 WAVEFORM_FLAP_DEG = Limit(-360.0, 360.0, unit="deg")  # flap_deg values of a --waveform file

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import SolveFailed, UserError
-from ..output import OutputDir, keep_matching
+from ..output import FAILURE, OutputDir, keep_matching
 
 
 @dataclass(frozen=True)
@@ -30,8 +30,6 @@ class Writes:
     folder: str
     files: tuple[str, ...]
 
-
-FAILURE = "failure.json"  # what every command writes instead when it exits 3
 
 WRITES = {
     "simulate": Writes("", ("kinematics.csv", "kinematics.pdf", "summary.json")),
@@ -52,6 +50,11 @@ UNITS = tuple(sorted({w.folder.split("{")[0] + "*" if "{" in w.folder else w.fol
                       for w in WRITES.values() if w.folder}))
 # run-all's row (optimize's files and its steps' subfolders: cam-<design>/, loads-<design>-<roller>/, codesign/)
 # is the union of what its steps write: pipeline/runall.py adds it beside the step table.
+
+# The subfolders a command writes inside its own folder (not units of their own),
+# and what each holds: a user's file in one is refused, not deleted, and no
+# other command may write into one (found by a hostile user, issue 27 items 2, 3).
+INSIDE = {"baseline": WRITES["simulate"].files, "sequential": ("profile.csv",)}
 
 # What each command carries over from its old folder (the rest of the old set goes).
 KEEPS = {
@@ -85,7 +88,7 @@ def results_folder(command: str, target, problem: str | None = None) -> OutputDi
     ``problem``, a folder whose records name another problem is refused."""
     if problem is not None:
         check_same_problem(Path(target), problem)
-    return OutputDir(target, keep=KEEPS.get(command), owns=owns(command), ours=MARKERS)
+    return OutputDir(target, keep=KEEPS.get(command), owns=owns(command), ours=MARKERS, inside=INSIDE)
 
 
 def check_same_problem(target: Path, problem: str) -> None:
@@ -112,6 +115,5 @@ def failing_with_record(out: OutputDir, problem: str, stage: str):
         yield out
     except SolveFailed as exc:
         if not out.failed:
-            out.fail_with(FAILURE, {"problem": problem, "success": False, "stage": stage, "message": str(exc)})
-            raise SolveFailed(f"{exc} (details: {out.target / FAILURE})") from exc
+            raise out.record_failure(problem, stage, str(exc)) from exc
         raise

@@ -12,7 +12,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
 
-from .. import objectives_catalog
+from .. import limits, objectives_catalog
 from ..limits import (
     CAM_HARMONICS,
     CAM_NODES,
@@ -264,7 +264,8 @@ class Cam(Strict):
     """Settings of the cam synthesis (`optdesign cam`)."""
 
     designs: list[Literal["optimum", "baseline", "robust"]] = Field(
-        default_factory=lambda: ["optimum"], description="designs that make optimize gives a cam"
+        default_factory=lambda: ["optimum"], max_length=limits.CAM_DESIGNS,
+        description="designs that make optimize gives a cam"
     )
     nodes: int = Field(360, **CAM_NODES.bounds(), description="crank nodes of the transcription (even)")
     harmonics: int = Field(6, ge=CAM_HARMONICS.lower, le=CAM_HARMONICS.upper, description="Fourier order K of the support function")
@@ -310,7 +311,7 @@ class StringLoad(Strict):
                              description="one loop's stiffness k = EA / length, frame compliance in series [N/mm]")
     pretension_um: float = Field(20.0, description="assembly pretension s0: stretch at the taut angle [um]")
     loss_factor: float = Field(0.05, ge=0, description="hysteresis loss factor of the string (viscous, at twice the crank frequency) [-]")
-    smoothing_um: float = Field(0.5, gt=0, description="width of the smooth max(s, 0) [um]")
+    smoothing_um: float = Field(0.5, **limits.LOADS_SMOOTHING.bounds(), description="width of the smooth max(s, 0) [um]")
 
 
 class WingLoad(Strict):
@@ -472,7 +473,7 @@ class RobustSettings(Strict):
     )
     nodes: int = Field(72, ge=16, le=CAM_NODES.upper, multiple_of=2,
                        description="crank nodes of the co-design NLP over a turn (even); the forward simulator judges at 360")
-    samples: int = Field(2000, ge=YIELD_SAMPLES.lower, le=YIELD_SAMPLES.upper,
+    samples: int = Field(2000, **limits.CODESIGN_SAMPLES.bounds(),
                          description="Monte Carlo builds that judge each co-design route (forward simulator)")
 
 
@@ -482,7 +483,7 @@ class Problem(Strict):
     _as_read: "Problem | None" = PrivateAttr(None)  # the file's part radii, when problem.pitch moved them
 
     name: str = Field(
-        pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", description="results go to results/<name>/"
+        pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", max_length=limits.NAME_CHARS, description="results go to results/<name>/"
     )
     sources: list[str] = Field(default_factory=list, description="citations for the numbers")
     notes: str | None = Field(default=None, description="free text")
@@ -504,6 +505,6 @@ class Problem(Strict):
     tolerances: Tolerances = Tolerances()
     robust: RobustSettings = RobustSettings()
     plots: list[tuple[Literal[VARIABLES], Literal[VARIABLES]]] = Field(
-        default_factory=lambda: [("r1", "r3"), ("r0", "r1")],
+        default_factory=lambda: [("r1", "r3"), ("r0", "r1")], max_length=limits.PLOT_PAIRS,
         description="variable pairs of the feasible-region plots",
     )

@@ -5,6 +5,7 @@ from contextlib import ExitStack
 
 import numpy as np
 
+from .. import precision
 from ..design.choices import choice_records
 from ..design.optimize import Outcome
 from ..problem.pitch import part_radius
@@ -166,7 +167,7 @@ def write_choices(out, pages, o: Outcome) -> None:
     recs = choice_records(o.choices)
     keys = list(dict.fromkeys(k for rec in recs for k in rec))
     header = [*CHOICE_COLUMNS[:2], *(k for k in keys if k not in CHOICE_COLUMNS), *CHOICE_COLUMNS[2:]]
-    show = lambda v: "" if v is None else (f"{v:.10g}" if isinstance(v, float) else str(v))  # noqa: E731
+    show = lambda v: "" if v is None else (f"{precision.rounded(v):.10g}" if isinstance(v, float) else str(v))  # noqa: E731
     with open(out.path("choices.csv"), "w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh, lineterminator="\n")
         w.writerow(header)

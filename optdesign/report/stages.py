@@ -1,7 +1,6 @@
 """Writers of the pipeline's stage results: each writes one result into an
 OutputDir and returns the one line the CLI prints."""
 
-from ..errors import SolveFailed
 
 
 def write_simulate(out, problem, k) -> str:
@@ -31,15 +30,13 @@ def write_optimize(out, o) -> str:
     from .design_report import failure_record, write_design_outputs
 
     r, name = o.result, o.problem.name
-    if not r.success:
-        out.fail_with("failure.json", failure_record(o))
-        raise SolveFailed(f"{name}: {r.message} (details: {out.target / 'failure.json'})")
+    if not r.success:  # the search's record: why, what is violated, the least violating design
+        rec = {k: v for k, v in failure_record(o).items() if k not in ("problem", "success")}
+        raise out.record_failure(name, "optimize", rec.pop("message"), say=f"{name}: {r.message}", **rec)
     rb = o.robust.search if o.robust is not None else None
     if rb is not None and not rb.success:  # no design reaches the yield: the stage failed
-        out.fail_with("failure.json", {"problem": name, "success": False, "stage": "robust",
-                                       "message": rb.message, "target_yield": rb.target,
-                                       **({"choices": choice_records(o.choices)} if o.choices is not None else {})})
-        raise SolveFailed(f"{name}: {rb.message} (details: {out.target / 'failure.json'})")
+        raise out.record_failure(name, "robust", rb.message, say=f"{name}: {rb.message}", target_yield=rb.target,
+                                 **({"choices": choice_records(o.choices)} if o.choices is not None else {}))
     write_design_outputs(out, o)
     out.remove("failure.json")
     f = o.optimum.figures()
@@ -105,6 +102,19 @@ def write_animation_result(out, r) -> str:
     return f"{r.problem.name}: {n} frames, {r.roller} rollers ({r.which}) -> {out.target / 'mechanism.gif'}"
 
 
+def codesign_notes(rec: dict) -> str:
+    """What the co-design line adds: why the sequential route is kept (an NLP that did
+    not converge did not lose: sjtu2022's hit its iteration limit), and a missed target."""
+    notes = ""
+    if rec["fell_back_to_sequential"] and rec["nlp"]["success"]:
+        notes = "; the NLP lost to the sequential route, which is kept"
+    elif rec["fell_back_to_sequential"]:
+        notes = f"; the NLP did not converge (IPOPT {rec['nlp']['exit_status']}): the sequential route is kept"
+    if not rec["meets_target"]:
+        notes += f"; below the target yield of {100 * rec['target_yield']:g} %"
+    return notes
+
+
 def write_codesign_result(out, result) -> str:
     """The co-design's folder (report.codesign_report.write_codesign) and its
     line: the yield with its interval and the p95 stuck/slack, against the
@@ -114,10 +124,7 @@ def write_codesign_result(out, result) -> str:
     rec = write_codesign(result, out)
     y, seq = rec["yield"], rec["sequential"]
     lo, hi = y["interval_95"]
-    notes = "; the NLP lost to the sequential route, which is kept" if rec["fell_back_to_sequential"] else ""
-    if not rec["meets_target"]:
-        notes += f"; below the target yield of {100 * rec['target_yield']:g} %"
     return (f"{result.problem.name} codesign: yield {100 * y['yield']:.2f} % [{100 * lo:.2f}, {100 * hi:.2f}] "
             f"of {y['samples']} builds, p95 stuck/slack {rec['stuck_slack_um']['p95']:.1f} um "
-            f"(sequential {seq['stuck_slack_um']['p95']:.1f} um at {100 * seq['yield']['yield']:.2f} %){notes} "
+            f"(sequential {seq['stuck_slack_um']['p95']:.1f} um at {100 * seq['yield']['yield']:.2f} %){codesign_notes(rec)} "
             f"-> {out.target}")
