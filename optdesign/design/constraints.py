@@ -7,8 +7,9 @@ plots and the report tables.
 """
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
+import casadi as ca
 import numpy as np
 
 from .. import objectives_catalog
@@ -32,6 +33,7 @@ class Quantities:
     d: object
     L: object
     stroke_deg: object  # from the exact closure model, or Eq. 14 when asked
+    loaded: tuple | None = None  # stroke.judged: loaded: one dict per operating point (design/loaded.py)
 
 
 def eq14_stroke_deg(r0, r1):
@@ -62,7 +64,7 @@ class Constraint:
     text: str
     value: Callable
     bound: Callable
-    sense: str  # "<=" or ">="
+    sense: str  # "<=", ">=", or "in" (bound: (lower, upper))
     unit: str
     scale: float  # natural size, for normalised margins and NLP scaling
     kind: str  # "sizing" (Eqs. 6-12), "requirement" (the stroke), "closure"
@@ -71,13 +73,19 @@ class Constraint:
     # does not back it off. The built part's closure is judged instead.
     nominal: bool = False
 
+    loaded: bool = False  # written in Quantities.loaded: one entry per operating point (and harmonic)
+
     @property
     def relaxed_by(self) -> tuple[str, ...]:
         """Problem-file settings that loosen this constraint (for failure messages)."""
+        if self.loaded and self.name == "wingtip_clearance":
+            return LOADED_RELAX
         return RELAXED_BY.get(self.name, ())
 
     def margin(self, q):
         v, b = self.value(q), self.bound(q)
+        if self.sense == "in":  # a band (lo, hi): both margins, the lower ones first
+            return ca.vertcat(v - b[0], b[1] - v) if isinstance(v, ca.MX) else np.concatenate([v - b[0], b[1] - v])
         return b - v if self.sense == "<=" else v - b
 
 
@@ -94,7 +102,10 @@ RELAXED_BY = {
     "stroke_min": ("stroke.target_deg", "stroke.tolerance_deg"),
     "stroke_max": ("stroke.target_deg", "stroke.tolerance_deg"),
     "string_reaches": ("bounds.L",),
+    "loaded_stroke": ("stroke.target_deg", "stroke.tolerance_deg", "loads.points", "loads.string.pretension_um"),
+    "mode_separation": ("stroke.separation", "stroke.harmonics", "loads.points", "loads.string.stiffness"),
 }
+LOADED_RELAX = ("wing.redundancy", "stroke.tolerance_deg", "wing.clearance_reading", "loads.points")
 
 
 def theta_allow_max_deg(problem: Problem, d, r1):
@@ -107,9 +118,79 @@ def theta_allow_max_deg(problem: Problem, d, r1):
     return DEG * (2.0 * B.pi - 2.0 * B.acos(B.fmin(d / (w.length + r1), 1.0 - 1e-12)))
 
 
-def constraints_for(problem: Problem, objective: str | None = None) -> list[Constraint]:
-    """The problem's constraints; under max_stroke the target is only a minimum."""
+def judged_loaded(problem: Problem) -> bool:
+    """stroke.judged: loaded (the band on the loaded stroke at every operating point)."""
+    return problem.stroke is not None and problem.stroke.judged == "loaded"
+
+
+def modes(k, I_wing, r1):
+    """The string-wing modes [Hz] of a circle (lever arm 2 r1): one loop taut,
+    sqrt(k a^2 / (2 I_w)) / 2 pi (LoadModel.mode_frequency), and both (sqrt 2 higher)."""
+    one = B.sqrt(k * (2.0 * r1) ** 2 / (2.0 * I_wing)) / (2.0 * np.pi)
+    return one, np.sqrt(2.0) * one
+
+
+def _entries(rows):
+    """Numbers: an array (the worst is reported); CasADi: a column the NLP holds entry by entry."""
+    if any(isinstance(r, (ca.MX, ca.SX)) for r in rows):
+        return ca.vertcat(*rows)
+    return np.array([float(r) for r in rows])
+
+
+def loaded_constraints(problem: Problem, objective: str) -> list[Constraint]:
+    """stroke.judged: loaded: the stroke band on the loaded stroke at every
+    operating point (loaded_stroke), the crank harmonics away from the
+    string-wing modes (mode_separation), and the wingtip rule on each loaded
+    half-stroke (design/loaded.py gives Quantities.loaded)."""
+    st, wing = problem.stroke, problem.wing
+    target, tol = st.target_deg, st.tolerance_deg
+    lo, hi = target - (tol or 0.0), (None if tol is None or objectives_catalog.INFO[objective].stroke_is_minimum
+                                     else target + tol)
+    band = f">= {lo:g} deg" if hi is None else f"in [{lo:g}, {hi:g}] deg"
+
+    def separation(q):  # |n f / f_mode - 1| for every point, harmonic and mode
+        rows = []
+        for pt in q.loaded:
+            for f_mode in modes(pt["k"], pt["I_wing"], q.r1):
+                rows += [abs(n * pt["frequency"] / f_mode - 1.0) for n in range(1, st.harmonics + 1)]
+        return _entries(rows)
+
+    c = []
+    if wing.clearance_reading != "none":
+        k = wing.redundancy
+        c.append(Constraint(
+            "wingtip_clearance", "Eqs. 7-8, loaded",
+            f"2 x each loaded half-stroke <= {k:g} theta_allow_max ({wing.clearance_reading}), every point",
+            lambda q: _entries([2.0 * pt[h] for pt in q.loaded for h in ("upper", "lower")]),
+            lambda q: k * theta_allow_max_deg(problem, q.d, q.r1), "<=", "deg", 180.0, "sizing", loaded=True))
+    strokes = lambda q: _entries([pt["stroke"] for pt in q.loaded])  # noqa: E731
+    c.append(Constraint("loaded_stroke", "Eq. 11, loaded (new)", f"loaded stroke {band} at every point",
+                        strokes, (lambda q: lo) if hi is None else (lambda q: (lo, hi)), ">=" if hi is None else "in",
+                        "deg", 180.0, "requirement", loaded=True))
+    c.append(Constraint("mode_separation", "new",
+                        f"|n f / f_mode - 1| >= {st.separation:g}, n = 1..{st.harmonics}, one loop taut and "
+                        "both, every point", separation, lambda q: st.separation, ">=", "-", 1.0, "sizing",
+                        loaded=True))
+    return c
+
+
+def constraints_for(problem: Problem, objective: str | None = None, view: str | None = None) -> list[Constraint]:
+    """The problem's constraints; under max_stroke the target is only a minimum.
+
+    Under stroke.judged: loaded the ``view`` says which: "loaded" (the design
+    NLP and the judge: the band on the loaded stroke, design/loaded.py),
+    "kinematic" (the article's rules on the kinematic stroke: where the design
+    NLP's starts are projected), or "sizing" and None (what a built part is judged by where
+    no loads model runs, the tolerance LP, the Monte Carlo, the region plots:
+    the sizing rules and the closure, without the stroke band)."""
     objective = objective or problem.objective
+    if judged_loaded(problem) and view != "kinematic":
+        kin = [c for c in constraints_for(problem, objective, "kinematic") if c.kind != "requirement"]
+        if view != "loaded":
+            return kin
+        extra = {c.name: c for c in loaded_constraints(problem, objective)}
+        rules = [extra.pop(c.name, c) for c in kin]  # the wingtip rule on the loaded half-strokes, in its place
+        return rules[:-1] + list(extra.values()) + rules[-1:]  # the band and the modes before the closure
     env, wing, man = problem.envelope, problem.wing, problem.manufacturing
     m = problem.collision_margin
     c = [
@@ -187,9 +268,15 @@ def evaluate(problem: Problem, design: Design, objective: str | None = None, kin
     """Every constraint at ``design``: value, bound, margin, active, violated.
     ``kinematics``: simulate(design) if the caller has it already."""
     q = design_quantities(problem, design, kinematics)
+    view = None
+    if judged_loaded(problem):
+        from .loaded import judged_points  # the loads stage: imported where used
+
+        q, view = replace(q, loaded=judged_points(problem, design)), "loaded"
     rows = []
-    for c in constraints_for(problem, objective):
-        margin = float(c.margin(q))
+    for c in constraints_for(problem, objective, view):
+        value, bound, at = _worst(c, q) if c.loaded else (float(c.value(q)), float(c.bound(q)), None)
+        margin = float(np.min(c.margin(q)))
         rows.append({
             "name": c.name,
             "equation": c.equation,
@@ -197,11 +284,23 @@ def evaluate(problem: Problem, design: Design, objective: str | None = None, kin
             "kind": c.kind,
             "sense": c.sense,
             "unit": c.unit,
-            "value": float(c.value(q)),
-            "bound": float(c.bound(q)),
+            "value": value,
+            "bound": bound,
             "margin": margin,
             "normalised_margin": margin / c.scale,
             "active": abs(margin / c.scale) <= ACTIVE_TOL,
             "violated": margin / c.scale < -ACTIVE_TOL,
+            **({"point": at} if at is not None else {}),
         })
     return rows
+
+
+def _worst(c: Constraint, q: Quantities):
+    """(value, bound, point name) of a loaded constraint's worst entry (entries point by point;
+    a band's lower margins first)."""
+    m = np.asarray(c.margin(q), float)
+    v, b, P = np.asarray(c.value(q), float), c.bound(q), len(q.loaded)
+    i = int(np.argmin(m))
+    if c.sense == "in":
+        return float(v[i % P]), float(b[i // P]), q.loaded[i % P]["name"]
+    return float(v[i]), float(b), q.loaded[i // (m.size // P)]["name"]

@@ -7,16 +7,17 @@ The NLP is built once; each multi-start only sets new initial values.
 """
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import casadi as ca
 import numpy as np
 
+from ..loads.loaded_term import LOADED_INSET_DEG, loaded_quantities
 from ..model.symbolic import theta_function, turning_guesses
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import Opti
 from ..solvers.collocation import stationary_extremes
-from .constraints import DEG, constraints_for, quantities
+from .constraints import DEG, constraints_for, judged_loaded, quantities
 from .margins import margin_function
 from .objectives import objective as get_objective
 from .propagation import sigma_of, sigmas
@@ -57,18 +58,22 @@ class Terms:
     opti: Opti
     variable: Callable  # (guess: start -> value, scale, lower=None, upper=None) -> expression
     start_near: Callable | None = None  # a term that needs a feasible start sets it, e.g. to feasible_near
-    _projection: tuple | None = None
+    _projection: dict | None = None
 
-    def feasible_near(self, start: dict) -> dict:
+    def feasible_near(self, start: dict, view: str = "kinematic") -> dict:
         """The design nearest ``start`` (scaled by the bounds) that meets every
-        constraint; ``start`` itself when none is found."""
+        constraint of ``view`` (constraints.constraints_for's: the article's
+        rules, or "sizing", those without the stroke band under stroke.judged:
+        loaded); ``start`` itself when none is found."""
         if self._projection is None:
-            nlp = build(self.problem, "min_width", self.L)
+            self._projection = {}
+        if view not in self._projection:
+            nlp = build(self.problem, "min_width", self.L, view=view)
             target = nlp.opti.parameter(len(VARIABLES))
             scale = [max(getattr(self.problem.bounds, n).upper / 2, 1.0) for n in VARIABLES]
             nlp.opti.minimize(sum(((nlp.x[n] - target[i]) / scale[i]) ** 2 for i, n in enumerate(VARIABLES)))
-            self._projection = nlp, target
-        nlp, target = self._projection
+            self._projection[view] = nlp, target
+        nlp, target = self._projection[view]
         nlp.start_from(start)
         nlp.opti.set_value(target, [start[n] for n in VARIABLES])
         sol = nlp.opti.run(max_iter=self.problem.solver.max_iter)
@@ -82,14 +87,18 @@ class Terms:
         self.opti.constrain(name, expr, lower=lower, upper=upper, scale=scale)
 
 
-def build(problem: Problem, objective: str, L: float, elastic: bool = False, robust: bool = False) -> DesignNLP:
+def build(problem: Problem, objective: str, L: float, elastic: bool = False, robust: bool = False,
+          view: str | None = None) -> DesignNLP:
     """The NLP. ``elastic``: every constraint may be broken by a slack >= 0 and
     the weighted sum of slacks is minimised, which names the constraints that
     make a problem infeasible and by how much. ``robust``: every constraint a
     built part must meet is held with a back-off, margin - k sigma_g >= 0,
     sigma_g the first-order propagation of the tolerances (propagation.py);
     k_i is entry i of the parameter ``backoff`` (set it with opti.set_value),
-    one per name in ``backed_off``."""
+    one per name in ``backed_off``. ``view``: constraints.constraints_for's;
+    default "loaded" under stroke.judged: loaded (the periodic states at every
+    operating point join the NLP, loads/loaded_term.py)."""
+    view = view or ("loaded" if judged_loaded(problem) else None)
     opti = Opti()
     b = problem.bounds
     starters = []
@@ -107,6 +116,7 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
     p = ca.vertcat(x["r0"], x["r1"], x["r3"], x["d"], L)
 
     turning = [0.0, 0.0]  # the turning-point unknowns, when the exact stroke is used
+    extremes = [0.0, 0.0]  # theta_left there
 
     def exact_stroke():
         th = theta_function("left")
@@ -114,6 +124,7 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
         a_min = variable(lambda s: turning_guesses("left", s["r1"], s["d"])[1], 1.0, -np.pi / 2, np.pi / 2)
         hi, lo = stationary_extremes(opti, "turning_point", th, a_max, a_min, p)
         turning[:] = a_max, a_min
+        extremes[:] = hi, lo
         return DEG * (hi - lo)
 
     q = quantities(problem, {**x, "L": L}, exact_stroke)
@@ -126,8 +137,13 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
         sig = sigma_of(fn(p, *turning)[1], sigmas(problem.tolerances))
         sigma = {n: sig[i] for i, n in enumerate(names)}
     sizing, slacks, penalty = [], {}, 0
-    for c in constraints_for(problem, objective):
+    terms = Terms(problem, x, p, stroke_deg, sizing, L, opti, variable)
+    if view == "loaded":  # beta = -theta_left there (theta_left0 = 0): its kinematic mid-stroke
+        q = replace(q, loaded=loaded_quantities(terms, -0.5 * (extremes[0] + extremes[1])))
+    for c in constraints_for(problem, objective, view):
         g = c.margin(q)  # >= 0 when met
+        if c.loaded and c.unit == "deg":  # held inside by the 40 nodes' error, so that the judge's figure is in
+            g = g - LOADED_INSET_DEG
         if c.name in sigma:
             g = g - backoff[names.index(c.name)] * sigma[c.name]
         if elastic:
@@ -139,12 +155,11 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
         if c.kind == "sizing":
             sizing.append(g / c.scale)
 
-    nlp = DesignNLP(opti, x, starters, backoff, names)
+    nlp = DesignNLP(opti, x, starters, backoff, names, start_near=terms.start_near)
     if elastic:
         opti.minimize(penalty)
         return nlp
     row = get_objective(objective, "search")
-    terms = Terms(problem, x, p, stroke_deg, sizing, L, opti, variable)
     _, minimise = row.term(terms)
     opti.minimize(minimise)
     nlp.start_near = terms.start_near

@@ -8,7 +8,8 @@ from ..model import Design, Kinematics, simulate
 from ..problem.schema import Problem
 from ..solvers import SolveResult
 from .candidates import baseline_design
-from .constraints import evaluate
+from .constraints import evaluate, judged_loaded
+from .loaded import loaded_record
 from .objectives import JudgedDesign
 from .objectives import objective as get_objective
 from .robust import Robustness, robustness
@@ -27,6 +28,7 @@ class Assessment:
     tolerance: Tolerance
     sensitivities: dict
     objective: float | None
+    loaded: list | None = None  # stroke.judged: loaded: the judged loaded stroke at each point (design/loaded.py)
 
     def figures(self) -> dict:
         k = self.kinematics
@@ -41,6 +43,7 @@ class Assessment:
             "objective": self.objective,
             "constraints": self.constraints,
             "sensitivities": self.sensitivities,
+            **({"loaded": self.loaded} if self.loaded is not None else {}),
         }
 
 
@@ -48,7 +51,8 @@ def assess(problem: Problem, design: Design, objective: str) -> Assessment:
     k = simulate(design)
     judged = JudgedDesign(problem, design, objective, k, evaluate(problem, design, objective, k))
     value = get_objective(objective).exact(judged)
-    return Assessment(design, k, judged.rows, judged.tolerance, sensitivities(design, k), value)
+    loaded = loaded_record(problem, design) if judged_loaded(problem) else None
+    return Assessment(design, k, judged.rows, judged.tolerance, sensitivities(design, k), value, loaded)
 
 
 @dataclass

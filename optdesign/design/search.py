@@ -3,6 +3,7 @@
 from dataclasses import dataclass, field
 
 from .. import options
+from ..errors import SolveFailed
 from ..model import JUDGE_POINTS, Design, GeometryError, simulate
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import OptiSolution, SolveResult, what_broke
@@ -58,9 +59,9 @@ def multi_start(problem: Problem, nlp: DesignNLP, objective: str, points) -> Mul
             continue
         try:
             k = simulate(design, JUDGE_POINTS)
-        except GeometryError:
+            rows = evaluate(problem, design, objective, k)
+        except (GeometryError, SolveFailed):  # beyond the model, or a loads judge that disagrees
             continue
-        rows = evaluate(problem, design, objective, k)
         if any(r["violated"] for r in rows):
             continue
         value = objective_value(problem, objective, design, rows, k)
@@ -106,7 +107,7 @@ def diagnose(problem, objective, statuses, iters, elapsed, tried, last_failed=No
     elif broken:
         what = "; ".join(
             f"{r['name']} ({r['equation']}: {r['text']}) violated by {-r['margin']:.4g} {r['unit']}"
-            for r in broken
+            + (f" at {r['point']}" if "point" in r else "") for r in broken
         )
     else:
         what = "IPOPT found no optimum from any start (" + ", ".join(sorted(set(statuses))) + ")"

@@ -56,11 +56,33 @@ def _start(start, L, m, alpha):
     return (a_hi, a_lo), X0, out
 
 
-def _periodic_outputs(t):
-    """The periodic state on the design's variables: (OUTPUTS at the nodes as
-    CasADi, start -> the start's OUTPUTS as numbers)."""
-    m = load_model(t.problem, "frequency")
-    N = DESIGN_NODES
+def assembly_offset(t):
+    """theta_right0 of the kinematic best assembly on the design's variables,
+    made once per NLP (every operating point shares it):
+    (max S + min S) / 2 + pi, S = theta_L(a) + theta_L(a - pi), its extremes
+    held at dS/dalpha = 0 (as the stroke's turning points are)."""
+    if getattr(t, "_assembly", None) is None:
+        guess = {}
+
+        def extremes(s):
+            key = tuple(sorted(s.items()))
+            if key not in guess:
+                fine = np.linspace(0.0, np.pi, 360, endpoint=False)
+                S = np.asarray(pair_sum_function().map(fine.size)(fine.reshape(1, -1), t.p_at(s))[0]).ravel()
+                guess[key] = fine[int(np.argmax(S))], fine[int(np.argmin(S))]
+            return guess[key]
+
+        ext = [t.variable(lambda s, i=i: extremes(s)[i], 1.0) for i in range(2)]
+        hi, lo = stationary_extremes(t, "assembly", pair_sum_function(), ext[0], ext[1], t.p)
+        t._assembly = 0.5 * (hi + lo) + np.pi
+    return t._assembly
+
+
+def periodic_on_design(t, m, nodes=DESIGN_NODES, name="loads_collocation"):
+    """The periodic state of loads model ``m`` (a set frequency) on the design's
+    variables: (X [states x nodes], OUTPUTS at the nodes as CasADi, start -> the
+    start's (X, OUTPUTS) as numbers)."""
+    N = nodes
     alpha = crank_grid(N)
     h = 2 * np.pi / N
     cache = {}
@@ -73,12 +95,7 @@ def _periodic_outputs(t):
 
     t.opti.prefer(**IPOPT)
     t.start_near = t.feasible_near  # begin at a design that meets the design constraints
-    # The kinematic best assembly, as the loads stage and its judge use it:
-    # theta_right0 = (max S + min S) / 2 + pi, S = theta_L(a) + theta_L(a - pi),
-    # its extremes held at dS/dalpha = 0 (as the stroke's turning points are).
-    ext = [t.variable(lambda s, i=i: start_of(s)[0][i], 1.0) for i in range(2)]
-    hi, lo = stationary_extremes(t, "assembly", pair_sum_function(), ext[0], ext[1], t.p)
-    offset = 0.5 * (hi + lo) + np.pi
+    offset = assembly_offset(t)
     scales = [1.0, 2 * np.pi * m.frequency * 1.5]
     rows = [t.variable(lambda s, i=i: start_of(s)[1][i], scales[i], n=N) for i in range(2)]
     X = ca.horzcat(*rows).T
@@ -90,8 +107,15 @@ def _periodic_outputs(t):
     P = np.asarray(as_vector(m), float)
     assert P.size == len(FIELDS) + len(MOTOR_FIELDS)
     gap, (_, out) = hermite_simpson_periodic(loads_node_function("frequency").map(N), X, (jk, P), (jm, P), h)
-    t.constrain("loads_collocation", ca.vec(gap / ca.repmat(ca.DM(scales) * h, 1, N)), lower=0.0, upper=0.0)
-    return out, lambda s: start_of(s)[2]
+    t.constrain(name, ca.vec(gap / ca.repmat(ca.DM(scales) * h, 1, N)), lower=0.0, upper=0.0)
+    return X, out, lambda s: start_of(s)[1:]
+
+
+def _periodic_outputs(t):
+    """The periodic state at loads.operating's frequency: (OUTPUTS at the nodes
+    as CasADi, start -> the start's OUTPUTS as numbers)."""
+    _, out, start = periodic_on_design(t, load_model(t.problem, "frequency"))
+    return out, lambda s: start(s)[1]
 
 
 def peak_tension_term(t):

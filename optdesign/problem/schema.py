@@ -103,6 +103,11 @@ class Wing(Strict):
     theta_allow_max_deg: float | None = Field(
         None, gt=0, le=360, description="allowed flapping angle when clearance_reading = fixed [deg]"
     )
+    mass_mg: float | None = Field(None, gt=0, description=(
+        "mass of one wing [mg]: a flat plate of length l_w from the roller axis (loads.wing_load.model: plate)"))
+    chord: float | None = Field(None, gt=0, description="mean chord of the plate wing [mm]")
+    drag_coefficient: float = Field(3.4, ge=0, description=(
+        "quasi-steady C_D of the plate wing (3.4 at 90 deg angle of attack, Dickinson, Lehmann and Sane 1999) [-]"))
 
     @model_validator(mode="after")
     def _fixed_needs_value(self):
@@ -121,6 +126,18 @@ class Stroke(Strict):
     model: Literal["exact", "fast"] = Field(
         "exact", description="exact closure model, or the fitted law of Eq. 14 (fast)"
     )
+    judged: Literal["kinematic", "loaded"] = Field("kinematic", description=(
+        "the stroke the band applies to: kinematic (the closure model, the article's) or loaded (the "
+        "periodic loads model at every loads.points entry; adds loaded_stroke and mode_separation)"))
+    separation: float = Field(0.15, gt=0, lt=1, description=(
+        "mode_separation: each crank harmonic at least this fraction of the string-wing mode away from it [-]"))
+    harmonics: int = Field(4, ge=1, le=12, description="mode_separation: the crank harmonics 1..H that count")
+
+    @model_validator(mode="after")
+    def _loaded_needs_exact(self):
+        if self.judged == "loaded" and self.model == "fast":
+            raise ValueError("judged 'loaded' needs model 'exact' (the wingtip rule reads the exact turning points)")
+        return self
 
 
 class Manufacturing(Strict):
@@ -214,6 +231,10 @@ class StringLoad(Strict):
 class WingLoad(Strict):
     """What each roller carries: a rod (or a wing of that size) from the roller axis."""
 
+    model: Literal["rod", "plate"] = Field("rod", description=(
+        "rod: the rod below; plate: the problem's wing (a flat plate of wing.length, wing.mass_mg and "
+        "wing.chord, drag coefficient wing.drag_coefficient), the wing the wingtip rule reads"))
+
     length: float = Field(80.0, gt=0, description="rod length from the roller axis [mm]")
     radius: float = Field(0.75, gt=0, description="rod radius [mm]; the chord is 2 radius")
     density: float = Field(1550.0, gt=0, description="rod material density [kg/m^3]")
@@ -277,6 +298,23 @@ class Operating(Strict):
     nodes: int = Field(360, **LOADS_NODES.bounds(), description="collocation nodes over one crank turn (even)")
 
 
+class Point(Strict):
+    """One operating point of the design (stroke.judged: loaded); what it leaves out is loads.operating's."""
+
+    name: str | None = Field(None, max_length=60, description="how messages name it; default from its values")
+    frequency_hz: float | None = Field(None, **LOADS_FREQUENCY.bounds(), description="a set crank frequency [Hz]")
+    voltage: float | None = Field(None, **LOADS_VOLTAGE.bounds(), description="a set motor voltage [V]")
+    stiffness: float | None = Field(None, **STRING_STIFFNESS.bounds(), description="loop stiffness here [N/mm]")
+    pretension_um: float | None = Field(None, description="assembly pretension here [um]")
+    wing: Literal["rod", "plate"] | None = Field(None, description="wing load here (loads.wing_load.model)")
+
+    @model_validator(mode="after")
+    def _one_drive(self):
+        if self.frequency_hz is not None and self.voltage is not None:
+            raise ValueError("give frequency_hz or voltage, not both")
+        return self
+
+
 class Loads(Strict):
     """The loads model's numbers (one section: the design search never reads them
     unless its objective is a loads one)."""
@@ -287,6 +325,8 @@ class Loads(Strict):
     losses: Losses = Losses()
     motor: MotorBlock = MotorBlock()
     operating: Operating = Operating()
+    points: list[Point] = Field(default_factory=list, max_length=12, description=(
+        "operating points a loaded design must hold at (stroke.judged: loaded); none: loads.operating alone"))
 
 class Tolerances(Strict):
     """Manufacturing tolerances of the built parts: Monte Carlo yield and the robust search."""
@@ -381,3 +421,11 @@ class Problem(Strict):
         default_factory=lambda: [("r1", "r3"), ("r0", "r1")],
         description="variable pairs of the feasible-region plots",
     )
+
+    @model_validator(mode="after")
+    def _plate_wing_stated(self):
+        """A plate wing load needs the wing's mass and chord (no default: a wing is a design fact)."""
+        plates = self.loads.wing_load.model == "plate" or any(p.wing == "plate" for p in self.loads.points)
+        if plates and (self.wing.mass_mg is None or self.wing.chord is None):
+            raise ValueError("loads: a plate wing load needs wing.mass_mg and wing.chord")
+        return self

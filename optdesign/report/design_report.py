@@ -26,6 +26,8 @@ def design_record(o: Outcome) -> dict:
         rec.update({k: f[k] for k in ("design", "stroke_deg", "stuck_slack_peak_um", "tolerance_mm", "tolerance_binding")})
         rec["constraints"] = f["constraints"]
         rec["sensitivities"] = f["sensitivities"]
+        if "loaded" in f:
+            rec["loaded"] = f["loaded"]
     else:
         rec["design"] = r.design.as_dict() if r.design is not None else None
         rec["constraints"] = r.constraints

@@ -1,0 +1,56 @@
+"""The loaded figures of a design as the loads stage judges them (stroke.judged: loaded).
+
+At every operating point (loads.params.operating_points): the loads stage's
+periodic solve of the circle at its own nodes (loads.operating.nodes, refined
+where its judge asks), judged by solve_ivp (loads.run.solve_loads; a judge
+that disagrees is SolveFailed). What the constraints read (Quantities.loaded):
+the loaded stroke, each half-stroke about the kinematic mid-stroke (the wing
+is mounted level at the middle of its kinematic stroke), the crank frequency,
+the stiffness and the wing's inertia. The NLP writes the same figures on its
+own variables (loads/loaded_term.py); only these are reported."""
+
+import numpy as np
+
+from ..loads.params import operating_points
+from ..loads.rollers import CircleRoller
+from ..loads.run import solve_loads
+from ..model import Design
+from ..problem.schema import Problem
+
+DEG = 180.0 / np.pi
+_JUDGED: dict = {}  # (problem, design) -> the points' figures: starts that reach one optimum are judged once
+
+
+def _point(name, r) -> dict:
+    beta = r.judged.x[0]
+    centre = 0.0  # beta's origin: the left roller's kinematic mid-stroke (model.kinematics' theta_left0)
+    s = r.summary()
+    return {"name": name, "stroke": DEG * float(np.ptp(beta)), "upper": DEG * float(beta.max() - centre),
+            "lower": DEG * float(centre - beta.min()), "frequency": s["frequency_hz"], "k": r.model.k,
+            "I_wing": r.model.I_wing, "mode_hz": s["mode_frequency_hz"], "near_resonance": s["near_resonance"],
+            "stroke_kinematic": s["stroke_kinematic_deg"], "judge_beta_deg": r.judged.beta_error_deg,
+            "nodes": int(r.periodic.alpha.size)}
+
+
+def judged_points(problem: Problem, design: Design) -> tuple:
+    """One dict per operating point (see the module's docstring); SolveFailed
+    when the loads stage cannot solve or judge a point."""
+    key = (id(problem), tuple(round(float(v), 9) for v in design.as_dict().values()))
+    hit = _JUDGED.get(key)
+    if hit is None or hit[0] is not problem:
+        roller = CircleRoller(design)
+        pts = tuple(_point(name, solve_loads(problem, roller, m, f"loaded at {name}"))
+                    for name, m in operating_points(problem))
+        if len(_JUDGED) > 64:
+            _JUDGED.clear()
+        hit = _JUDGED[key] = (problem, pts)
+    return hit[1]
+
+
+def loaded_record(problem: Problem, design: Design) -> list:
+    """design.json's loaded stroke at each point (the judge's figures) [deg, Hz]."""
+    return [{"point": p["name"], "stroke_loaded_deg": p["stroke"], "stroke_kinematic_deg": p["stroke_kinematic"],
+             "half_strokes_deg": [p["upper"], p["lower"]], "crank_hz": p["frequency"],
+             "mode_one_loop_hz": p["mode_hz"], "mode_both_loops_hz": float(np.sqrt(2.0)) * p["mode_hz"],
+             "near_resonance": p["near_resonance"], "judge": "solve_ivp", "judge_beta_max_diff_deg":
+             p["judge_beta_deg"], "nodes": p["nodes"]} for p in judged_points(problem, design)]

@@ -1,0 +1,108 @@
+"""stroke.judged: loaded (issue 23): the design NLP's loaded stroke against the
+loads stage's judge, the string-wing modes by hand, operating points, the
+plate wing and the constraint rows."""
+
+import numpy as np
+import pytest
+
+from optdesign.design.constraints import constraints_for, modes
+from optdesign.loads.loaded_term import LOADED_INSET_DEG, LOADED_NODES, trig_values
+from optdesign.loads.model import loads_node_function, numeric_jet
+from optdesign.loads.params import load_model, operating_points
+from optdesign.loads.periodic import collocation
+from optdesign.loads.rollers import CircleRoller
+from optdesign.loads.run import solve_loads
+from optdesign.model import Design
+from optdesign.problem import load_problem
+from tests.conftest import PROBLEMS, TABLE2
+
+FLIGHT = PROBLEMS / "ye2023-flight.yaml"
+
+
+@pytest.fixture(scope="module")
+def flight():
+    return load_problem(FLIGHT)
+
+
+def test_collocation_stroke_against_the_judge(flight):
+    """The NLP's loaded stroke (40 nodes, the trigonometric interpolant's
+    extremes) is within the NLP's inset of the judge's (360 nodes, solve_ivp),
+    at Table 2 and at the flight optimum's corner. Node values alone (no
+    interpolant) miss it by about 0.2 deg."""
+    fine = np.linspace(0.0, 2 * np.pi, 3600, endpoint=False)
+    for dims in (TABLE2, dict(r0=1.117, r1=0.8, r3=2.633, d=11.7, L=35.73)):
+        roller = CircleRoller(Design(**dims))
+        for name, m in operating_points(flight)[::2]:
+            p = collocation(roller, m, LOADED_NODES)
+            assert p.success
+            nlp = np.degrees(np.ptp(trig_values(p.x[0], fine)))
+            judged = solve_loads(flight, roller, m)
+            ivp = np.degrees(np.ptp(judged.judged.x[0]))
+            assert judged.judged.beta_error_deg < 0.01
+            assert abs(nlp - ivp) < LOADED_INSET_DEG, (dims, name, nlp, ivp)
+            assert ivp - np.degrees(roller.kinematic_stroke) > 3.0  # the loaded stroke is not the kinematic one
+
+
+def test_mode_with_both_loops_taut_by_hand(flight):
+    """Both loops taut (a pretension far above the mismatch): d^2 U / d beta^2 =
+    2 k a^2 (each loop stretches by a per radian of beta, a = 2 r1), the
+    inertia 2 I_w (both wings on the phase keeper): omega^2 = k a^2 / I_w. By
+    hand at Table 2 with the flight file's plate: k = 85.5 N/mm, a = 2.4 mm,
+    I_w = m l^2 / 3 = 200 mg (65 mm)^2 / 3 = 2.8167e-4 N mm s^2:
+    omega = sqrt(85.5 * 5.76 / 2.8167e-4) = 1322.3 rad/s, 210.45 Hz; one
+    loop taut, 1 / sqrt 2 of it, 148.81 Hz."""
+    m = load_model(flight).lossless().with_(s0=0.5)
+    assert m.I_wing == pytest.approx(0.2e-3 * 65.0**2 / 3 * 1e-3, rel=1e-12)
+    one, both = modes(m.k, m.I_wing, 1.2)
+    assert both == pytest.approx(210.45, abs=0.01)
+    assert one == pytest.approx(148.81, abs=0.01)
+    assert m.mode_frequency(2.4) == pytest.approx(one, rel=1e-12)
+    # the loads model's own stiffness at a state with both loops taut
+    roller = CircleRoller(Design(**TABLE2))
+    f = loads_node_function("frequency")
+    jet = numeric_jet(roller)(np.array([0.7]))
+    P = np.asarray(__import__("optdesign.loads.model", fromlist=["as_vector"]).as_vector(m), float)
+    beta0 = 0.5 * ((roller.theta0["left"] - roller.taut(0.7, "left")[0]) +
+                   (roller.taut(0.7, "right")[0] - roller.theta0["right"]))
+    omega = 2 * np.pi * m.frequency
+    acc = [float(np.asarray(f(np.array([beta0 + e, 0.0]), jet, P)[0])[1, 0]) * omega for e in (-1e-6, 1e-6)]
+    s = np.asarray(f(np.array([beta0, 0.0]), jet, P)[1])
+    assert s[7, 0] > 0.4 and s[8, 0] > 0.4  # both stretches [mm]: both loops taut
+    w2 = -(acc[1] - acc[0]) / 2e-6
+    assert np.sqrt(w2) / (2 * np.pi) == pytest.approx(both, rel=1e-4)
+
+
+def test_points_default_to_operating():
+    """No loads.points: loads.operating alone, the model load_model() gives."""
+    p = load_problem(PROBLEMS / "ye2023.yaml")
+    (name, m), = operating_points(p)
+    assert name == "10 Hz" and m == load_model(p)
+
+
+def test_points_and_plate(flight):
+    pts = operating_points(flight)
+    assert [n for n, _ in pts] == ["9.5 Hz", "10 Hz", "10.5 Hz", "10 Hz, 0.8 k", "10 Hz, 1.25 k"]
+    assert [m.frequency for _, m in pts] == [9.5, 10.0, 10.5, 10.0, 10.0]
+    assert [m.k for _, m in pts] == [85.5, 85.5, 85.5, 68.4, 106.875]
+    assert pts[0][1].motor.I0 == pytest.approx(0.0953)
+    m = pts[0][1]
+    # the plate: rho C_D c l^4 / 8 = 1.2 * 3.4 * 0.025 * 0.065^4 / 8 [N m s^2], in N mm s^2
+    assert m.C_air == pytest.approx(1e3 * 1.2 * 3.4 * 0.025 * 0.065**4 / 8, rel=1e-12)
+    rod = load_model(flight, wing="rod")
+    assert rod.I_wing != m.I_wing and rod.C_air != m.C_air
+
+
+def test_loaded_rows(flight):
+    """Under loaded: the band on the loaded stroke, the modes, the wingtip rule
+    on the loaded half-strokes; no kinematic stroke row. Each new row names
+    what relaxes it."""
+    names = [c.name for c in constraints_for(flight, view="loaded")]
+    assert "stroke_min" not in names and "stroke_max" not in names
+    assert {"loaded_stroke", "mode_separation", "wingtip_clearance"} <= set(names)
+    rows = {c.name: c for c in constraints_for(flight, view="loaded")}
+    assert rows["wingtip_clearance"].loaded
+    for n in ("loaded_stroke", "mode_separation", "wingtip_clearance"):
+        assert rows[n].relaxed_by and rows[n].equation
+    kin = [c.name for c in constraints_for(flight, view="kinematic")]
+    assert "stroke_min" in kin and "loaded_stroke" not in kin
+    assert "stroke_min" not in [c.name for c in constraints_for(flight)]
