@@ -9,6 +9,10 @@ value) beside the baseline's.
 Targets (issue 14, item 6): min_peak_tension's search at most 5x min_mismatch's
 in the same run, at least 7 of 8 starts converging, and a judged peak tension
 below the baseline's.
+
+`objectives.py loaded`: the loaded design search (issue 23) on ye2023-flight
+against the same file's min_mismatch judged kinematic, in the same run
+(target at most LOADED_RATIO_TARGET), and the judged loaded stroke at each point.
 """
 
 import sys
@@ -24,6 +28,7 @@ from optdesign.problem import load_problem
 
 ROOT = Path(__file__).resolve().parents[1]
 TIME_RATIO_TARGET = 5.0
+LOADED_RATIO_TARGET = 10.0
 CONVERGED_TARGET = 7
 
 
@@ -62,5 +67,34 @@ def main(objectives=("min_peak_tension", "min_rms_current")):
               f"{j['current_rms_mA'] / base['current_rms_mA']:.3f}x baseline")
 
 
+def loaded():
+    from optdesign.design.loaded import judged_points
+    from optdesign.pipeline.stages import with_settings
+
+    problem = load_problem(ROOT / "problems" / "ye2023-flight.yaml")
+    kinematic = with_settings(problem, stroke={"judged": "kinematic"})
+    t0 = time.perf_counter()
+    ref = search(kinematic, "min_mismatch")
+    t_ref = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    r = search(problem)
+    t = time.perf_counter() - t0
+    print(f"ye2023-flight: min_mismatch judged kinematic {t_ref:.2f} s ({converged(ref)}/{ref.starts} converged); "
+          f"judged loaded {t:.2f} s = {t / t_ref:.2f}x (target <= {LOADED_RATIO_TARGET:g}x), "
+          f"{converged(r)}/{r.starts} converged")
+    if r.success:
+        d = r.design
+        print(f"  optimum r0 {d.r0:.4f} r1 {d.r1:.4f} r3 {d.r3:.4f} d {d.d:.4f}, stuck/slack "
+              f"{r.objective['value']:.2f} um (kinematic optimum {ref.objective['value']:.2f} um)")
+        for p in judged_points(problem, d):
+            print(f"  {p['name']}: loaded stroke {p['stroke']:.3f} deg (solve_ivp), kinematic "
+                  f"{p['stroke_kinematic']:.3f}, mode {p['mode_hz']:.1f} Hz, near resonance {p['near_resonance']}")
+    else:
+        print(f"  no optimum: {r.message}")
+
+
 if __name__ == "__main__":
-    main(tuple(sys.argv[1:]) or ("min_peak_tension", "min_rms_current"))
+    if sys.argv[1:] == ["loaded"]:
+        loaded()
+    else:
+        main(tuple(sys.argv[1:]) or ("min_peak_tension", "min_rms_current"))

@@ -78,6 +78,20 @@ def assembly_offset(t):
     return t._assembly
 
 
+def design_jets(t, N: int):
+    """The circle's jets at the N nodes and midpoints on the design's variables,
+    made once per NLP and node count (every operating point shares them)."""
+    made = t.__dict__.setdefault("_jets", {})
+    if N not in made:
+        alpha, h = crank_grid(N), 2 * np.pi / N
+        p, off = ca.MX.sym("p", 5), ca.MX.sym("off")
+        jf = jet_function(_Symbolic(p, off), (p, off)).map(N)
+        offset = assembly_offset(t)
+        made[N] = jf(alpha.reshape(1, -1), t.p, offset), jf((alpha + 0.5 * h).reshape(1, -1), t.p, offset)
+        assert made[N][0].shape[0] == JET
+    return made[N]
+
+
 def periodic_on_design(t, m, nodes=DESIGN_NODES, name="loads_collocation"):
     """The periodic state of loads model ``m`` (a set frequency) on the design's
     variables: (X [states x nodes], OUTPUTS at the nodes as CasADi, start -> the
@@ -95,15 +109,11 @@ def periodic_on_design(t, m, nodes=DESIGN_NODES, name="loads_collocation"):
 
     t.opti.prefer(**IPOPT)
     t.start_near = t.feasible_near  # begin at a design that meets the design constraints
-    offset = assembly_offset(t)
+    assembly_offset(t)
     scales = [1.0, 2 * np.pi * m.frequency * 1.5]
     rows = [t.variable(lambda s, i=i: start_of(s)[1][i], scales[i], n=N) for i in range(2)]
     X = ca.horzcat(*rows).T
-    p, off = ca.MX.sym("p", 5), ca.MX.sym("off")
-    jf = jet_function(_Symbolic(p, off), (p, off)).map(N)
-    jk = jf(alpha.reshape(1, -1), t.p, offset)
-    jm = jf((alpha + 0.5 * h).reshape(1, -1), t.p, offset)
-    assert jk.shape[0] == JET
+    jk, jm = design_jets(t, N)
     P = np.asarray(as_vector(m), float)
     assert P.size == len(FIELDS) + len(MOTOR_FIELDS)
     gap, (_, out) = hermite_simpson_periodic(loads_node_function("frequency").map(N), X, (jk, P), (jm, P), h)

@@ -106,3 +106,24 @@ def test_loaded_rows(flight):
     kin = [c.name for c in constraints_for(flight, view="kinematic")]
     assert "stroke_min" in kin and "loaded_stroke" not in kin
     assert "stroke_min" not in [c.name for c in constraints_for(flight)]
+
+
+def test_the_judge_names_the_point(flight):
+    """Table 2 in flight: the loads stage (360 nodes, solve_ivp) puts its loaded
+    stroke 6 deg above the band at every point; the row says by how much, and
+    where it is worst. Its modes are far from the crank's harmonics."""
+    from optdesign.design.constraints import evaluate
+    from optdesign.design.loaded import judged_points
+
+    d = Design(**TABLE2)
+    rows = {r["name"]: r for r in evaluate(flight, d)}
+    pts = judged_points(flight, d)
+    worst = max(pts, key=lambda p: p["stroke"])
+    r = rows["loaded_stroke"]
+    assert r["violated"] and r["point"] == worst["name"]
+    assert r["value"] == worst["stroke"] and r["bound"] == 161.0
+    assert r["margin"] == pytest.approx(161.0 - worst["stroke"], abs=1e-12)
+    assert 165.0 < worst["stroke"] < 166.0  # kinematic 159.3
+    assert all(p["judge_beta_deg"] < 0.01 and not p["near_resonance"] for p in pts)
+    assert not rows["mode_separation"]["violated"] and not rows["wingtip_clearance"]["violated"]
+    assert "stroke_min" not in rows
