@@ -36,7 +36,7 @@ class Assessment:
         return {
             "design": self.design.as_dict(),
             "stroke_deg": float(np.degrees(k.stroke_left)),
-            "stroke_in_constraints_deg": rows["stroke_min"]["value"],
+            "stroke_in_constraints_deg": rows["stroke_min" if "stroke_min" in rows else "loaded_stroke"]["value"],
             "stuck_slack_peak_um": 1e3 * k.stuck_slack_peak,
             "tolerance_mm": self.tolerance.t_mm,
             "tolerance_binding": self.tolerance.binding,

@@ -4,6 +4,7 @@ from contextlib import ExitStack
 
 import numpy as np
 
+from ..design.loaded import loaded_record
 from ..design.optimize import Outcome
 from ..problem.schema import VARIABLES
 from .kinematics import plot_flapping, write_kinematics
@@ -36,6 +37,10 @@ def design_record(o: Outcome) -> dict:
     rec["baseline"] = o.baseline.figures()
     if o.robust is not None:
         rec["robust"] = robust_record(o.robust)
+        if "loaded" in rec["baseline"] and o.robust.search.success:  # stroke.judged: loaded
+            rec["robust"]["loaded"] = loaded_record(o.problem, o.robust.search.point.design)
+            rec["robust"]["monte_carlo_judges"] = ("each build's sizing rules and closure; the loaded stroke band "
+                                                   "is held and judged at the nominal parts (stroke.judged: loaded)")
     return rec
 
 

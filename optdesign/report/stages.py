@@ -42,8 +42,10 @@ def write_optimize(out, o) -> str:
     out.remove("failure.json")
     f = o.optimum.figures()
     robust = f"; robust {rb.point.peak_um:.1f} um at yield {100 * rb.point.mc.value:.2f} %" if rb else ""
+    loaded = [p["stroke_loaded_deg"] for p in f.get("loaded", ())]
+    judged = f" (loaded {min(loaded):.3f}-{max(loaded):.3f} deg at {len(loaded)} points, solve_ivp)" if loaded else ""
     return (f"{name}: {r.objective['name']} = {r.objective['value']:.6g} {r.objective['unit']}; "
-            f"stroke {f['stroke_deg']:.3f} deg, peak stuck/slack {f['stuck_slack_peak_um']:.1f} um "
+            f"stroke {f['stroke_deg']:.3f} deg{judged}, peak stuck/slack {f['stuck_slack_peak_um']:.1f} um "
             f"(baseline {o.baseline.figures()['stuck_slack_peak_um']:.1f}{robust}) -> {out.target} "
             f"(IPOPT {r.time_s:.1f} s)")
 
