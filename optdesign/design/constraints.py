@@ -123,6 +123,11 @@ def judged_loaded(problem: Problem) -> bool:
     return problem.stroke is not None and problem.stroke.judged == "loaded"
 
 
+def kinematic_twin(problem: Problem) -> Problem:
+    """The problem with its band on the kinematic stroke (stroke.judged: kinematic)."""
+    return problem.model_copy(update={"stroke": problem.stroke.model_copy(update={"judged": "kinematic"})})
+
+
 def modes(k, I_wing, r1):
     """The string-wing modes [Hz] of a circle (lever arm 2 r1): one loop taut,
     sqrt(k a^2 / (2 I_w)) / 2 pi (LoadModel.mode_frequency), and both (sqrt 2 higher)."""

@@ -143,7 +143,8 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
     for c in constraints_for(problem, objective, view):
         g = c.margin(q)  # >= 0 when met
         if c.loaded and c.unit == "deg":  # held inside by the 40 nodes' error, so that the judge's figure is in
-            g = g - LOADED_INSET_DEG
+            band = problem.stroke.tolerance_deg if c.sense == "in" else None
+            g = g - (LOADED_INSET_DEG if band is None else min(LOADED_INSET_DEG, 0.5 * band))
         if c.name in sigma:
             g = g - backoff[names.index(c.name)] * sigma[c.name]
         if elastic:

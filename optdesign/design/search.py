@@ -8,7 +8,7 @@ from ..model import JUDGE_POINTS, Design, GeometryError, simulate
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import OptiSolution, SolveResult, what_broke
 from .candidates import design_from, nlp_string_length, starts
-from .constraints import evaluate
+from .constraints import evaluate, judged_loaded, kinematic_twin
 from .nlp import DesignNLP, build
 from .objectives import objective as get_objective
 from .objectives import objective_value
@@ -70,14 +70,40 @@ def multi_start(problem: Problem, nlp: DesignNLP, objective: str, points) -> Mul
     return out
 
 
+def loaded_multi_start(problem: Problem, nlp: DesignNLP, objective: str) -> tuple[MultiStart, str, dict]:
+    """stroke.judged: loaded: the kinematic search over the problem's starts
+    (the article's rules: cheap, it explores), then the loaded NLP from its
+    optimum (start_near moves it to the loaded band); from the starts
+    themselves only when that fails. (MultiStart, how it started, the start
+    a diagnosis begins from)."""
+    kin = kinematic_twin(problem)
+    points = starts(problem)
+    first = multi_start(kin, build(kin, objective, nlp_string_length(kin)), objective,
+                        options.progress(points, f"{problem.name}: kinematic starts"))
+    start = points[0]
+    if first.best is not None:
+        start = {n: getattr(first.best.design, n) for n in VARIABLES}
+        ms = multi_start(problem, nlp, objective, [start])
+        if ms.best is not None:
+            ms.iterations += first.iterations
+            ms.time_s += first.time_s
+            return ms, f" (from the kinematic optimum of {first.tried} starts)", start
+    ms = multi_start(problem, nlp, objective, options.progress(points, f"{problem.name}: loaded starts"))
+    return ms, "", start
+
+
 def search(problem: Problem, objective: str | None = None) -> SolveResult:
     """Best exact-feasible optimum over the starts, or an honest failure."""
     objective = objective or problem.objective
     row = get_objective(objective, "search")
     nlp = build(problem, objective, nlp_string_length(problem))
-    ms = multi_start(problem, nlp, objective, options.progress(starts(problem), f"{problem.name}: starts"))
+    if judged_loaded(problem):
+        ms, how, first = loaded_multi_start(problem, nlp, objective)
+    else:
+        ms, how, first = multi_start(problem, nlp, objective,
+                                     options.progress(starts(problem), f"{problem.name}: starts")), "", None
     if ms.best is None:
-        return diagnose(problem, objective, ms.statuses, ms.iterations, ms.time_s, ms.tried, ms.last_failed)
+        return diagnose(problem, objective, ms.statuses, ms.iterations, ms.time_s, ms.tried, ms.last_failed, first)
     best, status = ms.best, ms.best.solution.exit_status
     return SolveResult(
         success=True,
@@ -88,14 +114,15 @@ def search(problem: Problem, objective: str | None = None) -> SolveResult:
         design=best.design,
         constraints=best.rows,
         starts=ms.tried,
-        message=f"best of {ms.tried} starts; {ms.statuses.count(status)} converged",
+        message=f"best of {ms.tried} starts{how}; {ms.statuses.count(status)} converged",
     )
 
 
-def diagnose(problem, objective, statuses, iters, elapsed, tried, last_failed=None) -> SolveResult:
-    """No start gave a feasible optimum: find the least-violating design."""
+def diagnose(problem, objective, statuses, iters, elapsed, tried, last_failed=None, start=None) -> SolveResult:
+    """No start gave a feasible optimum: find the least-violating design (from
+    ``start``, default the first start)."""
     nlp = build(problem, objective, nlp_string_length(problem), elastic=True)
-    sol, design = solve_from(problem, nlp, starts(problem)[0])
+    sol, design = solve_from(problem, nlp, start or starts(problem)[0])
     beyond = None
     try:
         rows = evaluate(problem, design, objective) if design is not None else []

@@ -1,0 +1,37 @@
+"""The loaded design search on ye2023-flight (issue 23): its optimum holds
+160 +- 1 deg loaded at every point as the loads stage judges it (360 nodes,
+solve_ivp), with no crank harmonic near the string-wing mode; a band that the
+mechanism cannot hold at one point fails naming the point."""
+
+import pytest
+
+from optdesign.design.loaded import judged_points
+from optdesign.design.search import search
+from optdesign.pipeline.stages import with_settings
+from optdesign.problem import load_problem
+from tests.conftest import PROBLEMS
+
+
+@pytest.mark.slow
+def test_the_optimum_holds_the_loaded_band_at_every_point():
+    problem = load_problem(PROBLEMS / "ye2023-flight.yaml")
+    r = search(problem)
+    assert r.success, r.message
+    pts = judged_points(problem, r.design)
+    assert len(pts) == 5
+    for p in pts:
+        assert 159.0 <= p["stroke"] <= 161.0, p
+        assert p["stroke"] - p["stroke_kinematic"] > 3.0  # the kinematic stroke alone would miss the band
+        assert not p["near_resonance"] and p["judge_beta_deg"] < 0.01
+    rows = {row["name"]: row for row in r.constraints}
+    assert not any(row["violated"] for row in r.constraints)
+    assert rows["loaded_stroke"]["point"] in [p["name"] for p in pts]
+
+
+@pytest.mark.slow
+def test_a_band_no_design_holds_fails_naming_the_point():
+    """A 0.2 deg band: the strokes of the five points spread by 1 deg at any design."""
+    problem = with_settings(load_problem(PROBLEMS / "ye2023-flight.yaml"), stroke={"tolerance_deg": 0.1})
+    r = search(problem)
+    assert not r.success
+    assert "loaded_stroke" in r.message and " at 10 Hz" in r.message, r.message
