@@ -54,3 +54,24 @@ def loaded_record(problem: Problem, design: Design) -> list:
              "mode_one_loop_hz": p["mode_hz"], "mode_both_loops_hz": float(np.sqrt(2.0)) * p["mode_hz"],
              "near_resonance": p["near_resonance"], "judge": "solve_ivp", "judge_beta_max_diff_deg":
              p["judge_beta_deg"], "nodes": p["nodes"]} for p in judged_points(problem, design)]
+
+
+SENSITIVITY_STEP = 0.05  # central differences at +-5 % of each number
+SENSITIVE = (("stiffness", "k"), ("wing_inertia", "I_wing"), ("drag_coefficient", "C_air"), ("pretension", "s0"))
+
+
+def loaded_sensitivity(problem: Problem, design: Design, point: int = 0) -> dict:
+    """d(loaded stroke) / d(ln x) [deg] at operating point ``point`` for the
+    string stiffness, the wing's inertia, its drag coefficient (C_air is
+    proportional to it) and the pretension: central differences of
+    +-SENSITIVITY_STEP, each stroke the loads stage's own, judged by solve_ivp."""
+    name, m = operating_points(problem)[point]
+    roller, h = CircleRoller(design), SENSITIVITY_STEP
+    out = {"point": name, "unit": "deg per unit relative change (d stroke / d ln x)", "relative_step": h,
+           "judge": "solve_ivp"}
+    for key, field in SENSITIVE:
+        v = getattr(m, field)
+        s = [DEG * float(np.ptp(solve_loads(problem, roller, m.with_(**{field: v * (1 + e)})).judged.x[0]))
+             for e in (h, -h)]
+        out[key] = (s[0] - s[1]) / (2 * h)
+    return out

@@ -9,7 +9,7 @@ from ..problem.schema import Problem
 from ..solvers import SolveResult
 from .candidates import baseline_design
 from .constraints import evaluate, judged_loaded
-from .loaded import loaded_record
+from .loaded import loaded_record, loaded_sensitivity
 from .objectives import JudgedDesign
 from .objectives import objective as get_objective
 from .robust import Robustness, robustness
@@ -29,6 +29,7 @@ class Assessment:
     sensitivities: dict
     objective: float | None
     loaded: list | None = None  # stroke.judged: loaded: the judged loaded stroke at each point (design/loaded.py)
+    loaded_sensitivity: dict | None = None  # and its sensitivity to k, I_w, C_D and s0 (the optimum's)
 
     def figures(self) -> dict:
         k = self.kinematics
@@ -44,15 +45,17 @@ class Assessment:
             "constraints": self.constraints,
             "sensitivities": self.sensitivities,
             **({"loaded": self.loaded} if self.loaded is not None else {}),
+            **({"loaded_sensitivity": self.loaded_sensitivity} if self.loaded_sensitivity is not None else {}),
         }
 
 
-def assess(problem: Problem, design: Design, objective: str) -> Assessment:
+def assess(problem: Problem, design: Design, objective: str, sensitivity: bool = False) -> Assessment:
     k = simulate(design)
     judged = JudgedDesign(problem, design, objective, k, evaluate(problem, design, objective, k))
     value = get_objective(objective).exact(judged)
     loaded = loaded_record(problem, design) if judged_loaded(problem) else None
-    return Assessment(design, k, judged.rows, judged.tolerance, sensitivities(design, k), value, loaded)
+    sens = loaded_sensitivity(problem, design) if loaded is not None and sensitivity else None
+    return Assessment(design, k, judged.rows, judged.tolerance, sensitivities(design, k), value, loaded, sens)
 
 
 @dataclass
@@ -80,6 +83,6 @@ def optimize(problem: Problem, result: SolveResult | None = None) -> Outcome:
     objective = problem.objective
     result = result or design_search(problem)
     baseline = assess(problem, baseline_design(problem), objective)
-    optimum = assess(problem, result.design, objective) if result.success else None
+    optimum = assess(problem, result.design, objective, sensitivity=True) if result.success else None
     robust = robustness(problem, result.design) if result.success else None
     return Outcome(problem, result, optimum, baseline, robust)

@@ -29,6 +29,7 @@ def design_record(o: Outcome) -> dict:
         rec["sensitivities"] = f["sensitivities"]
         if "loaded" in f:
             rec["loaded"] = f["loaded"]
+            rec["loaded_sensitivity"] = f["loaded_sensitivity"]
     else:
         rec["design"] = r.design.as_dict() if r.design is not None else None
         rec["constraints"] = r.constraints

@@ -127,3 +127,22 @@ def test_the_judge_names_the_point(flight):
     assert all(p["judge_beta_deg"] < 0.01 and not p["near_resonance"] for p in pts)
     assert not rows["mode_separation"]["violated"] and not rows["wingtip_clearance"]["violated"]
     assert "stroke_min" not in rows
+
+
+OPTIMUM = dict(r0=1.1172959435882335, r1=0.8000000000294667, r3=2.632704053130024, d=11.699999998973588,
+               L=35.72877096416544)  # the flight optimum (docs/validation.md)
+
+
+def test_sensitivity_to_k_against_the_files_own_points(flight):
+    """d stroke / d ln k at 10 Hz (+-5 %, the loads stage's judged strokes)
+    against the secant through the file's 0.8 k and 1.25 k points at 10 Hz
+    (other solves): within 15 %. A softer string overshoots more (< 0)."""
+    from optdesign.design.loaded import judged_points, loaded_sensitivity
+
+    d = Design(**OPTIMUM)
+    s = loaded_sensitivity(flight, d, point=1)
+    assert s["point"] == "10 Hz"
+    pts = {p["name"]: p["stroke"] for p in judged_points(flight, d)}
+    secant = (pts["10 Hz, 1.25 k"] - pts["10 Hz, 0.8 k"]) / np.log(1.25 / 0.8)
+    assert s["stiffness"] < 0 and s["stiffness"] == pytest.approx(secant, rel=0.15)
+    assert s["wing_inertia"] > 0 and s["pretension"] < 0  # more inertia swings further; pretension takes up play
