@@ -75,3 +75,23 @@ def loaded_sensitivity(problem: Problem, design: Design, point: int = 0) -> dict
              for e in (h, -h)]
         out[key] = (s[0] - s[1]) / (2 * h)
     return out
+
+
+FLIGHT_SWEEP_HZ = tuple(float(f) for f in np.arange(2.0, 25.5, 1.0))  # the report's page: 2-25 Hz
+
+
+def stroke_against_frequency(problem: Problem, designs: dict) -> dict:
+    """The report's page: the judged loaded stroke of each named design over
+    FLIGHT_SWEEP_HZ at the file's loads model (loads.run.sweep_frequency: the
+    loads stage's own solves, each judged; a point whose judge disagrees is
+    kept and marked), with its kinematic stroke and one-loop mode."""
+    from ..loads.run import sweep_frequency
+
+    out = {}
+    for label, design in designs.items():
+        rs = sweep_frequency(problem, design, FLIGHT_SWEEP_HZ, label)
+        s = [r.summary() for r in rs]
+        out[label] = {"frequency_hz": [x["frequency_hz"] for x in s], "stroke_loaded_deg": [x["stroke_loaded_deg"] for x in s],
+                      "judged_ok": [r.judged_ok for r in rs], "stroke_kinematic_deg": s[0]["stroke_kinematic_deg"],
+                      "mode_hz": s[0]["mode_frequency_hz"]}
+    return out

@@ -8,8 +8,8 @@ from ..model import Design, Kinematics, simulate
 from ..problem.schema import Problem
 from ..solvers import SolveResult
 from .candidates import baseline_design
-from .constraints import evaluate, judged_loaded
-from .loaded import loaded_record, loaded_sensitivity
+from .constraints import evaluate, judged_loaded, kinematic_twin
+from .loaded import loaded_record, loaded_sensitivity, stroke_against_frequency
 from .objectives import JudgedDesign
 from .objectives import objective as get_objective
 from .robust import Robustness, robustness
@@ -65,6 +65,7 @@ class Outcome:
     optimum: Assessment | None
     baseline: Assessment
     robust: Robustness | None = None  # None when there is no nominal optimum
+    flight: dict | None = None  # stroke.judged: loaded: the loaded stroke against frequency (the report's page)
 
 
 def design_search(problem: Problem) -> SolveResult:
@@ -85,4 +86,10 @@ def optimize(problem: Problem, result: SolveResult | None = None) -> Outcome:
     baseline = assess(problem, baseline_design(problem), objective)
     optimum = assess(problem, result.design, objective, sensitivity=True) if result.success else None
     robust = robustness(problem, result.design) if result.success else None
-    return Outcome(problem, result, optimum, baseline, robust)
+    flight = None
+    if judged_loaded(problem) and result.success:
+        kin = search(kinematic_twin(problem), objective)
+        designs = {"Table 2 (baseline)": baseline.design, **({"kinematic optimum": kin.design} if kin.success else {}),
+                   "loaded optimum": result.design}
+        flight = stroke_against_frequency(problem, designs)
+    return Outcome(problem, result, optimum, baseline, robust, flight)

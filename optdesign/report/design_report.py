@@ -7,6 +7,7 @@ import numpy as np
 from ..design.loaded import loaded_record
 from ..design.optimize import Outcome
 from ..problem.schema import VARIABLES
+from .flight_report import flight_page
 from .kinematics import plot_flapping, write_kinematics
 from .regions import backed_off, plot_figure5, plot_region, slice_margins, ties_d_to_span
 from .robust_report import robust_page, robust_record, tradeoff_columns
@@ -139,7 +140,8 @@ def failure_record(o: Outcome) -> dict:
         "exit_status": r.exit_status,
         "message": r.message,
         "violated": [
-            {"name": row["name"], "equation": row["equation"], "amount": -row["margin"], "unit": row["unit"]}
+            {"name": row["name"], "equation": row["equation"], "amount": -row["margin"], "unit": row["unit"],
+             **({"point": row["point"]} if "point" in row else {})}
             for row in r.violated()
         ],
         "least_violating_design": r.design.as_dict() if r.design is not None else None,
@@ -171,6 +173,8 @@ def write_design_outputs(out, o: Outcome) -> dict:
         if o.robust is not None:
             robust_page(pages, o.problem, o.robust, 1e3 * opt.kinematics.stuck_slack_peak,
                         1e3 * base.kinematics.stuck_slack_peak)
+        if o.flight is not None:
+            flight_page(pages, o.problem, o.flight, opt.design)
     if o.robust is not None:
         out.write_csv("tradeoff.csv", tradeoff_columns(o.robust))
     # What `simulate` writes, for the optimum and (in baseline/) the baseline.
