@@ -10,11 +10,14 @@ import numpy as np
 from ..cam.run import cam_spec
 from ..cam.simulate import best_length, simulate_cam
 from ..cam.transcription import synthesise
+from ..design.constraints import judged_loaded, kinematic_twin
+from ..design.loaded import loaded_record
 from ..design.optimize import design_search
 from ..design.robust import robust_search
 from ..design.yield_ import CamYield, cam_monte_carlo
 from ..errors import SolveFailed
 from ..geometry.support import FourierSupport
+from ..loads.rollers import CamRoller
 from ..model import Design
 from ..problem.schema import Problem
 from . import nlp as codesign_nlp
@@ -54,6 +57,7 @@ class CodesignResult:
     two_bodies: bool = False  # left and right nominal profiles differ (not used: twins)
     timings: dict = field(default_factory=dict)
     article_failed: str | None = None  # why there is no article route (its cam could not be made or judged)
+    loaded: list | None = None  # stroke.judged: loaded: the co-design cam's judged loaded stroke at each point
 
 
 def _judged_route(problem, name, design, profile, samples) -> Route:
@@ -97,6 +101,9 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
     ``article``: also judge Table 2 with its cam; a (design with its cam's
     best L, profile) pair when run-all's cam stage made that cam (cam-baseline)."""
     t0 = time.perf_counter()
+    flight = problem if judged_loaded(problem) else None
+    if flight is not None:  # the band on the cam's kinematic stroke: the loaded one is judged, not held, here
+        problem = kinematic_twin(problem)
     n = samples or problem.robust.samples
     if robust_design is None and sequential is None:
         robust_design = _robust_geometry(problem)
@@ -140,8 +147,10 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
     t5 = time.perf_counter()
     timings = {"robust_geometry_s": t1 - t0, "sequential_s": t2 - t1, "nlp_s": t3 - t2, "judge_s": t4 - t3,
                "article_s": t5 - t4, "total_s": t5 - t0}
+    loaded = None if flight is None else loaded_record(flight, route.design,
+                                                        CamRoller(route.profile, route.design, route.design.L))
     return CodesignResult(problem, route, sequential, art, info, fell_back, two_bodies=False, timings=timings,
-                          article_failed=art_failed)
+                          article_failed=art_failed, loaded=loaded)
 
 
 def _solve_nlp(problem: Problem, warm: Design, profile: FourierSupport, samples=None):

@@ -38,22 +38,27 @@ def judged_points(problem: Problem, design: Design) -> tuple:
     key = (id(problem), tuple(round(float(v), 9) for v in design.as_dict().values()))
     hit = _JUDGED.get(key)
     if hit is None or hit[0] is not problem:
-        roller = CircleRoller(design)
-        pts = tuple(_point(name, solve_loads(problem, roller, m, f"loaded at {name}"))
-                    for name, m in operating_points(problem))
         if len(_JUDGED) > 64:
             _JUDGED.clear()
-        hit = _JUDGED[key] = (problem, pts)
+        hit = _JUDGED[key] = (problem, roller_points(problem, CircleRoller(design)))
     return hit[1]
 
 
-def loaded_record(problem: Problem, design: Design) -> list:
-    """design.json's loaded stroke at each point (the judge's figures) [deg, Hz]."""
+def roller_points(problem: Problem, roller) -> tuple:
+    """judged_points' figures for any roller (loads.rollers: a circle or a cam), not cached."""
+    return tuple(_point(name, solve_loads(problem, roller, m, f"loaded at {name}"))
+                 for name, m in operating_points(problem))
+
+
+def loaded_record(problem: Problem, design: Design, roller=None) -> list:
+    """design.json's loaded stroke at each point (the judge's figures) [deg, Hz];
+    ``roller``: a cam's (loads.rollers.CamRoller), default the design's circle."""
     return [{"point": p["name"], "stroke_loaded_deg": p["stroke"], "stroke_kinematic_deg": p["stroke_kinematic"],
              "half_strokes_deg": [p["upper"], p["lower"]], "crank_hz": p["frequency"],
              "mode_one_loop_hz": p["mode_hz"], "mode_both_loops_hz": float(np.sqrt(2.0)) * p["mode_hz"],
              "near_resonance": p["near_resonance"], "judge": "solve_ivp", "judge_beta_max_diff_deg":
-             p["judge_beta_deg"], "nodes": p["nodes"]} for p in judged_points(problem, design)]
+             p["judge_beta_deg"], "nodes": p["nodes"]}
+            for p in (judged_points(problem, design) if roller is None else roller_points(problem, roller))]
 
 
 SENSITIVITY_STEP = 0.05  # central differences at +-5 % of each number

@@ -35,6 +35,7 @@ def record(result: CodesignResult) -> dict:
         "sequential": result.sequential.record(),
         "article": result.article.record() if result.article else None,
         **({"article_failed": result.article_failed} if result.article_failed else {}),
+        **({"loaded": result.loaded} if result.loaded is not None else {}),
     }
 
 
