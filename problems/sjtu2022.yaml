@@ -52,6 +52,12 @@ tolerances:                # assumption: none published; a laboratory prototype 
 plots:
   - [r1, r3]
   - [r0, r1]
+# Near resonance, accepted: the loads stage warns that the optimum's 4th crank
+# harmonic (40 Hz at 10 Hz) is within 15 % of its string-wing mode (37.2 Hz: r1 at
+# its minimum 0.8, the assumed k = 20 N/mm, the Table 5 rod). This file designs for
+# the kinematic stroke, as the article does, and its k is an assumption (Table 5's
+# calibration, 85.5 N/mm, puts the mode near 77 Hz); problems/ye2023-flight.yaml
+# designs for the stroke in flight, with the modes kept 15 % away (mode_separation).
 loads:                     # optdesign loads; every number an assumption unless marked
   string: {stiffness: 20.0, pretension_um: 20.0, loss_factor: 0.05, smoothing_um: 0.5}   # assumption
   wing_load: {length: 80.0, radius: 0.75, density: 1550.0}   # assumption: the article's test rod [Y23, Section 5]

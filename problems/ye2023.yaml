@@ -71,6 +71,12 @@ plots:
   - [r1, r3]
   - [r0, r1]
   - [r0, d]
+# Near resonance, accepted: the loads stage warns that the optimum's 4th crank
+# harmonic (40 Hz at 10 Hz) is within 15 % of its string-wing mode (37.2 Hz: r1 at
+# its minimum 0.8, the assumed k = 20 N/mm, the Table 5 rod). This file designs for
+# the kinematic stroke, as the article does, and its k is an assumption (Table 5's
+# calibration, 85.5 N/mm, puts the mode near 77 Hz); problems/ye2023-flight.yaml
+# designs for the stroke in flight, with the modes kept 15 % away (mode_separation).
 loads:                     # optdesign loads (model notes section 7)
   string:
     stiffness: 20.0        # assumption [N/mm]: EA/L of a 0.2 mm line is 1e4-1e5 N/m; frame compliance in series
