@@ -146,3 +146,28 @@ def test_sensitivity_to_k_against_the_files_own_points(flight):
     secant = (pts["10 Hz, 1.25 k"] - pts["10 Hz, 0.8 k"]) / np.log(1.25 / 0.8)
     assert s["stiffness"] < 0 and s["stiffness"] == pytest.approx(secant, rel=0.15)
     assert s["wing_inertia"] > 0 and s["pretension"] < 0  # more inertia swings further; pretension takes up play
+
+
+def test_bad_loaded_input_is_one_line(flight):
+    """A plate wing without its mass, a point with both drives, and a voltage
+    point under stroke.judged: loaded (the NLP holds set frequencies only):
+    each one UserError line naming the field."""
+    import yaml
+
+    from optdesign.design.candidates import nlp_string_length
+    from optdesign.design.nlp import build
+    from optdesign.errors import UserError
+    from optdesign.pipeline.stages import with_settings
+    from optdesign.problem import parse_problem
+
+    data = yaml.safe_load(FLIGHT.read_text())
+    del data["wing"]["mass_mg"]
+    with pytest.raises(UserError, match="plate wing load needs wing.mass_mg"):
+        parse_problem(data, "f.yaml")
+    data = yaml.safe_load(FLIGHT.read_text())
+    data["loads"]["points"] = [{"frequency_hz": 10.0, "voltage": 2.0}]
+    with pytest.raises(UserError, match="points.*frequency_hz or voltage, not both"):
+        parse_problem(data, "f.yaml")
+    volt = with_settings(flight, loads={"points": [{"frequency_hz": 10.0}, {"voltage": 2.0}]})
+    with pytest.raises(UserError, match=r"loads.points\[1\] \(2 V\).*set frequencies only"):
+        build(volt, volt.objective, nlp_string_length(volt))
