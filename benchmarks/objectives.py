@@ -13,6 +13,9 @@ below the baseline's.
 `objectives.py loaded`: the loaded design search (issue 23) on ye2023-flight
 against the same file's min_mismatch judged kinematic, in the same run
 (target at most LOADED_RATIO_TARGET), and the judged loaded stroke at each point.
+`objectives.py tradeoff`: the price of holding in flight, the judged peak
+stuck/slack of the loaded optimum against the band's half-width (TRADEOFF_DEG),
+beside the kinematic optimum's at the same band.
 """
 
 import sys
@@ -29,6 +32,7 @@ from optdesign.problem import load_problem
 ROOT = Path(__file__).resolve().parents[1]
 TIME_RATIO_TARGET = 5.0
 LOADED_RATIO_TARGET = 10.0
+TRADEOFF_DEG = (0.6, 0.8, 1.0, 1.5, 2.0, 3.0)  # the five points' strokes spread by 1.04 deg: 0.52 cannot be held
 CONVERGED_TARGET = 7
 
 
@@ -93,8 +97,28 @@ def loaded():
         print(f"  no optimum: {r.message}")
 
 
+def tradeoff():
+    from optdesign.design.loaded import judged_points
+    from optdesign.pipeline.stages import with_settings
+
+    base = load_problem(ROOT / "problems" / "ye2023-flight.yaml")
+    print("half-width deg | loaded optimum: peak stuck/slack um, judged loaded strokes deg | kinematic optimum um")
+    for tol in TRADEOFF_DEG:
+        problem = with_settings(base, stroke={"tolerance_deg": tol})
+        r = search(problem)
+        k = search(with_settings(problem, stroke={"judged": "kinematic"}))
+        kin = f"{k.objective['value']:.2f}" if k.success else "none"
+        if not r.success:
+            print(f"{tol:g} | none: {r.message} | {kin}")
+            continue
+        s = [p["stroke"] for p in judged_points(problem, r.design)]
+        print(f"{tol:g} | {r.objective['value']:.2f}, {min(s):.3f}-{max(s):.3f} | {kin}")
+
+
 if __name__ == "__main__":
-    if sys.argv[1:] == ["loaded"]:
+    if sys.argv[1:] == ["tradeoff"]:
+        tradeoff()
+    elif sys.argv[1:] == ["loaded"]:
         loaded()
     else:
         main(tuple(sys.argv[1:]) or ("min_peak_tension", "min_rms_current"))
