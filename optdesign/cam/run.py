@@ -62,6 +62,7 @@ class CamOutcome:
     spec: CamSpec
     tracking: Tracking | None = None  # under a prescribed waveform: the judge's tracking error
     march_failure: str | None = None  # why the march gave no profile (then march is the circle)
+    loaded: list | None = None  # stroke.judged: loaded: the cam's judged loaded stroke at each point
 
     def profile(self, method: str) -> FourierSupport:
         return self.solution.profile if method == "transcription" else self.march_profile

@@ -100,3 +100,40 @@ def stroke_against_frequency(problem: Problem, designs: dict) -> dict:
                       "judged_ok": [r.judged_ok for r in rs], "stroke_kinematic_deg": s[0]["stroke_kinematic_deg"],
                       "mode_hz": s[0]["mode_frequency_hz"]}
     return out
+
+
+CAM_ROUNDS = 3  # re-targets of the cam's kinematic stroke (the loaded one is its kinematic one plus a near-constant part)
+
+
+def cam_in_band(problem: Problem, design: Design, spec, waveform_tolerance=None):
+    """The cam stage under stroke.judged: loaded: the transcription cam
+    (cam.run.run_cam), its loaded stroke judged at every point with the cam
+    roller (the loads stage, solve_ivp), and its kinematic stroke target moved
+    by what centres the loaded strokes in the band, up to CAM_ROUNDS times.
+    The outcome's ``loaded`` holds the last judgement; SolveFailed names the
+    point when the band is still missed."""
+    from dataclasses import replace
+
+    from ..cam.run import run_cam
+    from ..errors import SolveFailed
+    from ..loads.rollers import CamRoller
+
+    st = problem.stroke
+    lo, hi = st.target_deg - (st.tolerance_deg or 0.0), st.target_deg + (st.tolerance_deg or np.inf)
+    o = run_cam(problem, design, spec, waveform_tolerance)
+    for round_ in range(CAM_ROUNDS + 1):
+        pts = roller_points(problem, CamRoller(o.solution.profile, o.design, o.transcription.L))
+        s = [p["stroke"] for p in pts]
+        centre = 0.5 * (max(s) + min(s))
+        if round_ == CAM_ROUNDS or abs(centre - st.target_deg) <= 0.1 * (hi - lo):
+            break
+        o = run_cam(problem, design, replace(spec, stroke=o.transcription.stroke_left
+                                             + np.radians(st.target_deg - centre)))
+    o.loaded = loaded_record(problem, o.design, CamRoller(o.solution.profile, o.design, o.transcription.L))
+    worst = max(o.loaded, key=lambda p: max(lo - p["stroke_loaded_deg"], p["stroke_loaded_deg"] - hi))
+    miss = max(lo - worst["stroke_loaded_deg"], worst["stroke_loaded_deg"] - hi)
+    if miss > 0:
+        raise SolveFailed(f"{problem.name}: the cam's loaded stroke {worst['stroke_loaded_deg']:.3f} deg misses the band "
+                          f"[{lo:g}, {hi:g}] deg by {miss:.3g} deg at {worst['point']} (loaded_stroke; relax with "
+                          "stroke.tolerance_deg or loads.points)")
+    return o

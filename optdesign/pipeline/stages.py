@@ -83,9 +83,13 @@ def synthesise_cam(problem: Problem, which: str = "baseline", upstream: Outcome 
     cam.waveform.load_waveform reads it; ``waveform_tolerance`` [deg] overrides
     cam.waveform_tolerance_deg (the verdict: ``result.outcome.check_waveform``)."""
     from ..cam.run import cam_spec, run_cam
+    from ..design.constraints import judged_loaded
+    from ..design.loaded import cam_in_band
 
     design = design_for(problem, which, upstream)
     spec = cam_spec(problem, design, nodes, point_bearing, waveform)
+    if judged_loaded(problem) and waveform is None:  # the cam's loaded stroke held in the band
+        return CamResult(problem, which, method, cam_in_band(problem, design, spec, waveform_tolerance))
     return CamResult(problem, which, method, run_cam(problem, design, spec, waveform_tolerance))
 
 

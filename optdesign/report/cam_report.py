@@ -84,6 +84,7 @@ def summary(o: CamOutcome, method: str, which: str, cert) -> dict:
         "waveform": o.tracking.as_dict() if o.tracking is not None else None,
         "judged_by": "forward simulator, 3600 crank angles; best phase offset and string length",
         "support_function": {"a": list(map(float, o.profile(method).a)), "b": list(map(float, o.profile(method).b))},
+        **({"loaded": o.loaded} if o.loaded is not None else {}),
     }
 
 

@@ -171,3 +171,20 @@ def test_bad_loaded_input_is_one_line(flight):
     volt = with_settings(flight, loads={"points": [{"frequency_hz": 10.0}, {"voltage": 2.0}]})
     with pytest.raises(UserError, match=r"loads.points\[1\] \(2 V\).*set frequencies only"):
         build(volt, volt.objective, nlp_string_length(volt))
+
+
+@pytest.mark.slow
+def test_the_cam_stage_holds_the_loaded_band(flight):
+    """The optimum's transcription cam at the circle's kinematic stroke is 0.9 deg
+    short of the band in flight (the cam removes most of the play); re-targeted,
+    its loaded stroke (cam roller, loads stage, solve_ivp) is in the band at
+    every point, and the summary says so."""
+    from optdesign.cam.run import cam_spec
+    from optdesign.design.loaded import cam_in_band
+
+    d = Design(**OPTIMUM)
+    o = cam_in_band(flight, d, cam_spec(flight, d))
+    assert [p["point"] for p in o.loaded] == [n for n, _ in operating_points(flight)]
+    for p in o.loaded:
+        assert 159.0 <= p["stroke_loaded_deg"] <= 161.0 and not p["near_resonance"]
+    assert np.degrees(o.transcription.stroke_left) > np.degrees(o.circle.stroke_left) + 2.0
