@@ -119,9 +119,12 @@ def plot_kinematics(k: Kinematics, title: str = ""):
 def loads(problem: Problem, which: str = "baseline", roller: str = "circle", upstream: Outcome | None = None, *,
           frequency=None, voltage=None, sweep=None, cam_outcome=None):
     """The loads stage (optdesign/loads/run.py): a LoadsResult, or a list of them over ``sweep`` [Hz]."""
+    from ..design.constraints import judged_loaded
     from ..loads.run import loads as run_loads
     from ..loads.run import sweep_frequency
 
+    if roller == "cam" and cam_outcome is None and judged_loaded(problem):  # the cam stage's cam, in the band
+        cam_outcome = synthesise_cam(problem, which, upstream).outcome
     design = design_for(problem, which, upstream)
     if sweep is not None:
         return sweep_frequency(problem, design, sweep, which, roller)
