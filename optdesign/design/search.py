@@ -9,6 +9,7 @@ from ..problem.schema import VARIABLES, Problem
 from ..solvers import OptiSolution, SolveResult, what_broke
 from .candidates import design_from, nlp_string_length, starts
 from .constraints import evaluate, judged_loaded, kinematic_twin
+from .loaded import judged_points
 from .nlp import DesignNLP, build
 from .objectives import objective as get_objective
 from .objectives import objective_value
@@ -70,26 +71,47 @@ def multi_start(problem: Problem, nlp: DesignNLP, objective: str, points) -> Mul
     return out
 
 
-def loaded_multi_start(problem: Problem, nlp: DesignNLP, objective: str) -> tuple[MultiStart, str, dict]:
+def loaded_multi_start(problem: Problem, nlp: DesignNLP, objective: str) -> tuple[MultiStart, str, dict, str]:
     """stroke.judged: loaded: the kinematic search over the problem's starts
     (the article's rules: cheap, it explores), then the loaded NLP from its
     optimum (start_near moves it to the loaded band); from the starts
-    themselves only when that fails. (MultiStart, how it started, the start
-    a diagnosis begins from)."""
+    themselves only when that fails and the points' loaded strokes there fit
+    in the band. (MultiStart, how it started, the start a diagnosis begins
+    from, what a failure adds: the band the mechanism can hold)."""
     kin = kinematic_twin(problem)
     points = starts(problem)
     first = multi_start(kin, build(kin, objective, nlp_string_length(kin)), objective,
                         options.progress(points, f"{problem.name}: kinematic starts"))
-    start = points[0]
-    if first.best is not None:
-        start = {n: getattr(first.best.design, n) for n in VARIABLES}
-        ms = multi_start(problem, nlp, objective, [start])
-        if ms.best is not None:
-            ms.iterations += first.iterations
-            ms.time_s += first.time_s
-            return ms, f" (from the kinematic optimum of {first.tried} starts)", start
-    ms = multi_start(problem, nlp, objective, options.progress(points, f"{problem.name}: loaded starts"))
-    return ms, "", start
+    if first.best is None:
+        return multi_start(problem, nlp, objective, options.progress(points, f"{problem.name}: loaded starts")), \
+            "", points[0], ""
+    start = {n: getattr(first.best.design, n) for n in VARIABLES}
+    ms = multi_start(problem, nlp, objective, [start])
+    ms.iterations += first.iterations
+    ms.time_s += first.time_s
+    if ms.best is not None:
+        return ms, f" (from the kinematic optimum of {first.tried} starts)", start, ""
+    spread, note = holdable_band(problem, first.best.design)
+    st = problem.stroke
+    if st.tolerance_deg is None or spread < 2 * st.tolerance_deg:  # the band may be held elsewhere: every start
+        more = multi_start(problem, nlp, objective, options.progress(points, f"{problem.name}: loaded starts"))
+        more.tried, more.statuses = more.tried + ms.tried, ms.statuses + more.statuses
+        more.iterations, more.time_s = more.iterations + ms.iterations, more.time_s + ms.time_s
+        ms = more
+    return ms, "", start, note
+
+
+def holdable_band(problem: Problem, design) -> tuple[float, str]:
+    """(spread of the points' judged loaded strokes at ``design`` [deg], the
+    sentence a failure adds: the narrowest band the mechanism holds there)."""
+    try:
+        s = [p["stroke"] for p in judged_points(problem, design)]
+    except SolveFailed as exc:
+        return 0.0, f"; the loads stage cannot judge the kinematic optimum: {exc}"
+    spread = max(s) - min(s)
+    return spread, (f"; at the kinematic optimum the loaded strokes span {min(s):.3f}-{max(s):.3f} deg over "
+                    f"loads.points: a band narrower than {spread:.3g} deg (stroke.tolerance_deg below "
+                    f"{0.5 * spread:.3g}) is not held there")
 
 
 def search(problem: Problem, objective: str | None = None) -> SolveResult:
@@ -98,12 +120,14 @@ def search(problem: Problem, objective: str | None = None) -> SolveResult:
     row = get_objective(objective, "search")
     nlp = build(problem, objective, nlp_string_length(problem))
     if judged_loaded(problem):
-        ms, how, first = loaded_multi_start(problem, nlp, objective)
+        ms, how, first, note = loaded_multi_start(problem, nlp, objective)
     else:
-        ms, how, first = multi_start(problem, nlp, objective,
-                                     options.progress(starts(problem), f"{problem.name}: starts")), "", None
+        ms, how, first, note = multi_start(problem, nlp, objective,
+                                           options.progress(starts(problem), f"{problem.name}: starts")), "", None, ""
     if ms.best is None:
-        return diagnose(problem, objective, ms.statuses, ms.iterations, ms.time_s, ms.tried, ms.last_failed, first)
+        out = diagnose(problem, objective, ms.statuses, ms.iterations, ms.time_s, ms.tried, ms.last_failed, first)
+        out.message += note
+        return out
     best, status = ms.best, ms.best.solution.exit_status
     return SolveResult(
         success=True,
@@ -123,19 +147,25 @@ def diagnose(problem, objective, statuses, iters, elapsed, tried, last_failed=No
     ``start``, default the first start)."""
     nlp = build(problem, objective, nlp_string_length(problem), elastic=True)
     sol, design = solve_from(problem, nlp, start or starts(problem)[0])
-    beyond = None
+    beyond, unjudged = None, None
     try:
         rows = evaluate(problem, design, objective) if design is not None else []
     except GeometryError as exc:  # the least-violating point lies beyond the model: the search failed, say why
         rows, beyond = [], str(exc)
+    except SolveFailed as exc:  # stroke.judged: loaded: the loads stage cannot judge it
+        rows, unjudged = [], str(exc)
     broken = [r for r in rows if r["violated"]]
     if beyond is not None:
         what = f"IPOPT found no optimum from any start, and the least-violating design is not a mechanism: {beyond}"
+    elif unjudged is not None:
+        what = f"IPOPT found no optimum from any start, and the loads stage cannot judge the least-violating design: {unjudged}"
     elif broken:
         what = "; ".join(
             f"{r['name']} ({r['equation']}: {r['text']}) violated by {-r['margin']:.4g} {r['unit']}"
             + (f" at {r['point']}" if "point" in r else "") for r in broken
         )
+        if judged_loaded(problem) and not sol.success:  # the elastic NLP's last iterate, not a least-violating design
+            what = f"the least-violating search did not converge (IPOPT {sol.exit_status}); at its last iterate: {what}"
     else:
         what = "IPOPT found no optimum from any start (" + ", ".join(sorted(set(statuses))) + ")"
         what += what_broke(last_failed.violations if last_failed else ())
