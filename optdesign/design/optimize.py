@@ -10,7 +10,8 @@ from ..problem.schema import Problem
 from ..solvers import SolveResult
 from .candidates import baseline_design
 from .choices import ChoiceRow, Choices, choices_of, has_choices, misfit, ranked, variant
-from .constraints import evaluate
+from .constraints import evaluate, judged_loaded, kinematic_twin
+from .loaded import loaded_record, loaded_sensitivity, stroke_against_frequency
 from .objectives import JudgedDesign
 from .objectives import objective as get_objective
 from .robust import Robustness, robustness
@@ -29,6 +30,8 @@ class Assessment:
     tolerance: Tolerance
     sensitivities: dict
     objective: float | None
+    loaded: list | None = None  # stroke.judged: loaded: the judged loaded stroke at each point (design/loaded.py)
+    loaded_sensitivity: dict | None = None  # and its sensitivity to k, I_w, C_D and s0 (the optimum's)
 
     def figures(self) -> dict:
         k = self.kinematics
@@ -36,21 +39,25 @@ class Assessment:
         return {
             "design": self.design.as_dict(),
             "stroke_deg": float(np.degrees(k.stroke_left)),
-            "stroke_in_constraints_deg": rows["stroke_min"]["value"],
+            "stroke_in_constraints_deg": rows["stroke_min" if "stroke_min" in rows else "loaded_stroke"]["value"],
             "stuck_slack_peak_um": 1e3 * k.stuck_slack_peak,
             "tolerance_mm": self.tolerance.t_mm,
             "tolerance_binding": self.tolerance.binding,
             "objective": self.objective,
             "constraints": self.constraints,
             "sensitivities": self.sensitivities,
+            **({"loaded": self.loaded} if self.loaded is not None else {}),
+            **({"loaded_sensitivity": self.loaded_sensitivity} if self.loaded_sensitivity is not None else {}),
         }
 
 
-def assess(problem: Problem, design: Design, objective: str) -> Assessment:
+def assess(problem: Problem, design: Design, objective: str, sensitivity: bool = False) -> Assessment:
     k = simulate(design)
     judged = JudgedDesign(problem, design, objective, k, evaluate(problem, design, objective, k))
     value = get_objective(objective).exact(judged)
-    return Assessment(design, k, judged.rows, judged.tolerance, sensitivities(design, k), value)
+    loaded = loaded_record(problem, design) if judged_loaded(problem) else None
+    sens = loaded_sensitivity(problem, design) if loaded is not None and sensitivity else None
+    return Assessment(design, k, judged.rows, judged.tolerance, sensitivities(design, k), value, loaded, sens)
 
 
 @dataclass
@@ -61,6 +68,7 @@ class Outcome:
     baseline: Assessment
     robust: Robustness | None = None  # None when there is no nominal optimum
     choices: Choices | None = None  # the ranked discrete choices (None: the bounds hold none)
+    flight: dict | None = None  # stroke.judged: loaded: the loaded stroke against frequency (the report's page)
 
 
 def design_search(problem: Problem) -> SolveResult:
@@ -111,6 +119,12 @@ def optimize(problem: Problem, result: SolveResult | None = None) -> Outcome:
     objective = problem.objective
     result = result or design_search(problem)
     baseline = assess(problem, baseline_design(problem), objective)
-    optimum = assess(problem, result.design, objective) if result.success else None
+    optimum = assess(problem, result.design, objective, sensitivity=True) if result.success else None
     robust = robustness(problem, result.design) if result.success else None
-    return Outcome(problem, result, optimum, baseline, robust, table)
+    flight = None
+    if judged_loaded(problem) and result.success:
+        kin = search(kinematic_twin(problem), objective)
+        designs = {"Table 2 (baseline)": baseline.design, **({"kinematic optimum": kin.design} if kin.success else {}),
+                   "loaded optimum": result.design}
+        flight = stroke_against_frequency(problem, designs)
+    return Outcome(problem, result, optimum, baseline, robust, choices=table, flight=flight)

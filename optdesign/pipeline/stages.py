@@ -127,11 +127,15 @@ def synthesise_cam(problem: Problem, which: str = "baseline", upstream: Outcome 
     cam.waveform.load_waveform reads it; ``waveform_tolerance`` [deg] overrides
     cam.waveform_tolerance_deg (the verdict: ``result.outcome.check_waveform``)."""
     from ..cam.run import cam_spec, run_cam
+    from ..design.constraints import judged_loaded
+    from ..design.loaded import cam_in_band
 
     checked(problem, nodes=(nodes, limits.CAM_NODES))
     problem = chosen(problem, which, upstream)
     design = design_for(problem, which, upstream)
     spec = cam_spec(problem, design, nodes, point_bearing, waveform)
+    if judged_loaded(problem) and waveform is None:  # the cam's loaded stroke held in the band
+        return CamResult(problem, which, method, cam_in_band(problem, design, spec, waveform_tolerance))
     return CamResult(problem, which, method, run_cam(problem, design, spec, waveform_tolerance))
 
 
@@ -167,11 +171,14 @@ def plot_kinematics(k: Kinematics, title: str = ""):
 def loads(problem: Problem, which: str = "baseline", roller: str = "circle", upstream: Outcome | None = None, *,
           frequency=None, voltage=None, sweep=None, cam_outcome=None):
     """The loads stage (optdesign/loads/run.py): a LoadsResult, or a list of them over ``sweep`` [Hz]."""
+    from ..design.constraints import judged_loaded
     from ..loads.run import loads as run_loads
     from ..loads.run import sweep_frequency
 
     checked(problem, frequency=(frequency, limits.LOADS_FREQUENCY), voltage=(voltage, limits.LOADS_VOLTAGE))
     problem = chosen(problem, which, upstream)
+    if roller == "cam" and cam_outcome is None and judged_loaded(problem):  # the cam stage's cam, in the band
+        cam_outcome = synthesise_cam(problem, which, upstream).outcome
     design = design_for(problem, which, upstream)
     if sweep is not None:
         return sweep_frequency(problem, design, sweep, which, roller)

@@ -158,6 +158,7 @@ def summary(o: CamOutcome, method: str, which: str, cert) -> dict:
         "support_function": {"a": list(map(float, o.profile(method).a)), "b": list(map(float, o.profile(method).b))},
         **({"string_diameter_mm": t, "support_function_is": "the pitch curve's; the part's is it less t/2"}
            if t > 0 else {}),
+        **({"loaded": o.loaded} if o.loaded is not None else {}),
     }
 
 

@@ -7,9 +7,11 @@ import numpy as np
 
 from .. import precision
 from ..design.choices import choice_records
+from ..design.loaded import loaded_record
 from ..design.optimize import Outcome
 from ..problem.pitch import part_radius
 from ..problem.schema import VARIABLES
+from .flight_report import flight_page
 from .kinematics import plot_flapping, write_kinematics
 from .regions import backed_off, plot_figure5, plot_region, slice_margins, ties_d_to_span
 from .robust_report import robust_page, robust_record, tradeoff_columns
@@ -30,6 +32,9 @@ def design_record(o: Outcome) -> dict:
         rec.update({k: f[k] for k in ("design", "stroke_deg", "stuck_slack_peak_um", "tolerance_mm", "tolerance_binding")})
         rec["constraints"] = f["constraints"]
         rec["sensitivities"] = f["sensitivities"]
+        if "loaded" in f:
+            rec["loaded"] = f["loaded"]
+            rec["loaded_sensitivity"] = f["loaded_sensitivity"]
     else:
         rec["design"] = r.design.as_dict() if r.design is not None else None
         rec["constraints"] = r.constraints
@@ -38,6 +43,10 @@ def design_record(o: Outcome) -> dict:
     rec["baseline"] = o.baseline.figures()
     if o.robust is not None:
         rec["robust"] = robust_record(o.robust)
+        if "loaded" in rec["baseline"] and o.robust.search.success:  # stroke.judged: loaded
+            rec["robust"]["loaded"] = loaded_record(o.problem, o.robust.search.point.design)
+            rec["robust"]["monte_carlo_judges"] = ("each build's sizing rules and closure; the loaded stroke band "
+                                                   "is held and judged at the nominal parts (stroke.judged: loaded)")
     if o.problem.string.diameter > 0:  # the radii to make, beside the pitch radii the model ran at
         rec["parts"] = parts_record(o)
     if o.choices is not None:
@@ -148,7 +157,8 @@ def failure_record(o: Outcome) -> dict:
         "exit_status": r.exit_status,
         "message": r.message,
         "violated": [
-            {"name": row["name"], "equation": row["equation"], "amount": -row["margin"], "unit": row["unit"]}
+            {"name": row["name"], "equation": row["equation"], "amount": -row["margin"], "unit": row["unit"],
+             **({"point": row["point"]} if "point" in row else {})}
             for row in r.violated()
         ],
         "least_violating_design": r.design.as_dict() if r.design is not None else None,
@@ -208,6 +218,8 @@ def write_design_outputs(out, o: Outcome) -> dict:
         if o.robust is not None:
             robust_page(pages, o.problem, o.robust, 1e3 * opt.kinematics.stuck_slack_peak,
                         1e3 * base.kinematics.stuck_slack_peak)
+        if o.flight is not None:
+            flight_page(pages, o.problem, o.flight, opt.design)
     if o.robust is not None:
         out.write_csv("tradeoff.csv", tradeoff_columns(o.robust))
     # What `simulate` writes, for the optimum and (in baseline/) the baseline.

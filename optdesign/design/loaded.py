@@ -1,0 +1,139 @@
+"""The loaded figures of a design as the loads stage judges them (stroke.judged: loaded).
+
+At every operating point (loads.params.operating_points): the loads stage's
+periodic solve of the circle at its own nodes (loads.operating.nodes, refined
+where its judge asks), judged by solve_ivp (loads.run.solve_loads; a judge
+that disagrees is SolveFailed). What the constraints read (Quantities.loaded):
+the loaded stroke, each half-stroke about the kinematic mid-stroke (the wing
+is mounted level at the middle of its kinematic stroke), the crank frequency,
+the stiffness and the wing's inertia. The NLP writes the same figures on its
+own variables (loads/loaded_term.py); only these are reported."""
+
+import numpy as np
+
+from ..loads.params import operating_points
+from ..loads.rollers import CircleRoller
+from ..loads.run import solve_loads
+from ..model import Design
+from ..problem.schema import Problem
+
+DEG = 180.0 / np.pi
+_JUDGED: dict = {}  # (problem, design) -> the points' figures: starts that reach one optimum are judged once
+
+
+def _point(name, r) -> dict:
+    beta = r.judged.x[0]
+    centre = 0.0  # beta's origin: the left roller's kinematic mid-stroke (model.kinematics' theta_left0)
+    s = r.summary()
+    return {"name": name, "stroke": DEG * float(np.ptp(beta)), "upper": DEG * float(beta.max() - centre),
+            "lower": DEG * float(centre - beta.min()), "frequency": s["frequency_hz"], "k": r.model.k,
+            "I_wing": r.model.I_wing, "mode_hz": s["mode_frequency_hz"], "near_resonance": s["near_resonance"],
+            "stroke_kinematic": s["stroke_kinematic_deg"], "judge_beta_deg": r.judged.beta_error_deg,
+            "nodes": int(r.periodic.alpha.size)}
+
+
+def judged_points(problem: Problem, design: Design) -> tuple:
+    """One dict per operating point (see the module's docstring); SolveFailed
+    when the loads stage cannot solve or judge a point."""
+    key = (id(problem), tuple(round(float(v), 9) for v in design.as_dict().values()))
+    hit = _JUDGED.get(key)
+    if hit is None or hit[0] is not problem:
+        if len(_JUDGED) > 64:
+            _JUDGED.clear()
+        hit = _JUDGED[key] = (problem, roller_points(problem, CircleRoller(design)))
+    return hit[1]
+
+
+def roller_points(problem: Problem, roller) -> tuple:
+    """judged_points' figures for any roller (loads.rollers: a circle or a cam), not cached."""
+    return tuple(_point(name, solve_loads(problem, roller, m, f"loaded at {name}"))
+                 for name, m in operating_points(problem))
+
+
+def loaded_record(problem: Problem, design: Design, roller=None) -> list:
+    """design.json's loaded stroke at each point (the judge's figures) [deg, Hz];
+    ``roller``: a cam's (loads.rollers.CamRoller), default the design's circle."""
+    return [{"point": p["name"], "stroke_loaded_deg": p["stroke"], "stroke_kinematic_deg": p["stroke_kinematic"],
+             "half_strokes_deg": [p["upper"], p["lower"]], "crank_hz": p["frequency"],
+             "mode_one_loop_hz": p["mode_hz"], "mode_both_loops_hz": float(np.sqrt(2.0)) * p["mode_hz"],
+             "near_resonance": p["near_resonance"], "judge": "solve_ivp", "judge_beta_max_diff_deg":
+             p["judge_beta_deg"], "nodes": p["nodes"]}
+            for p in (judged_points(problem, design) if roller is None else roller_points(problem, roller))]
+
+
+SENSITIVITY_STEP = 0.05  # central differences at +-5 % of each number
+SENSITIVE = (("stiffness", "k"), ("wing_inertia", "I_wing"), ("drag_coefficient", "C_air"), ("pretension", "s0"))
+
+
+def loaded_sensitivity(problem: Problem, design: Design, point: int = 0) -> dict:
+    """d(loaded stroke) / d(ln x) [deg] at operating point ``point`` for the
+    string stiffness, the wing's inertia, its drag coefficient (C_air is
+    proportional to it) and the pretension: central differences of
+    +-SENSITIVITY_STEP, each stroke the loads stage's own, judged by solve_ivp."""
+    name, m = operating_points(problem)[point]
+    roller, h = CircleRoller(design), SENSITIVITY_STEP
+    out = {"point": name, "unit": "deg per unit relative change (d stroke / d ln x)", "relative_step": h,
+           "judge": "solve_ivp"}
+    for key, field in SENSITIVE:
+        v = getattr(m, field)
+        s = [DEG * float(np.ptp(solve_loads(problem, roller, m.with_(**{field: v * (1 + e)})).judged.x[0]))
+             for e in (h, -h)]
+        out[key] = (s[0] - s[1]) / (2 * h)
+    return out
+
+
+FLIGHT_SWEEP_HZ = tuple(float(f) for f in np.arange(2.0, 25.5, 1.0))  # the report's page: 2-25 Hz
+
+
+def stroke_against_frequency(problem: Problem, designs: dict) -> dict:
+    """The report's page: the judged loaded stroke of each named design over
+    FLIGHT_SWEEP_HZ at the file's loads model (loads.run.sweep_frequency: the
+    loads stage's own solves, each judged; a point whose judge disagrees is
+    kept and marked), with its kinematic stroke and one-loop mode."""
+    from ..loads.run import sweep_frequency
+
+    out = {}
+    for label, design in designs.items():
+        rs = sweep_frequency(problem, design, FLIGHT_SWEEP_HZ, label)
+        s = [r.summary() for r in rs]
+        out[label] = {"frequency_hz": [x["frequency_hz"] for x in s], "stroke_loaded_deg": [x["stroke_loaded_deg"] for x in s],
+                      "judged_ok": [r.judged_ok for r in rs], "stroke_kinematic_deg": s[0]["stroke_kinematic_deg"],
+                      "mode_hz": s[0]["mode_frequency_hz"]}
+    return out
+
+
+CAM_ROUNDS = 3  # re-targets of the cam's kinematic stroke (the loaded one is its kinematic one plus a near-constant part)
+
+
+def cam_in_band(problem: Problem, design: Design, spec, waveform_tolerance=None):
+    """The cam stage under stroke.judged: loaded: the transcription cam
+    (cam.run.run_cam), its loaded stroke judged at every point with the cam
+    roller (the loads stage, solve_ivp), and its kinematic stroke target moved
+    by what centres the loaded strokes in the band, up to CAM_ROUNDS times.
+    The outcome's ``loaded`` holds the last judgement; SolveFailed names the
+    point when the band is still missed."""
+    from dataclasses import replace
+
+    from ..cam.run import run_cam
+    from ..errors import SolveFailed
+    from ..loads.rollers import CamRoller
+
+    st = problem.stroke
+    lo, hi = st.target_deg - (st.tolerance_deg or 0.0), st.target_deg + (st.tolerance_deg or np.inf)
+    o = run_cam(problem, design, spec, waveform_tolerance)
+    for round_ in range(CAM_ROUNDS + 1):
+        pts = roller_points(problem, CamRoller(o.solution.profile, o.design, o.transcription.L))
+        s = [p["stroke"] for p in pts]
+        centre = 0.5 * (max(s) + min(s))
+        if round_ == CAM_ROUNDS or abs(centre - st.target_deg) <= 0.1 * (hi - lo):
+            break
+        o = run_cam(problem, design, replace(spec, stroke=o.transcription.stroke_left
+                                             + np.radians(st.target_deg - centre)))
+    o.loaded = loaded_record(problem, o.design, CamRoller(o.solution.profile, o.design, o.transcription.L))
+    worst = max(o.loaded, key=lambda p: max(lo - p["stroke_loaded_deg"], p["stroke_loaded_deg"] - hi))
+    miss = max(lo - worst["stroke_loaded_deg"], worst["stroke_loaded_deg"] - hi)
+    if miss > 0:
+        raise SolveFailed(f"{problem.name}: the cam's loaded stroke {worst['stroke_loaded_deg']:.3f} deg misses the band "
+                          f"[{lo:g}, {hi:g}] deg by {miss:.3g} deg at {worst['point']} (loaded_stroke; relax with "
+                          "stroke.tolerance_deg or loads.points)")
+    return o
