@@ -25,7 +25,7 @@ from ..model.kinematics import crank_grid
 from ..precision import ANGLE_TIE
 from ..problem.schema import ROUNDNESS
 from ..solvers import DERIVATIVES, Opti
-from .closure import node_function
+from .rows import CamRows, basis, vertex
 from .simulate import circle_start
 
 STROKE_MARGIN = 0.9  # of cam.stroke_tolerance_deg: room for what the parabolas leave
@@ -71,35 +71,9 @@ class CamSolution:
     violations: tuple = ()  # a failed solve's broken named constraints, worst first
 
 
-def wraps(X):
-    """Each strand's wrap from its anchor E (normal angle 0) to its contact,
-    at every node [rad]: -(psi - theta), E's arc H(0) - H(psi - theta) over r1."""
-    return ca.horzcat(X[0, :] - X[1, :], X[0, :] - X[2, :])
-
-
-def hold_wrap_and_axle(opti: Opti, X, h, max_wrap, axle_min) -> None:
-    """The named constraints a wound cam on its axle must meet (issue 26):
-    every strand wound (wrap >= 0) and at most max_wrap on its roller (no
-    stacking), and the profile's least distance from the axis (its least h)
-    at least ``axle_min``; numbers or CasADi parameters alike."""
-    opti.constrain("wrap", wraps(X).T, lower=0.0, upper=max_wrap, scale=1.0)
-    opti.constrain("axle_clearance", h, lower=axle_min, scale=0.1)
-
-
 def circle_nodes(design: Design, alpha):
     """The left circular roller's [theta; psi_e; psi_c]: the NLP's warm start."""
     return circle_start(alpha, "left", design.r1, design.r0, design.r3, design.d, design.L)
-
-
-def basis(order: int, phi, derivative: int = 0) -> np.ndarray:
-    """Rows: the linear map from coeffs [a0..aK, b1..bK] to h^(derivative)(phi)."""
-    k = np.arange(1, order + 1)
-    kp = np.outer(phi, k)
-    dcos = [np.cos, lambda t: -np.sin(t), lambda t: -np.cos(t)][derivative]
-    dsin = [np.sin, np.cos, lambda t: -np.sin(t)][derivative]
-    scale = k.astype(float) ** derivative
-    const = np.ones((phi.size, 1)) if derivative == 0 else np.zeros((phi.size, 1))
-    return np.hstack([const, dcos(kp) * scale, dsin(kp) * scale])
 
 
 def synthesise(design: Design, spec: CamSpec, max_iter=500) -> CamSolution:
@@ -183,25 +157,18 @@ class Transcription:
         self.Xs = [opti.variable(init=np.zeros(N), scale=1.0, n=N) for _ in range(3)]
         X_scale = parameter("X_scale", 3)
         X = self.X = ca.horzcat(*(X_scale[i] * self.Xs[i] for i in range(3))).T  # 3 x N
-        theta = X[0, :]
 
         # --- close the loop at every node -----------------------------------------
-        F, arm = node_function("left", K).map(N)(X, parameter("alpha", 1, N), c, parameter("geometry", 4))
-        opti.constrain("closure", ca.vec(F), lower=0.0, upper=0.0, scale=0.01)
+        rows = self.rows = CamRows(opti, c, X, K)
+        rows.closure(parameter("alpha", 1, N), parameter("geometry", 4))
 
         # --- manufacturable: convex, min radius of curvature, inside the envelope ---
         phi = self.phi = np.linspace(0, 2 * np.pi, max(32 * K, 720), endpoint=False)
-        H0, H2 = basis(K, phi), basis(K, phi, 2)
-        opti.constrain("radius_of_curvature", ca.mtimes(H0 + H2, c), lower=parameter("min_curvature_radius"),
-                       scale=0.1)
-        h = ca.mtimes(H0, c)
-        opti.constrain("envelope_inner", h, lower=parameter("min_radius"), scale=0.1)
-        dh = ca.mtimes(basis(K, phi, 1), c)
-        opti.constrain("envelope_outer", h**2 + dh**2, upper=parameter("max_radius_squared"), scale=0.1)
-        hold_wrap_and_axle(opti, X, h, parameter("max_wrap"), parameter("axle_min"))
+        rows.profile(phi, parameter("min_curvature_radius"), parameter("min_radius"),
+                     parameter("max_radius_squared"), parameter("max_wrap"), parameter("axle_min"))
+        H0 = basis(K, phi)
 
         # --- objective ----------------------------------------------------------------
-        half = N // 2
         self.z = opti.variable(init=0.0, scale=100.0, lower=0.0)
         self.scaled = {}  # name -> its unit-scale variable (times the parameter NAME_scale)
 
@@ -215,21 +182,16 @@ class Transcription:
             # at the vertices of the parabolas through the turning nodes and their
             # neighbours, as the forward simulator refines its own extremes (the
             # bounds add back what the parabolas still miss on the circle).
-            opti.constrain("stroke_at_turning_nodes", vertex(theta, 0) - vertex(theta, bottom),
+            opti.constrain("stroke_at_turning_nodes", rows.stroke(0, bottom),
                            lower=parameter("stroke_lo"), upper=parameter("stroke_hi"), scale=0.1)
             lo, hi = variable("lo"), variable("hi")
-            opti.constrain("stroke_window_lo", (theta - lo).T, lower=0.0, scale=0.1)
-            opti.constrain("stroke_window_hi", (hi - theta).T, lower=0.0, scale=0.1)
+            rows.stroke_window(lo, hi)
             opti.constrain("stroke_window", hi - lo, upper=parameter("stroke_window"), scale=0.1)
-            pair = theta[:half] + theta[half:]  # S = theta(a) + theta(a - pi)
-            w = 0.5 * (arm[:half] + arm[half:])
-            err = 1e3 * w * (pair - variable("offset"))  # string length [um]
+            err = rows.pair_error(variable("offset"))
         else:
-            err = 1e3 * 2 * r1 * (theta - (variable("th0") - parameter("waveform", 1, N)))
-        opti.constrain("peak_epigraph_hi", (self.z - err).T, lower=0.0, scale=10.0)
-        opti.constrain("peak_epigraph_lo", (self.z + err).T, lower=0.0, scale=10.0)
-        k = np.arange(1, K + 1) ** 2 / K**2
-        smooth = ca.sumsqr(np.concatenate([k, k]) * c[1:])
+            err = 1e3 * 2 * r1 * (rows.theta - (variable("th0") - parameter("waveform", 1, N)))
+        rows.epigraph(self.z, err)
+        smooth = rows.smoothness()
         # Where no string ever lies (weight 1, mean over those angles), only convexity matters: keep the roller there.
         off_circle = ca.dot(parameter("untouched", phi.size), (ca.mtimes(H0, c) - r1) ** 2)
         opti.minimize(self.z / 100.0 + (parameter("smoothing") * smooth + parameter("roundness") * off_circle) / r1**2)
@@ -272,13 +234,6 @@ class Transcription:
         for i in range(3):
             opti.start_at(self.Xs[i], X0[i] / X_scale[i])
         opti.start_at(self.z, 1e3 * circle.stuck_slack_peak)
-
-
-def vertex(theta, k):
-    """Extreme of the parabola through nodes k - 1, k, k + 1 of a periodic row."""
-    n = theta.numel() if hasattr(theta, "numel") else len(theta)
-    ym, y0, yp = theta[(k - 1) % n], theta[k], theta[(k + 1) % n]
-    return y0 - (ym - yp) ** 2 / (8 * (ym - 2 * y0 + yp))
 
 
 def untouched(X0, phi, margin=np.pi / 6) -> np.ndarray:

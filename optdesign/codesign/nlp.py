@@ -25,9 +25,9 @@ import casadi as ca
 import numpy as np
 
 from ..cam.closure import node_function
+from ..cam.rows import CamRows, basis, vertex
 from ..cam.run import axle_min
 from ..cam.simulate import simulate_cam, solve_taut
-from ..cam.transcription import basis, hold_wrap_and_axle
 from ..design.constraints import DEG, constraints_for, required_stroke
 from ..design.margins import judged, margins
 from ..design.propagation import sigmas
@@ -131,27 +131,23 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
     r1 = c[0]
     Xs = [opti.variable(init=X0[i], scale=float(np.max(np.abs(X0[i]))), n=N) for i in range(3)]
     X = ca.horzcat(*Xs).T
-    theta = X[0, :]
     p = ca.vertcat(r0, r3, d, L)
 
     # --- closure at every node: both rollers (the right is node k + N/2) ---------
-    F, arm = node_function("left", K).map(N)(X, alpha.reshape(1, -1), c, p)
-    opti.constrain("closure", ca.vec(F), lower=0.0, upper=0.0, scale=0.01)
+    rows = CamRows(opti, c, X, K)
+    rows.closure(alpha.reshape(1, -1), p)
+    arm = rows.arm
 
     # --- the profile: convex, smallest radius of curvature, inside the envelope ----
     roc = problem.manufacturing.min_radius_of_curvature
     n_phi = samples or max(16 * K, PROFILE_SAMPLES)
     phi = np.linspace(0, 2 * np.pi, n_phi, endpoint=False)
-    H0, H1, H2 = basis(K, phi), basis(K, phi, 1), basis(K, phi, 2)
     margin = 1.001 if n_phi >= FINE_SAMPLES else COARSE_ROC_MARGIN  # room for the outline between the samples
-    opti.constrain("radius_of_curvature", ca.mtimes(H0 + H2, c), lower=margin * roc, scale=0.1)
-    h, dh = ca.mtimes(H0, c), ca.mtimes(H1, c)
     inner = 1.0 if n_phi >= FINE_SAMPLES else COARSE_INNER_MARGIN  # h dips between the samples too
-    opti.constrain("envelope_inner", h - 0.5 * inner * r1, lower=0.0, scale=0.1)
     reach = d - r0 - r3 - CLEARANCE
-    opti.constrain("envelope_outer", (0.995 * reach) ** 2 - (h**2 + dh**2), lower=0.0, scale=0.1)
     # wound at most cam.max_wrap_turns, clear of the axle (the cam NLP's own rows): L is chosen, not left at a bound
-    hold_wrap_and_axle(opti, X, h, 2 * np.pi * problem.cam.max_wrap_turns, inner * axle_min(problem))
+    rows.profile(phi, margin * roc, 0.5 * inner * r1, (0.995 * reach) ** 2,
+                 2 * np.pi * problem.cam.max_wrap_turns, inner * axle_min(problem))
 
     # --- sensitivities of the nodes to every part's error (IFT) -------------------
     sens = sensitivity_function(K)
@@ -168,19 +164,16 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
     sigma_peak = 1e3 * w_mid * part_sigma(g(i_hi) - g(i_lo), g(i_hi + half) - g(i_lo + half), s, tol.parts)
 
     # --- each wing's stroke in the band, backed off ----------------------------------
-    from ..cam.transcription import vertex
-
     # The nodes' parabolas miss the simulator's stroke by O(h^2): what they
     # miss at the warm start is added back (defect correction, as cam.transcription).
     judged_stroke = simulate_cam(profile, warm, 720).stroke_left
     defect = judged_stroke - (vertex(X0[0], k_max) - vertex(X0[0], k_min))
     window_defect = judged_stroke - (X0[0].max() - X0[0].min())
-    stroke = vertex(theta, k_max) - vertex(theta, k_min) + defect
+    stroke = rows.stroke(k_max, k_min) + defect
     target, band = required_stroke(problem)
     lo_v = opti.variable(init=X0[0].min(), scale=abs(X0[0].min()) + 1.0)
     hi_v = opti.variable(init=X0[0].max(), scale=abs(X0[0].max()) + 1.0)
-    opti.constrain("stroke_window_lo", (theta - lo_v).T, lower=0.0, scale=0.1)
-    opti.constrain("stroke_window_hi", (hi_v - theta).T, lower=0.0, scale=0.1)
+    rows.stroke_window(lo_v, hi_v)
 
     # --- every judged sizing rule (and the stroke band), backed off by k sigma ------
     # the one margins builder (design.margins) on symbols: the side's q and its stroke
@@ -206,16 +199,12 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
                        lower=0.0, scale=1.0)
 
     # --- objective: p95 (or nominal) of the peak stuck/slack -------------------------
-    pair = theta[:half] + theta[half:]
-    w = 0.5 * (arm[:half] + arm[half:])
     offset = opti.variable(init=0.5 * (pair0.max() + pair0.min()), scale=abs(pair0.mean()) + 1.0)
-    err = 1e3 * w * (pair - offset)
+    err = rows.pair_error(offset)
     z = opti.variable(init=float(np.max(np.abs(1e3 * warm.r1 * (pair0 - 0.5 * (pair0.max() + pair0.min()))))),
                       scale=100.0, lower=0.0)
-    opti.constrain("peak_epigraph_hi", (z - err).T, lower=0.0, scale=10.0)
-    opti.constrain("peak_epigraph_lo", (z + err).T, lower=0.0, scale=10.0)
-    kk = np.arange(1, K + 1) ** 2 / K**2
-    smooth = ca.sumsqr(np.concatenate([kk, kk]) * c[1:])
+    rows.epigraph(z, err)
+    smooth = rows.smoothness()
     how = problem.tolerances.assembly
     swing = 1e3 * w_mid * np.radians(how.precision_deg) if how.precision_deg > 0 else 0  # phase error's lever
     peak95 = assembly.p95(z, sigma_peak, swing) if objective == "p95" else z

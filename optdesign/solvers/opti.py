@@ -88,13 +88,24 @@ class Opti(ca.Opti):
 
     def constrain(self, name, expr, lower=-np.inf, upper=np.inf, scale=1.0):
         """Named lower <= expr <= upper, scaled by ``scale`` for IPOPT; a bound
-        may be a parameter (an NLP made once and solved for many numbers)."""
+        may be a parameter (an NLP made once and solved for many numbers), or
+        one side an expression of the unknowns (moved into the row)."""
         self._version += 1
+        if self._unknown(lower):  # IPOPT's bounds are numbers: lower(x) <= g becomes 0 <= g - lower(x)
+            assert not isinstance(upper, ca.MX) and np.all(np.isinf(upper)), name
+            expr, lower = expr - lower, 0.0
+        elif self._unknown(upper):  # g <= upper(x) becomes 0 <= upper(x) - g
+            assert not isinstance(lower, ca.MX) and np.all(np.isinf(lower)), name
+            expr, lower, upper = upper - expr, 0.0, np.inf
         self.named.append(Named(name, expr, lower, upper, scale))
         if not isinstance(lower, ca.MX) and not isinstance(upper, ca.MX) and lower == upper:
             super().subject_to(expr / scale == lower / scale)
         else:
             super().subject_to(self.bounded(lower / scale, expr / scale, upper / scale))
+
+    def _unknown(self, bound) -> bool:
+        """Whether a bound depends on the unknowns (not a number or a parameter)."""
+        return isinstance(bound, ca.MX) and not self.advanced.is_parametric(bound)
 
     def subject_to(self, *args):
         self._version += 1
