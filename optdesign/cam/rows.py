@@ -7,11 +7,45 @@ its own order; a bound may be a number, a parameter or an expression of the
 unknowns (Opti.constrain moves the latter into the row).
 """
 
+from functools import cache
+
 import casadi as ca
 import numpy as np
 
 from ..solvers import Opti
 from .closure import node_function
+
+CLOSURE_SCALE = 0.01  # of the closure rows, for IPOPT
+EPIGRAPH_SCALE = 10.0  # of the epigraph rows
+
+
+def pair_error(theta_k, theta_h, arm_k, arm_h, offset):
+    """Stuck/slack of the pair (k, k + N/2) [um]: the string length the pair sum
+    S = theta(a) + theta(a - pi) moves off ``offset``, at the pair's mean arm."""
+    return 1e3 * (0.5 * (arm_k + arm_h)) * ((theta_k + theta_h) - offset)
+
+
+@cache
+def pair_rows(order: int) -> ca.Function:
+    """One node pair's rows, as the NLP's (scaled): (u = [x_k, x_{k+N/2}, c,
+    geometry, offset, z], q = [alpha_k, alpha_{k+N/2}]) -> [closure at k,
+    closure at k + N/2, epigraph hi, epigraph lo]."""
+    u, q = ca.SX.sym("u", 2 * order + 13), ca.SX.sym("q", 2)
+    xk, xh, c, geometry, offset, z = ca.vertsplit(u, [0, 3, 6, 2 * order + 7, 2 * order + 11, 2 * order + 12,
+                                                      2 * order + 13])
+    node = node_function("left", order)
+    (Fk, ak), (Fh, ah) = node(xk, q[0], c, geometry), node(xh, q[1], c, geometry)
+    err = pair_error(xk[0], xh[0], ak, ah, offset)
+    return ca.Function("pair_rows", [u, q], [ca.vertcat(Fk / CLOSURE_SCALE, Fh / CLOSURE_SCALE,
+                                                         (z - err) / EPIGRAPH_SCALE, (z + err) / EPIGRAPH_SCALE)])
+
+
+@cache
+def node_rows(order: int) -> ca.Function:
+    """One node's closure rows, as the NLP's: (u = [x_k, c, geometry], q = [alpha_k]) -> closure at k."""
+    u, q = ca.SX.sym("u", 2 * order + 8), ca.SX.sym("q")
+    xk, c, geometry = ca.vertsplit(u, [0, 3, 2 * order + 4, 2 * order + 8])
+    return ca.Function("node_rows", [u, q], [node_function("left", order)(xk, q, c, geometry)[0] / CLOSURE_SCALE])
 
 
 def basis(order: int, phi, derivative: int = 0) -> np.ndarray:
@@ -59,8 +93,9 @@ class CamRows:
     def closure(self, alpha, geometry) -> None:
         """Both tangencies and the string length at every node (alpha: 1 x N,
         geometry: [r0, r3, d, L])."""
-        F, self.arm = node_function("left", self.K).map(self.N)(self.X, alpha, self.c, geometry)
-        self.opti.constrain("closure", ca.vec(F), lower=0.0, upper=0.0, scale=0.01)
+        self.alpha, self.geometry, self.closure_at = alpha, geometry, self.opti.rows
+        F, self.arm = self.F = node_function("left", self.K).map(self.N)(self.X, alpha, self.c, geometry)
+        self.opti.constrain("closure", ca.vec(F), lower=0.0, upper=0.0, scale=CLOSURE_SCALE)
 
     def profile(self, phi, min_curvature_radius, inner, outer_squared, max_wrap, axle_min):
         """Convex with the smallest radius of curvature, h at least ``inner`` and
@@ -86,17 +121,33 @@ class CamRows:
         self.opti.constrain("stroke_window_hi", (hi - self.theta).T, lower=0.0, scale=0.1)
 
     def pair_error(self, offset):
-        """Stuck/slack of each pair (k, k + N/2) [um]: the string length the pair
-        sum S = theta(a) + theta(a - pi) moves off ``offset``, at the pair's mean arm."""
-        half = self.N // 2
-        pair = self.theta[:half] + self.theta[half:]
-        w = 0.5 * (self.arm[:half] + self.arm[half:])
-        return 1e3 * w * (pair - offset)
+        """Stuck/slack of each pair (k, k + N/2) [um] (pair_error)."""
+        h = self.N // 2
+        return pair_error(self.theta[:h], self.theta[h:], self.arm[:h], self.arm[h:], offset)
 
     def epigraph(self, z, err) -> None:
         """z at least |err| everywhere."""
-        self.opti.constrain("peak_epigraph_hi", (z - err).T, lower=0.0, scale=10.0)
-        self.opti.constrain("peak_epigraph_lo", (z + err).T, lower=0.0, scale=10.0)
+        self.epigraph_at = self.opti.rows
+        self.opti.constrain("peak_epigraph_hi", (z - err).T, lower=0.0, scale=EPIGRAPH_SCALE)
+        self.opti.constrain("peak_epigraph_lo", (z + err).T, lower=0.0, scale=EPIGRAPH_SCALE)
+
+    def by_pairs(self, offset, z) -> None:
+        """Derivatives by node pair (Opti.block): the closure at both nodes and the
+        pair's epigraph rows (made by pair_error), on the pair's own unknowns."""
+        h, K = self.N // 2, self.K
+        k = np.arange(h)
+        U = ca.vertcat(self.X[:, :h], self.X[:, h:], ca.repmat(ca.vertcat(self.c, self.geometry, offset, z), 1, h))
+        Q = ca.vertcat(self.alpha[:, :h], self.alpha[:, h:])
+        node = self.closure_at + 3 * k + np.arange(3)[:, None]
+        at = np.vstack([node, node + 3 * h, self.epigraph_at + k, self.epigraph_at + h + k])
+        self.opti.block(pair_rows(K), U, Q, at, self.F)
+
+    def by_nodes(self) -> None:
+        """Derivatives by node (Opti.block): the closure rows, on the node's own unknowns."""
+        N, K = self.N, self.K
+        U = ca.vertcat(self.X, ca.repmat(ca.vertcat(self.c, self.geometry), 1, N))
+        at = self.closure_at + 3 * np.arange(N) + np.arange(3)[:, None]
+        self.opti.block(node_rows(K), U, self.alpha, at, self.F)
 
     def smoothness(self):
         """sum (k/K)^4 (a_k^2 + b_k^2)."""

@@ -98,10 +98,9 @@ def synthesise(design: Design, spec: CamSpec, max_iter=500) -> CamSolution:
     nlp.set(design=base, spec=spec, alpha=alpha, X0=X0, circle=circle, stroke=stroke,
             waveform=None if spec.waveform is None else np.asarray(spec.waveform, float)[turn])
 
-    # Every node depends on every coefficient: the SX Hessian of the whole graph
-    # is slow to build (6.5 s of ye2023's 9.7 s at 360 nodes) and the MX graph's
-    # derivatives slow to evaluate (9.6 s of 13.5 s); derivatives taken on the
-    # MX graph, then made SX, cost 5 s to build (once per shape) and 1 s to evaluate.
+    # Every node depends on every coefficient: the whole Lagrangian's Hessian is
+    # slow to build (3.3 CPU-s at 360 nodes); its derivatives are taken by node
+    # pair (CamRows.by_pairs: 0.55 CPU-s, the same numbers), the rest made SX.
     sol = nlp.opti.run(max_iter=max_iter, tol=spec.tolerance, expand=DERIVATIVES)
     cv = np.asarray(sol.value(nlp.c), dtype=float).ravel()
     profile = FourierSupport(cv[: K + 1], np.concatenate([[0.0], cv[K + 1 :]]))
@@ -132,8 +131,7 @@ def _transcription(N: int, K: int, bottom: int | None) -> "Transcription":
     """The NLP of one shape (nodes, harmonics, where the bottom turning node
     lies; None: a waveform to track), made once per process: every number of
     a design and its spec is a parameter, so a second cam of this shape reuses
-    the NLP, its derivatives made SX (about 5 s of a 360-node cam's 8 s) and
-    its solver."""
+    the NLP, its derivatives and its solver."""
     return Transcription(N, K, bottom)
 
 
@@ -187,10 +185,12 @@ class Transcription:
             lo, hi = variable("lo"), variable("hi")
             rows.stroke_window(lo, hi)
             opti.constrain("stroke_window", hi - lo, upper=parameter("stroke_window"), scale=0.1)
-            err = rows.pair_error(variable("offset"))
+            offset = variable("offset")
+            rows.epigraph(self.z, rows.pair_error(offset))
+            rows.by_pairs(offset, self.z)  # derivatives by node pair: 0.1 s to build instead of 4
         else:
-            err = 1e3 * 2 * r1 * (rows.theta - (variable("th0") - parameter("waveform", 1, N)))
-        rows.epigraph(self.z, err)
+            rows.epigraph(self.z, 1e3 * 2 * r1 * (rows.theta - (variable("th0") - parameter("waveform", 1, N))))
+            rows.by_nodes()
         smooth = rows.smoothness()
         # Where no string ever lies (weight 1, mean over those angles), only convexity matters: keep the roller there.
         off_circle = ca.dot(parameter("untouched", phi.size), (ca.mtimes(H0, c) - r1) ** 2)

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from .blocks import blocked_derivatives
 from .ipopt import Header, interrupts_raised, ipopt_options
 
 DERIVATIVES = "derivatives"  # Opti.run's expand: differentiate as MX, evaluate as SX
@@ -20,6 +21,7 @@ class Named:
     lower: object  # a float, or a parameter (MX)
     upper: object
     scale: float
+    start: int = 0  # its first row of g
 
 
 @dataclass
@@ -37,6 +39,15 @@ def what_broke(violations, top: int = 3) -> str:
     if not violations:
         return ""
     return "; worst: " + ", ".join(str(v) for v in list(violations)[:top])
+
+
+@dataclass
+class Block:
+    rows: ca.Function  # (u, q) -> one block's rows of g
+    U: object  # MX, one column per block: its unknowns (affine in the NLP's)
+    Q: object  # MX, one column per block: its parameters
+    at: np.ndarray  # the rows of g each block gives, one column per block
+    cut: list  # the expressions only the blocks' rows use
 
 
 @dataclass(frozen=True)
@@ -58,6 +69,8 @@ class Opti(ca.Opti):
         self._derivatives = None  # (NLP version, functions): see _expanded_derivatives
         self._version = 0  # bumped by every change to the NLP
         self.preferred: dict = {}  # this problem's own IPOPT options (see prefer)
+        self.rows = 0  # rows of g so far
+        self.blocks: list[Block] = []  # rows whose derivatives come from one block's (see block)
 
     def variable(self, init, scale=None, lower=None, upper=None, n=1):
         """Variable x = scale * x_s; IPOPT sees x_s, of order one."""
@@ -70,12 +83,12 @@ class Opti(ca.Opti):
         self._scaled.append((x, xs, scale))
         self.set_initial(xs, init / scale)
         if lower is not None and upper is not None and np.array_equal(lower, upper):  # fixed: one equality,
-            super().subject_to(xs == np.asarray(lower) / scale)  # not two opposing bounds (no interior)
+            self._subject(xs == np.asarray(lower) / scale)  # not two opposing bounds (no interior)
             return x
         if lower is not None:
-            super().subject_to(xs >= np.asarray(lower) / scale)
+            self._subject(xs >= np.asarray(lower) / scale)
         if upper is not None:
-            super().subject_to(xs <= np.asarray(upper) / scale)
+            self._subject(xs <= np.asarray(upper) / scale)
         return x
 
     def start_at(self, x, value) -> None:
@@ -97,19 +110,32 @@ class Opti(ca.Opti):
         elif self._unknown(upper):  # g <= upper(x) becomes 0 <= upper(x) - g
             assert not isinstance(lower, ca.MX) and np.all(np.isinf(lower)), name
             expr, lower, upper = upper - expr, 0.0, np.inf
-        self.named.append(Named(name, expr, lower, upper, scale))
+        self.named.append(Named(name, expr, lower, upper, scale, self.rows))
         if not isinstance(lower, ca.MX) and not isinstance(upper, ca.MX) and lower == upper:
-            super().subject_to(expr / scale == lower / scale)
+            self._subject(expr / scale == lower / scale)
         else:
-            super().subject_to(self.bounded(lower / scale, expr / scale, upper / scale))
+            self._subject(self.bounded(lower / scale, expr / scale, upper / scale))
+
+    def _subject(self, constraint) -> None:
+        self.rows += constraint.numel()
+        super().subject_to(constraint)
 
     def _unknown(self, bound) -> bool:
         """Whether a bound depends on the unknowns (not a number or a parameter)."""
         return isinstance(bound, ca.MX) and not self.advanced.is_parametric(bound)
 
-    def subject_to(self, *args):
+    def subject_to(self, constraint):
         self._version += 1
-        return super().subject_to(*args)
+        self._subject(constraint)
+
+    def block(self, rows: ca.Function, U, Q, at, cut) -> None:
+        """Declare rows of g made of blocks: ``rows(U[:, k], Q[:, k])`` are the
+        rows ``at[:, k]`` of g (scaled as IPOPT sees them), U affine in the
+        unknowns, Q parametric; ``cut``: the expressions only those rows use.
+        DERIVATIVES then takes one block's Jacobian and Hessian, maps them over
+        the blocks and scatters them; the other rows keep their own."""
+        self._version += 1
+        self.blocks.append(Block(rows, U, Q, np.asarray(at, dtype=int), list(cut)))
 
     def minimize(self, *args):
         self._version += 1
@@ -156,6 +182,9 @@ class Opti(ca.Opti):
         few variables (a cam's Fourier coefficients), SX differentiation of the
         whole graph is slow to build and MX derivatives are slow to evaluate."""
         if self._derivatives is None or self._derivatives[0] != self._version:
+            if self.blocks:
+                self._derivatives = self._version, blocked_derivatives(self)
+                return self._derivatives[1]
             x, p, f, g = self.x, self.p, self.f, self.g
             sigma, lam = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
             hess = ca.triu(ca.hessian(sigma * f + ca.dot(lam, g), x)[0])

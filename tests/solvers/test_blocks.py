@@ -1,0 +1,33 @@
+"""Derivatives by block (solvers.blocks) equal the whole graph's: the cam
+NLP's Jacobian and Lagrangian Hessian, same sparsity and the same numbers, at
+a random point, for node pairs (stroke held) and single nodes (a waveform)."""
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from optdesign.cam.transcription import Transcription
+
+
+def whole_graph(opti):
+    x, p, f, g = opti.x, opti.p, opti.f, opti.g
+    sigma, lam = ca.MX.sym("s"), ca.MX.sym("l", g.numel())
+    hess = ca.Function("h", [x, p, sigma, lam], [ca.triu(ca.hessian(sigma * f + ca.dot(lam, g), x)[0])])
+    jac = ca.Function("j", [x, p], [g, ca.jacobian(g, x)])
+    grad = ca.Function("f", [x, p], [f, ca.gradient(f, x)])
+    return grad, jac, hess
+
+
+@pytest.mark.parametrize("bottom", [8, None])
+def test_block_derivatives_are_the_whole_graphs(bottom):
+    opti = Transcription(16, 3, bottom).opti
+    blocked = opti._expanded_derivatives()
+    grad, jac, hess = whole_graph(opti)
+    rng = np.random.default_rng(1)
+    x, p = rng.normal(size=opti.x.numel()), rng.uniform(0.5, 1.5, size=opti.p.numel())
+    lam = rng.normal(size=opti.g.numel())
+    for mine, ref in [(blocked["hess_lag"](x, p, 0.7, lam), hess(x, p, 0.7, lam)),
+                      (blocked["jac_g"](x, p)[1], jac(x, p)[1]), (blocked["jac_g"](x, p)[0], jac(x, p)[0]),
+                      (blocked["grad_f"](x, p)[1], grad(x, p)[1])]:
+        assert mine.sparsity() == ref.sparsity()
+        assert np.allclose(np.asarray(mine.nonzeros()), np.asarray(ref.nonzeros()), rtol=1e-12, atol=1e-9)
