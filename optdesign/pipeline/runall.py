@@ -238,6 +238,8 @@ def _pool_run(files, results_root, steps, jobs, echo) -> list:
     names = [s.name for s in steps]
     context = multiprocessing.get_context("forkserver" if "forkserver" in multiprocessing.get_all_start_methods()
                                           else "spawn")
+    if context.get_start_method() == "forkserver":  # the workers' imports once, in the server: 0.5 CPU-s each
+        context.set_forkserver_preload([__name__])
     pool = ProcessPoolExecutor(min(jobs, len(files)), mp_context=context, initializer=_worker_start)
     futures = [pool.submit(_worker_task, str(p), str(results_root), names, options.current()) for p in files]
     outcomes = []
