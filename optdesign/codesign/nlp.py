@@ -136,7 +136,7 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
     # --- closure at every node: both rollers (the right is node k + N/2) ---------
     rows = CamRows(opti, c, X, K)
     rows.closure(alpha.reshape(1, -1), p)
-    arm = rows.arm
+
 
     # --- the profile: convex, smallest radius of curvature, inside the envelope ----
     roc = problem.manufacturing.min_radius_of_curvature
@@ -160,7 +160,10 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
 
     d_stroke = g(k_max) - g(k_min)
     sigma_stroke = part_sigma(d_stroke, 0 * d_stroke, s, "independent")  # one wing: its own part, and the bearing
-    w_mid = 0.5 * (arm[i_hi] + arm[i_lo])
+    def arm_at(i):  # the lever arm at node i, off the mapped closure (whose rows are differentiated by pair)
+        return node_function("left", K)(X[:, i], float(alpha[i]), c, p)[1]
+
+    w_mid = 0.5 * (arm_at(i_hi) + arm_at(i_lo))
     sigma_peak = 1e3 * w_mid * part_sigma(g(i_hi) - g(i_lo), g(i_hi + half) - g(i_lo + half), s, tol.parts)
 
     # --- each wing's stroke in the band, backed off ----------------------------------
@@ -204,6 +207,7 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
     z = opti.variable(init=float(np.max(np.abs(1e3 * warm.r1 * (pair0 - 0.5 * (pair0.max() + pair0.min()))))),
                       scale=100.0, lower=0.0)
     rows.epigraph(z, err)
+    rows.by_pairs(offset, z)
     smooth = rows.smoothness()
     how = problem.tolerances.assembly
     swing = 1e3 * w_mid * np.radians(how.precision_deg) if how.precision_deg > 0 else 0  # phase error's lever

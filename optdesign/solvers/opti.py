@@ -155,10 +155,12 @@ class Opti(ca.Opti):
         log as the current run options say, unless ``verbose`` is given).
         ``expand``: True, the graph is made SX and differentiated there; False,
         the MX graph and its derivatives are evaluated as MX; DERIVATIVES, the
-        derivatives are taken on the MX graph, then each made SX."""
+        derivatives are taken on the MX graph, then each made SX. Declared
+        blocks (``block``) give their rows' derivatives under True and
+        DERIVATIVES alike, the other rows' made SX."""
         opts = ipopt_options(max_iter=max_iter, tol=tol, expand=expand is True, verbose=verbose,
                              **{**self.preferred, **ipopt})
-        if expand == DERIVATIVES:
+        if expand == DERIVATIVES or (expand and self.blocks):  # declared blocks: their derivatives, the rest SX
             opts.update(self._expanded_derivatives())
         if self._configured != opts:  # re-solves from new starts reuse the solver
             self.solver("ipopt", opts)

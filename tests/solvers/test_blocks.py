@@ -1,12 +1,16 @@
 """Derivatives by block (solvers.blocks) equal the whole graph's: the cam
-NLP's Jacobian and Lagrangian Hessian, same sparsity and the same numbers, at
-a random point, for node pairs (stroke held) and single nodes (a waveform)."""
+NLP's and the co-design NLP's Jacobian and Lagrangian Hessian, same sparsity
+and the same numbers, at a random point, for node pairs (stroke held) and
+single nodes (a waveform)."""
 
 import casadi as ca
 import numpy as np
 import pytest
 
 from optdesign.cam.transcription import Transcription
+from optdesign.codesign.nlp import build
+from optdesign.design.candidates import baseline_design
+from optdesign.geometry.support import FourierSupport
 
 
 def whole_graph(opti):
@@ -18,16 +22,27 @@ def whole_graph(opti):
     return grad, jac, hess
 
 
-@pytest.mark.parametrize("bottom", [8, None])
-def test_block_derivatives_are_the_whole_graphs(bottom):
-    opti = Transcription(16, 3, bottom).opti
+def assert_blocked_is_whole(opti, x, p, rng):
     blocked = opti._expanded_derivatives()
     grad, jac, hess = whole_graph(opti)
-    rng = np.random.default_rng(1)
-    x, p = rng.normal(size=opti.x.numel()), rng.uniform(0.5, 1.5, size=opti.p.numel())
     lam = rng.normal(size=opti.g.numel())
     for mine, ref in [(blocked["hess_lag"](x, p, 0.7, lam), hess(x, p, 0.7, lam)),
                       (blocked["jac_g"](x, p)[1], jac(x, p)[1]), (blocked["jac_g"](x, p)[0], jac(x, p)[0]),
                       (blocked["grad_f"](x, p)[1], grad(x, p)[1])]:
         assert mine.sparsity() == ref.sparsity()
         assert np.allclose(np.asarray(mine.nonzeros()), np.asarray(ref.nonzeros()), rtol=1e-12, atol=1e-9)
+
+
+@pytest.mark.parametrize("bottom", [8, None])
+def test_the_cam_nlps_block_derivatives_are_the_whole_graphs(bottom):
+    opti = Transcription(16, 3, bottom).opti
+    rng = np.random.default_rng(1)
+    assert_blocked_is_whole(opti, rng.normal(size=opti.x.numel()), rng.uniform(0.5, 1.5, size=opti.p.numel()), rng)
+
+
+def test_the_codesign_nlps_block_derivatives_are_the_whole_graphs(ye2023):
+    design = baseline_design(ye2023)
+    opti = build(ye2023, design, FourierSupport.circle(design.r1, order=3), nodes=16).opti
+    rng = np.random.default_rng(2)
+    start = np.asarray(opti.debug.value(opti.x, opti.initial()), float).ravel()
+    assert_blocked_is_whole(opti, start * (1 + 1e-3 * rng.normal(size=start.size)), [], rng)
