@@ -4,6 +4,7 @@ committed bytes of results/ye2023/design.json (baseline and optimum)."""
 
 import json
 
+from optdesign import precision
 from optdesign.design.candidates import baseline_design
 from optdesign.design.optimize import assess
 from optdesign.design.search import search
@@ -13,7 +14,8 @@ from tests.conftest import PROBLEMS, ROOT
 
 
 def _text(x) -> str:
-    return json.dumps(x, indent=2, default=float)
+    """As design.json writes it: each figure at its stated precision (optdesign/precision.py)."""
+    return json.dumps(precision.tree(x), indent=2, default=float)
 
 
 def test_kinematic_gives_the_committed_bytes():
