@@ -72,8 +72,9 @@ def test_cam_method_march_exports_and_says_so(small, capsys):
     assert s["method"] == "march" and s["certificate"]["convex"] and s["certificate"]["meets_min_radius"]
     m = s["march"]
     assert m["exportable"] is True and m["why_not"] is None
-    # the march holds no stroke: measured -13.3 deg at Table 2 (360 steps; 90 here)
-    assert m["holds_the_stroke"] is False and m["stroke_change_deg"] < -5
+    # the march holds no stroke: -0.89 deg here (90 steps) with its string cut to wrap at most
+    # cam.max_wrap_turns = 1; -13.25 deg at 3 turns, where its best length winds more (issue 26)
+    assert m["holds_the_stroke"] is False and m["stroke_change_deg"] < -0.5
     for name in ("profile.csv", "profile.dxf", "profile.svg", "cam.pdf"):
         assert (out / name).stat().st_size > 0
     assert f"the march does NOT hold the stroke: {m['stroke_change_deg']:+.2f} deg" in capsys.readouterr().out

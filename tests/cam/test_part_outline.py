@@ -93,7 +93,7 @@ def test_certificate_and_smallest_radius_judge_the_part(exported):
     phi = np.linspace(0, 2 * np.pi, 20000, endpoint=False)
     k = np.arange(len(a))[:, None]
     roc_pitch = ((1 - k**2) * (np.asarray(a)[:, None] * np.cos(k * phi) + np.asarray(b)[:, None] * np.sin(k * phi))).sum(0)
-    assert summary["min_radius_of_curvature_mm"] == pytest.approx(roc_pitch.min() - T / 2, abs=1e-9)
+    assert summary["min_radius_of_curvature_mm"] == pytest.approx(roc_pitch.min() - T / 2, abs=5e-7)  # written at 1e-6 mm (precision.py)
     assert summary["min_radius_of_curvature_mm"] >= 0.3 * (1 - 1e-3)  # manufacturing's, on the part
     assert summary["certificate"]["convex"] and summary["string_diameter_mm"] == T
 
