@@ -21,10 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-from optdesign.codesign import codesign
 from optdesign.design.yield_ import cam_monte_carlo
 from optdesign.geometry.support import FourierSupport
 from optdesign.model import PARAMS, Design
+from optdesign.pipeline import Study
 from optdesign.problem import load_problem
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -59,7 +59,8 @@ def cam_mc_speed():
 def one(name, reference):
     pr = load_problem(ROOT / "problems" / f"{name}.yaml")
     t, cpu = time.perf_counter(), time.process_time()
-    r = codesign(pr, robust_geometry(name))
+    known = robust_geometry(name)
+    r = Study(pr, designs={"robust": known} if known else None).codesign()
     dt, cpu = time.perf_counter() - t, time.process_time() - cpu
     c, s = r.codesign, r.sequential
     print(f"{name}: NLP {r.nlp['exit_status']} in {r.nlp['iterations']} iterations, {r.nlp['time_s']:.1f} s; "

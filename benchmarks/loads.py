@@ -42,7 +42,7 @@ def main():
               f"{100 * j.tension_error:.2g} % of peak (target 1 %); energy balance "
               f"{abs(j.work - j.dissipated - j.energy_change) / abs(j.work):.1e} relative")
     freqs = np.linspace(5.0, 24.0, 20)
-    rs, ts = timed(lambda: sweep_frequency(problem, design_of(problem), freqs))
+    rs, ts = timed(lambda: sweep_frequency(problem, CircleRoller(design_of(problem)), freqs))
     print(f"  20-point frequency sweep 5-24 Hz (warm-started, each point judged; refined where the judge "
           f"disagrees): {ts:.2f} s; {sum(r.judged_ok for r in rs)}/20 within the judge's limits")
     for r in rs:

@@ -44,9 +44,13 @@ print(f"stroke {np.degrees(k.stroke_left):.2f} deg, peak stuck/slack {1e3 * k.st
 
 # %% [markdown]
 # ## The design search (multi-start IPOPT, judged by the exact model)
+#
+# A Study makes each result once and keeps it: the cam and the loads below
+# reuse the optimum found here.
 
 # %%
-o = od.optimize(problem)
+study = od.Study(problem)
+o = study.outcome
 best = o.optimum.figures()
 print(o.result.message)
 print(f"optimum {o.optimum.design}: stroke {best['stroke_deg']:.2f} deg, "
@@ -56,7 +60,7 @@ print(f"optimum {o.optimum.design}: stroke {best['stroke_deg']:.2f} deg, "
 # ## A cam for the optimum (transcription NLP, judged by the forward simulator)
 
 # %%
-cam = od.synthesise_cam(problem, "optimum", o)
+cam = study.cam("optimum")  # refused (SolveFailed) when the judged stroke misses its tolerance
 peak = {name: 1e3 * getattr(cam.outcome, name).stuck_slack_peak for name in ("circle", "march", "transcription")}
 print({name: round(v, 1) for name, v in peak.items()}, "um")
 

@@ -6,10 +6,11 @@ The public API, for notebooks and scripts (each name loads on first use, so
     import optdesign as od
     problem = od.with_settings(od.load_problem("problems/ye2023.yaml"), solver={"starts": 2})
     k = od.simulate(problem)                  # kinematics of the baseline
-    o = od.optimize(problem)                  # design search, judged by the exact model
-    cam = od.synthesise_cam(problem, "optimum", o)
-    loads = od.loads(problem, "optimum", "circle", o)   # tension, torque and current over a turn
-    study = od.yield_of(problem, "optimum", upstream=o)  # Monte Carlo yield under the tolerances
+    study = od.Study(problem)                 # each result below made once, then kept
+    o = study.outcome                         # design search, judged by the exact model
+    cam = study.cam("optimum")                # the cam stage, with its stroke verdict
+    loads = study.loads("optimum", "cam")     # tension, torque and current over a turn, on that cam
+    y = study.yields("optimum")               # Monte Carlo yield under the tolerances
     with od.using(od.Options(verbose=True)):  # solver logs for the block
         od.optimize(problem)
     fig = od.plot_kinematics(k)               # a matplotlib Figure
@@ -28,6 +29,7 @@ _EXPORTS = {
     "Kinematics": "optdesign.model",
     "simulate": "optdesign.pipeline",
     "sweep": "optdesign.pipeline",
+    "Study": "optdesign.pipeline",
     "optimize": "optdesign.pipeline",
     "design_search": "optdesign.pipeline",
     "synthesise_cam": "optdesign.pipeline",

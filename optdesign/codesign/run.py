@@ -3,16 +3,14 @@ the one robust NLP warm-started from it, and the article's route, each judged
 by the cam Monte Carlo (forward simulator, independent parts)."""
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .. import precision
-from ..cam.run import axle_min, cam_spec, least_axis_distance
-from ..cam.simulate import best_length, max_wrap_of, simulate_cam
-from ..cam.transcription import synthesise
-from ..design.optimize import design_search
-from ..design.robust import robust_search
+from ..cam.run import axle_min, least_axis_distance
+from ..cam.simulate import max_wrap_of, simulate_cam
 from ..design.yield_ import CamYield, cam_monte_carlo
 from ..errors import SolveFailed, UserError
 from ..geometry.support import FourierSupport
@@ -89,42 +87,24 @@ def wound(problem: Problem, profile: FourierSupport, k) -> dict:
 NLP_MAX_ITER = 800
 
 
-def cam_for(problem: Problem, design: Design) -> tuple[Design, FourierSupport]:
-    """The cam stage's transcription for ``design`` (its best assembly as L),
-    at cam.nodes: the sequential and the article route share the NLP (one
-    shape), so the second costs its solve, not its derivatives (3 s at 180
-    nodes on nano-hummingbird, more than the 360-node solve)."""
-    spec = cam_spec(problem, design, problem.cam.nodes)
-    sol = synthesise(design, spec, max_iter=problem.solver.max_iter * 5)
-    if not sol.success:
-        raise SolveFailed(f"{problem.name}: the cam transcription did not converge (IPOPT {sol.exit_status})")
-    return design.with_(L=best_length(sol.profile, design, 2 * np.pi * problem.cam.max_wrap_turns)), sol.profile
-
-
 def better(a: Route, b: Route) -> bool:
     """a is at least as good as b as the Monte Carlo judges: a yield not
     lower (within one build) and a p95 stuck/slack not larger (beyond precision.TIE)."""
     return a.mc.value >= b.mc.value - 0.5 / a.mc.samples and not precision.beats(b.p95(), a.p95())
 
 
-def codesign(problem: Problem, robust_design: Design | None = None, samples: int | None = None,
-             article: bool | tuple = True, sequential: tuple | None = None) -> CodesignResult:
-    """The robust co-design of geometry and cam (issue 13 item 5).
-    ``robust_design``: the robust geometry the sequential route starts from
-    (default: found here, by the design search and the robust search);
-    ``sequential``: (design with its cam's best L, profile) when its cam is
-    already made (else the cam stage's transcription is run here);
-    ``article``: also judge Table 2 with its cam; a (design with its cam's
-    best L, profile) pair when run-all's cam stage made that cam (cam-baseline)."""
+def codesign(problem: Problem, cam: Callable[[str], tuple], samples: int | None = None,
+             article: bool = True) -> CodesignResult:
+    """The robust co-design of geometry and cam (issue 13 item 5). ``cam(which)``:
+    (design with its cam's best L, profile) of the cam stage's cam of the
+    robust design (the sequential route, "robust") and of the baseline (the
+    article's route, "baseline", when ``article``); a Study's ``made_cam``."""
     refuse_unmodelled(problem)
     t0 = time.perf_counter()
     n = samples or problem.robust.samples
-    if robust_design is None and sequential is None:
-        robust_design = _robust_geometry(problem)
-    t1 = time.perf_counter()
     # the sequential route is the cam stage's own cam (at cam.nodes): the reference the co-design is judged against
-    seq_design, seq_profile = (sequential if sequential is not None
-                               else cam_for(problem, robust_design))
+    seq_design, seq_profile = cam("robust")
+    t1 = time.perf_counter()
     sequential = _judged_route(problem, "sequential", seq_design, seq_profile, n)
     t2 = time.perf_counter()
 
@@ -154,12 +134,12 @@ def codesign(problem: Problem, robust_design: Design | None = None, samples: int
     art, art_failed = None, None
     if article:
         try:
-            ad, ap = article if isinstance(article, tuple) else cam_for(problem, Design(**problem.design.model_dump()))
+            ad, ap = cam("baseline")
             art = _judged_route(problem, "article", ad, ap, n)
         except (SolveFailed, ValueError) as exc:  # the other routes stand; the record says why this one is missing
             art_failed = str(exc)
     t5 = time.perf_counter()
-    timings = {"robust_geometry_s": t1 - t0, "sequential_s": t2 - t1, "nlp_s": t3 - t2, "judge_s": t4 - t3,
+    timings = {"robust_cam_s": t1 - t0, "sequential_s": t2 - t1, "nlp_s": t3 - t2, "judge_s": t4 - t3,
                "article_s": t5 - t4, "total_s": t5 - t0}
     return CodesignResult(problem, route, sequential, art, info, fell_back, two_bodies=False, timings=timings,
                           article_failed=art_failed)
@@ -193,13 +173,3 @@ def _solve_nlp(problem: Problem, warm: Design, profile: FourierSupport, samples=
         if not codesign_nlp.profile_holds(problem, prof, g):
             return _solve_nlp(problem, warm, profile, codesign_nlp.FINE_SAMPLES)
     return nl, sol, prof
-
-
-def _robust_geometry(problem: Problem) -> Design:
-    result = design_search(problem)
-    if not result.success:
-        raise SolveFailed(f"{problem.name}: no optimum: {result.message}")
-    found = robust_search(problem, result.design)
-    if not found.success:
-        raise SolveFailed(f"{problem.name}: no robust design: {found.message}")
-    return found.point.design

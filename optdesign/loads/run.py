@@ -42,25 +42,15 @@ RESONANCE_BAND = 0.15  # a crank harmonic within 15 % of the mode is near resona
 HARMONICS = 4  # the crank harmonics that count
 
 
-def make_roller(problem: Problem, design: Design, kind: str, cam_outcome=None):
-    """The circle, or the transcription cam that `optdesign cam` designs for
-    ``design`` (``cam_outcome``: the cam stage's run_cam result, if at hand)."""
+def make_roller(design: Design, kind: str, cam_outcome=None):
+    """The circle, or the cam stage's transcription cam at its best assembly
+    (``cam_outcome``: its run_cam result, made by a pipeline Study, with the stroke verdict)."""
     if kind == "circle":
         return CircleRoller(design)
     if kind != "cam":
         raise UserError(f"--roller {kind!r}: use circle or cam")
-    if cam_outcome is not None:
-        o = cam_outcome
-        return CamRoller(o.solution.profile, o.design, o.transcription.L)
-    # The cam stage's transcription and its best assembly, without its march.
-    from ..cam.run import cam_spec
-    from ..cam.simulate import best_length
-    from ..cam.transcription import synthesise
-
-    sol = synthesise(design, cam_spec(problem, design), max_iter=problem.solver.max_iter * 5)
-    if not sol.success:
-        raise SolveFailed(f"{problem.name}: the cam transcription did not converge (IPOPT {sol.exit_status})")
-    return CamRoller(sol.profile, sol.design, best_length(sol.profile, sol.design))
+    o = cam_outcome
+    return CamRoller(o.solution.profile, o.design, o.transcription.L)
 
 
 @dataclass
@@ -317,21 +307,19 @@ def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", no
     return LoadsResult(problem, which, roller, model, p, j)
 
 
-def loads(problem: Problem, design: Design, which="baseline", roller="circle", frequency=None,
-          voltage=None, cam_outcome=None) -> LoadsResult:
+def loads(problem: Problem, roller, which="baseline", frequency=None, voltage=None) -> LoadsResult:
+    """One operating point on ``roller`` (make_roller's)."""
     if frequency is not None and voltage is not None:
         raise UserError("--frequency and --voltage: give one")
     drive = "frequency" if frequency is not None else ("voltage" if voltage is not None else None)
     m = load_model(problem, drive, frequency, voltage)
-    rol = make_roller(problem, design, roller, cam_outcome)
-    return solve_loads(problem, rol, m, which)
+    return solve_loads(problem, roller, m, which)
 
 
-def sweep_frequency(problem: Problem, design: Design, freqs, which="baseline", roller="circle") -> list[LoadsResult]:
+def sweep_frequency(problem: Problem, rol, freqs, which="baseline") -> list[LoadsResult]:
     """One periodic solution per frequency, each warm-started from the last.
     Every point is kept: one whose judge still disagrees after refinement has
     ``judged_ok`` false (the writer marks it; the command then exits 3)."""
-    rol = make_roller(problem, design, roller)
     out, x0, prev = [], None, None
     for f in options.progress(list(freqs), f"{problem.name}: loads"):
         m = load_model(problem, "frequency", float(f))

@@ -2,10 +2,9 @@
 problem's folder, which is committed as ONE unit: all of it is new, or none of
 it (a failure commits only failure.json over the old set).
 
-A step is ``Step(name, function, writes)``: function(run) runs its stage
-(reading upstream results from ``run.results``, e.g. ``run.results["optimize"]``,
-when that step ran in the same pass), stores its result in ``run.results[name]``,
-writes into ``run.out`` (``run.out.sub("folder")`` for a subfolder) and returns
+A step is ``Step(name, function, writes)``: function(run) takes its stage's
+result from ``run.study`` (the problem's Study: what an earlier step made is
+kept there, so nothing is made twice), writes into ``run.out`` (``run.out.sub("folder")`` for a subfolder) and returns
 its message line(s); ``writes`` are the top-level names it writes. Adding a
 stage to run-all is one line in ``STEPS``. What the steps that run do not
 write stays as it was: other commands' subfolders, and the files of steps left
@@ -21,7 +20,7 @@ import os
 import signal
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from .. import options, output
@@ -30,7 +29,7 @@ from ..model import GeometryError
 from ..output import OutputDir, keep_matching
 from ..problem import Problem, load_problem
 from .outputs import INSIDE, MARKERS, UNITS, WRITES, Writes
-from .stages import codesign, loads, made_cam, optimize, synthesise_cam
+from .study import Study
 
 
 @dataclass
@@ -39,7 +38,7 @@ class Run:
 
     problem: Problem
     out: OutputDir  # the problem's folder, committed as one unit
-    results: dict = field(default_factory=dict)  # step name -> its result
+    study: Study  # the problem's results, each made once
 
 
 @dataclass(frozen=True)
@@ -52,47 +51,31 @@ class Step:
 def optimize_step(run: Run) -> str:
     from ..report.stages import write_optimize
 
-    o = optimize(run.problem)
-    run.results["optimize"] = o
-    return write_optimize(run.out, o)
+    return write_optimize(run.out, run.study.outcome)
 
 
 def cam_step(run: Run) -> str:
     from ..report.stages import write_cam_result
 
-    lines = []
-    for which in run.problem.cam.designs:
-        r = synthesise_cam(run.problem, which, run.results.get("optimize"))
-        run.results[f"cam-{which}"] = r
-        lines.append(write_cam_result(run.out.sub(f"cam-{which}"), r))
-    return "\n".join(lines)
+    return "\n".join(write_cam_result(run.out.sub(f"cam-{which}"), run.study.cam(which))
+                     for which in run.problem.cam.designs)
 
 
 def loads_step(run: Run) -> str:
-    """Loads at the problem's operating point: baseline and optimum, circle and cam."""
+    """Loads at the problem's operating point: baseline and optimum, circle and cam (the cam step's cam)."""
     from ..report.stages import write_loads_result
 
-    lines = []
-    for which in ("baseline", "optimum"):
-        for roller in ("circle", "cam"):
-            cam = run.results.get(f"cam-{which}")
-            r = loads(run.problem, which, roller, run.results.get("optimize"),
-                      cam_outcome=cam.outcome if cam and roller == "cam" else None)
-            lines.append(write_loads_result(run.out.sub(f"loads-{which}-{roller}"), r))
-    return "\n".join(lines)
+    return "\n".join(write_loads_result(run.out.sub(f"loads-{which}-{roller}"), run.study.loads(which, roller))
+                     for which in ("baseline", "optimum") for roller in ("circle", "cam"))
 
 
 def codesign_step(run: Run) -> str:
-    """The robust co-design (issue 13) into codesign/: from the optimize
-    step's robust design, and with the cams the cam step made (the robust
-    design's, the baseline's for the article's route), so nothing is searched twice."""
+    """The robust co-design (issue 13) into codesign/: from the study's robust
+    design and the cams of the robust design and of the baseline (the cam
+    step's, when it made them), so nothing is searched twice."""
     from ..report.stages import write_codesign_result
 
-    made = made_cam(run.results.get("cam-robust"))
-    article = made_cam(run.results.get("cam-baseline")) or True
-    r = codesign(run.problem, sequential=made, article=article, upstream=run.results.get("optimize"))
-    run.results["codesign"] = r
-    return write_codesign_result(run.out.sub("codesign"), r)
+    return write_codesign_result(run.out.sub("codesign"), run.study.codesign())
 
 
 STEPS = [
@@ -102,7 +85,6 @@ STEPS = [
     # after loads: it needs only optimize's robust design and cam's cams, and nothing reads it
     Step("codesign", codesign_step, ("codesign",)),
 ]
-RUN_ALL = STEPS  # the name before the split
 STAGE_NAMES = tuple(s.name for s in STEPS)
 # run-all's row of the ownership table: whatever its steps write.
 WRITES["run-all"] = Writes("", tuple(dict.fromkeys(w for s in STEPS for w in s.writes)))
@@ -135,7 +117,7 @@ def run_problem(path, results_root, steps=None) -> list[str]:
     lines = []
     with OutputDir(Path(results_root) / problem.name, keep=_keep(steps), owns=WRITES["run-all"].files,
                    ours=MARKERS, inside=INSIDE) as out:
-        run = Run(problem, out)
+        run = Run(problem, out, Study(problem))
         for step in steps:
             try:
                 lines.append(step.run(run))

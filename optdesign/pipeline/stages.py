@@ -8,34 +8,14 @@ Logs and progress bars follow ``optdesign.options`` (set once, by the CLI or
 a notebook's ``with using(Options(verbose=True)):``), not arguments.
 """
 
-import numbers
-from dataclasses import dataclass
-
 from .. import limits
-from ..design.optimize import Outcome
 from ..design.optimize import design_search as design_search  # the design search and optimize stages, as they are
 from ..design.optimize import optimize as optimize
-from ..errors import SolveFailed, UserError
-from ..model import JUDGE_POINTS, Design, Kinematics
+from ..model import Design, Kinematics
 from ..model.kinematics import DEFAULT_SIMULATE_POINTS
 from ..model.sweep import DEFAULT_SWEEP_POINTS
 from ..problem import Problem, design_of
-
-
-def checked(problem, **sizes):
-    """The API checks its arguments as the CLI does, by the same limits (issue 27 item 11):
-    ``problem`` a Problem, each size (name=(value, Limit)) an integer within its limit, or None."""
-    if not isinstance(problem, Problem):
-        raise UserError(f"problem: expected a Problem (optdesign.load_problem(path)), got {type(problem).__name__}")
-    for name, (value, limit) in sizes.items():
-        if value is None:
-            continue
-        if isinstance(value, bool) or not isinstance(value, numbers.Real):
-            raise UserError(f"{name}: must be a number, got {value!r}")
-        if isinstance(limit.lower, int) and not float(value).is_integer():
-            raise UserError(f"{name}: must be an integer, got {value!r}")
-        limit.check(value, name)
-    return problem
+from .study import AnimationResult, CamResult, Study, checked
 
 
 def simulate(problem: Problem, design: Design | None = None, points: int = DEFAULT_SIMULATE_POINTS) -> Kinematics:
@@ -56,83 +36,19 @@ def sweep(problem: Problem, param: str, values, points: int = DEFAULT_SWEEP_POIN
     return sweep_design(design or design_of(problem), param, [pitch_radius(param, v, problem) for v in values], points)
 
 
-@dataclass
-class CamResult:
-    problem: Problem
-    which: str  # "baseline" or "optimum"
-    method: str  # whose profile is exported: "transcription" or "march"
-    outcome: object  # cam.run.CamOutcome
-
-    @property
-    def title(self) -> str:
-        return f"{self.problem.name} ({self.which})"
-
-
-def chosen(problem: Problem, which: str, upstream: Outcome | None = None) -> Problem:
-    """The problem a design other than the baseline belongs to: with discrete
-    choices in the bounds (lists, catalogues), the best choice's (upstream's
-    when given), so the robust search, the cam, the loads and the co-design
-    run on the chosen entry."""
-    from ..design.choices import has_choices
-    from ..design.optimize import choose
-
-    if which == "baseline" or not has_choices(problem):
-        return problem
-    if upstream is not None:
-        return upstream.problem
-    best = choose(problem).best  # one enumeration per process
-    if best.problem is None:
-        raise SolveFailed(f"{problem.name}: no optimum: every choice of the bounds is ruled out; "
-                          f"{best.choice.label} by {best.misfit[0]} by {best.misfit[1]:.4g} {best.misfit[2]}")
-    return best.problem
-
-
-def design_for(problem: Problem, which: str, upstream: Outcome | None = None) -> Design:
-    """The baseline, the nominal optimum, or the robust design (from
-    ``upstream`` when given); a search that fails raises SolveFailed."""
-    from ..design.robust import robust_search
-
-    problem = chosen(problem, which, upstream)
-    if which == "baseline":
-        return design_of(problem)
-    if which not in ("optimum", "robust"):
-        raise UserError(f"--design {which!r}: use baseline, optimum or robust")
-    result = upstream.result if upstream is not None else design_search(problem)
-    if not result.success:
-        raise SolveFailed(f"{problem.name}: no optimum: {result.message}")
-    if which == "optimum":
-        return result.design
-    found = upstream.robust.search if upstream is not None else robust_search(problem, result.design)
-    if not found.success:
-        raise SolveFailed(f"{problem.name}: no robust design: {found.message}")
-    return found.point.design
-
-
-def yield_of(problem: Problem, which: str = "optimum", samples: int | None = None, upstream: Outcome | None = None):
-    """The yield stage: Monte Carlo of the ``which`` design under the
+def yield_of(problem: Problem, which: str = "optimum", samples: int | None = None):
+    """The yield stage (Study.yields): Monte Carlo of the ``which`` design under the
     problem's tolerances, with first-order variance shares (design.yield_.YieldStudy)."""
-    from ..design.yield_ import yield_study
-
-    checked(problem, samples=(samples, limits.YIELD_SAMPLES))
-    problem = chosen(problem, which, upstream)
-    design = design_for(problem, which, upstream)
-    return yield_study(problem, design, which, samples)
+    return Study(problem).yields(which, samples)
 
 
-def synthesise_cam(problem: Problem, which: str = "baseline", upstream: Outcome | None = None, *,
-                   method: str = "transcription", nodes: int | None = None, point_bearing: bool = False,
-                   waveform=None, waveform_tolerance: float | None = None) -> CamResult:
-    """The cam stage: transcription and march for the ``which`` design, each
-    judged by the forward simulator. ``waveform``: (alpha, flap) [rad], as
-    cam.waveform.load_waveform reads it; ``waveform_tolerance`` [deg] overrides
-    cam.waveform_tolerance_deg (the verdict: ``result.outcome.check_waveform``)."""
-    from ..cam.run import cam_spec, run_cam
-
-    checked(problem, nodes=(nodes, limits.CAM_NODES))
-    problem = chosen(problem, which, upstream)
-    design = design_for(problem, which, upstream)
-    spec = cam_spec(problem, design, nodes, point_bearing, waveform)
-    return CamResult(problem, which, method, run_cam(problem, design, spec, waveform_tolerance))
+def synthesise_cam(problem: Problem, which: str = "baseline", *, method: str = "transcription",
+                   nodes: int | None = None, point_bearing: bool = False, waveform=None,
+                   waveform_tolerance: float | None = None) -> CamResult:
+    """The cam stage (Study.cam): transcription and march for the ``which``
+    design, each judged by the forward simulator, with the stroke verdict."""
+    return Study(problem).cam(which, method=method, nodes=nodes, point_bearing=point_bearing, waveform=waveform,
+                              waveform_tolerance=waveform_tolerance)
 
 
 def with_settings(problem: Problem, **sections) -> Problem:
@@ -164,66 +80,19 @@ def plot_kinematics(k: Kinematics, title: str = ""):
     return figures[0]
 
 
-def loads(problem: Problem, which: str = "baseline", roller: str = "circle", upstream: Outcome | None = None, *,
-          frequency=None, voltage=None, sweep=None, cam_outcome=None):
-    """The loads stage (optdesign/loads/run.py): a LoadsResult, or a list of them over ``sweep`` [Hz]."""
-    from ..loads.run import loads as run_loads
-    from ..loads.run import sweep_frequency
-
-    checked(problem, frequency=(frequency, limits.LOADS_FREQUENCY), voltage=(voltage, limits.LOADS_VOLTAGE))
-    problem = chosen(problem, which, upstream)
-    design = design_for(problem, which, upstream)
-    if sweep is not None:
-        return sweep_frequency(problem, design, sweep, which, roller)
-    return run_loads(problem, design, which, roller, frequency, voltage, cam_outcome=cam_outcome)
+def loads(problem: Problem, which: str = "baseline", roller: str = "circle", *, frequency=None, voltage=None,
+          sweep=None):
+    """The loads stage (Study.loads): a LoadsResult, or a list of them over ``sweep`` [Hz]."""
+    return Study(problem).loads(which, roller, frequency=frequency, voltage=voltage, sweep=sweep)
 
 
-@dataclass
-class AnimationResult:
-    problem: Problem
-    which: str
-    roller: str
-    frames: object  # report.animate.MechanismFrames
-
-    @property
-    def title(self) -> str:
-        return f"{self.problem.name} ({self.which})"
+def animate(problem: Problem, which: str = "baseline", roller: str = "circle") -> AnimationResult:
+    """The animate stage (Study.animation): the frames of mechanism.gif
+    (the writer is report.stages.write_animation_result)."""
+    return Study(problem).animation(which, roller)
 
 
-def animate(problem: Problem, which: str = "baseline", roller: str = "circle",
-            upstream: Outcome | None = None) -> AnimationResult:
-    """The animate stage: the frames of mechanism.gif (the writer is report.stages.write_animation_result)."""
-    from ..report.animate import animation_frames
-
-    checked(problem)
-    problem = chosen(problem, which, upstream)
-    design = design_for(problem, which, upstream)
-    return AnimationResult(problem, which, roller, animation_frames(problem, design, roller))
-
-
-def codesign(problem: Problem, robust_design: Design | None = None, samples: int | None = None,
-             article: bool | tuple = True, sequential: tuple | None = None, upstream: Outcome | None = None):
-    """The co-design stage (issue 13): optdesign.codesign.codesign, a
-    CodesignResult (the writer is report.stages.write_codesign_result).
-    ``upstream``: an optimize Outcome whose robust design starts the
-    sequential route (instead of searching it again); ``sequential``, and
-    ``article`` in place of True: (design with its cam's best L, profile) when
-    that cam is already made (run-all's cam step), so no cam is made twice."""
-    from ..codesign import codesign as run_codesign
-
-    checked(problem, samples=(samples, limits.CODESIGN_SAMPLES))  # before its cam is made
-    problem = chosen(problem, "robust", upstream)  # the article's route keeps the baseline's design
-    if article is True:  # the article's route starts from the problem's design: refused as every command refuses it
-        simulate(problem, points=JUDGE_POINTS)
-    if robust_design is None and sequential is None and upstream is not None:
-        robust_design = design_for(problem, "robust", upstream)
-    return run_codesign(problem, robust_design=robust_design, samples=samples, article=article,
-                        sequential=sequential)
-
-
-def made_cam(cam: "CamResult | None") -> tuple | None:
-    """(design with its cam's best L, profile) of a cam stage's result, as codesign takes it."""
-    if cam is None:
-        return None
-    o = cam.outcome
-    return o.design.with_(L=o.transcription.L), o.solution.profile
+def codesign(problem: Problem, samples: int | None = None):
+    """The co-design stage (Study.codesign, issue 13): a CodesignResult (the
+    writer is report.stages.write_codesign_result)."""
+    return Study(problem).codesign(samples)

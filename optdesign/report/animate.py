@@ -3,13 +3,11 @@
 Gear, bearing, both drive strings (external strand, wrap on the bearing's far
 side, crossed strand, and the part wound on the roller), both rollers (circles
 or cams) and both wings, frame by frame. Every pose comes from the closure
-code: model.closure.drive_loop for circular rollers, cam.simulate.solve_taut
-(the cam closure) for cams; nothing here re-derives a tangent. Plain Figure
+code (cam.frames: the poses a Study's animation holds); nothing here
+re-derives a tangent. Plain Figure
 objects drawn once; each frame redraws only what moves (blitting), and Pillow
 writes the GIF: the same input gives the same bytes.
 """
-
-from dataclasses import dataclass
 
 import numpy as np
 from matplotlib import cm
@@ -18,59 +16,13 @@ from matplotlib.colors import Normalize
 from matplotlib.patches import Circle
 from PIL import Image
 
-from ..cam.simulate import simulate_cam, solve_taut
-from ..geometry.support import FourierSupport
-from ..model import Design, drive_loop, simulate
+from ..cam.frames import MechanismFrames
 from ..model.closure import SIDES, roller_centre_x
 from .style import new_figure
 
-FRAMES = 72  # 5 degrees of crank per frame
 FPS = 12
 SIZE_IN, DPI = (8.0, 3.6), 80  # 640 x 288 pixels
 STRING_COLOURS = {"left": "C0", "right": "C3"}
-
-
-@dataclass(frozen=True)
-class MechanismFrames:
-    """Poses of both rollers' loops at each frame's crank angle."""
-
-    design: Design
-    profile: FourierSupport  # the roller body, roller frame (E at normal angle 0)
-    roller: str  # "circle" or "cam"
-    alpha: np.ndarray  # crank angles [rad]
-    poses: dict  # side -> [theta; psi_e; psi_c] (3 x frames) [rad]
-    flap: dict  # side -> flapping angle [rad]
-    stuck_slack: np.ndarray  # [mm], > 0 stuck
-    wing_length: float  # [mm]
-
-
-def mechanism_frames(design: Design, wing_length: float, profile: FourierSupport | None = None,
-                     frames: int = FRAMES) -> MechanismFrames:
-    """Circular rollers of radius r1 (``profile`` None), or both rollers
-    carrying ``profile``, at the best assembly the forward simulator finds."""
-    if frames % 2 or frames < 8:
-        raise ValueError(f"frames must be even and >= 8, got {frames}")
-    if profile is None:
-        k = simulate(design, frames)
-        loops = {s: drive_loop(k.alpha, s, **design.as_dict()) for s in SIDES}
-        poses = {s: np.vstack([lp.theta, lp.psi_ext, lp.psi_crossed]) for s, lp in loops.items()}
-        return MechanismFrames(design, FourierSupport.circle(design.r1), "circle", k.alpha, poses,
-                               {"left": k.flap_left, "right": k.flap_right}, k.stuck_slack, wing_length)
-    ck = simulate_cam(profile, design, frames, assemble=True)
-    poses = {s: solve_taut(profile, ck.alpha, s, design.r0, design.r3, design.d, ck.L) for s in SIDES}
-    return MechanismFrames(design, profile, "cam", ck.alpha, poses,
-                           {"left": ck.flap_left, "right": ck.flap_right}, ck.stuck_slack, wing_length)
-
-
-def animation_frames(problem, design: Design, roller: str = "circle") -> MechanismFrames:
-    """The stage: frames of ``design`` with circular rollers, or with the
-    cam the transcription makes for it (cam stage settings from ``problem``)."""
-    if roller == "circle":
-        return mechanism_frames(design, problem.wing.length)
-    from ..cam.run import cam_spec, run_cam
-
-    o = run_cam(problem, design, cam_spec(problem, design))
-    return mechanism_frames(o.design, problem.wing.length, o.solution.profile)
 
 
 def _rot(theta, x, y):

@@ -9,7 +9,6 @@ from types import SimpleNamespace
 import pytest
 import yaml
 
-import optdesign as od
 import optdesign.pipeline as pipeline
 import optdesign.report.stages as report_stages
 from optdesign.cli import main
@@ -137,65 +136,63 @@ def test_codesign_is_run_alls_last_step_and_stages_choose_it():
 
 
 def fake_cam(design, L, profile):
-    return SimpleNamespace(outcome=SimpleNamespace(design=design, transcription=SimpleNamespace(L=L),
-                                                   solution=SimpleNamespace(profile=profile)))
+    return SimpleNamespace(design=design, transcription=SimpleNamespace(L=L), solution=SimpleNamespace(profile=profile))
+
+
+ROBUST = Design(r0=1.6, r1=1.2, r3=1.9, d=10.15, L=34.7)
 
 
 def stub_run_all(monkeypatch, calls):
-    """optimize, cam and codesign of run-all stubbed, recording what each step got."""
-    outcome = SimpleNamespace(name="optimize outcome")
-    monkeypatch.setattr(runall, "optimize", lambda problem: outcome)
+    """The search, the cam stage and the co-design under run-all's Study stubbed, recording what each got."""
+    import importlib
+
+    import optdesign.cam.run as cam_run
+    import optdesign.design.optimize as design_optimize
+
+    codesign_package = importlib.import_module("optdesign.codesign")  # od.codesign is the stage, not the package
+
+    outcome = SimpleNamespace(result=SimpleNamespace(success=True), problem=None,
+                              robust=SimpleNamespace(search=SimpleNamespace(success=True,
+                                                                            point=SimpleNamespace(design=ROBUST))))
+    monkeypatch.setattr(design_optimize, "optimize", lambda problem, result=None: calls.append("optimize") or outcome)
     monkeypatch.setattr(report_stages, "write_optimize", lambda out, o: out.write_json("design.json", {}) or "opt")
-    robust, base = Design(r0=1.6, r1=1.2, r3=1.9, d=10.15, L=34.7), Design(**TABLE2)
-    cams = {"robust": fake_cam(robust, 34.9, "robust profile"), "baseline": fake_cam(base, 34.8, "article profile")}
-
-    def synthesise_cam(problem, which, upstream):
-        calls.append(("cam", which, upstream))
-        return cams[which]
-
-    monkeypatch.setattr(runall, "synthesise_cam", synthesise_cam)
+    cams = {ROBUST: fake_cam(ROBUST, 34.9, "robust profile"), Design(**TABLE2): fake_cam(Design(**TABLE2), 34.8,
+                                                                                        "article profile")}
+    monkeypatch.setattr(cam_run, "cam_spec", lambda problem, design, *a: design)
+    monkeypatch.setattr(cam_run, "run_cam", lambda problem, design, spec, tol: calls.append(("cam", design))
+                        or cams[design])
     monkeypatch.setattr(report_stages, "write_cam_result", lambda out, r: out.write_json("summary.json", {}) or "cam")
-    monkeypatch.setattr(runall, "codesign", lambda problem, **kw: calls.append(("codesign", kw)) or "result")
+
+    def codesign(problem, cam, samples=None, article=True):
+        calls.append(("codesign", cam("robust"), cam("baseline")))
+        return "result"
+
+    monkeypatch.setattr(codesign_package, "codesign", codesign)
     monkeypatch.setattr(report_stages, "write_codesign_result", fake_write)
-    return outcome, robust, base
 
 
 def test_run_all_stages_optimize_codesign_runs_those_two_from_the_robust_design(tmp_path, capsys, monkeypatch):
     calls = []
-    outcome, _, _ = stub_run_all(monkeypatch, calls)
+    stub_run_all(monkeypatch, calls)
     folder = tmp_path / "problems"
     folder.mkdir()
     problem_file(folder)
     assert main(["run-all", str(folder), "--results", str(tmp_path / "r"), "--stages", "optimize,codesign"]) == 0
     assert capsys.readouterr().out.splitlines() == ["opt", f"p codesign: stubbed -> {tmp_path / 'r' / 'p' / 'codesign'}"]
-    assert calls == [("codesign", {"sequential": None, "article": True, "upstream": outcome})]  # no cam step
+    # one search; the cams of the robust design and of the baseline, made once each (by the co-design's asking)
+    assert calls == ["optimize", ("cam", ROBUST), ("cam", Design(**TABLE2)),
+                     ("codesign", (ROBUST.with_(L=34.9), "robust profile"),
+                      (Design(**TABLE2).with_(L=34.8), "article profile"))]
     assert (tmp_path / "r" / "p" / "codesign" / "codesign.json").is_file()
 
 
 def test_run_all_codesign_takes_the_cams_the_cam_step_made(tmp_path, monkeypatch):
-    """Nothing is searched twice: the robust design's cam is the sequential
+    """Nothing is made twice: the robust design's cam is the sequential
     route, the baseline's cam the article's (each with its best string length)."""
     calls = []
-    outcome, robust, base = stub_run_all(monkeypatch, calls)
+    stub_run_all(monkeypatch, calls)
     f = problem_file(tmp_path, cam={"designs": ["robust", "baseline"]})
     run_problem(f, tmp_path / "r", steps_named("optimize,cam,codesign"))
-    assert [c[:2] for c in calls[:2]] == [("cam", "robust"), ("cam", "baseline")]
-    name, kw = calls[2]
-    assert name == "codesign" and kw["upstream"] is outcome
-    assert kw["sequential"] == (robust.with_(L=34.9), "robust profile")
-    assert kw["article"] == (base.with_(L=34.8), "article profile")
-
-
-def test_the_stage_starts_from_the_upstream_robust_design(ye2023, monkeypatch):
-    import importlib
-
-    codesign_module = importlib.import_module("optdesign.codesign")  # od.codesign is the stage, not the package
-    seen = {}
-    monkeypatch.setattr(codesign_module, "codesign", lambda problem, **kw: seen.update(kw) or "result")
-    robust = Design(r0=1.6, r1=1.2, r3=1.9, d=10.15, L=34.7)
-    upstream = SimpleNamespace(result=SimpleNamespace(success=True, design=None),
-                               robust=SimpleNamespace(search=SimpleNamespace(success=True,
-                                                                             point=SimpleNamespace(design=robust))))
-    assert od.codesign is pipeline.stages.codesign
-    assert od.codesign(ye2023, samples=300, upstream=upstream) == "result"
-    assert seen == {"robust_design": robust, "samples": 300, "article": True, "sequential": None}
+    assert calls == ["optimize", ("cam", ROBUST), ("cam", Design(**TABLE2)),
+                     ("codesign", (ROBUST.with_(L=34.9), "robust profile"),
+                      (Design(**TABLE2).with_(L=34.8), "article profile"))]

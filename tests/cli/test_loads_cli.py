@@ -78,7 +78,7 @@ def test_a_bad_output_path_is_refused_before_any_work(tmp_path, capsys, monkeypa
         raise AssertionError("work began before the output path was checked")
 
     monkeypatch.setattr(pipeline, "loads", no_work)
-    monkeypatch.setattr(pipeline, "design_for", no_work)
+    monkeypatch.setattr(pipeline.Study, "design", no_work)
     afile = tmp_path / "afile"
     afile.write_text("x")
     assert main([command, str(YE), "-o", str(afile)]) == 2
@@ -106,3 +106,44 @@ def test_a_sweep_point_beyond_the_judge_is_written_marked_and_exits_3(tmp_path, 
     f = json.loads((out / "failure.json").read_text())
     assert f["frequencies_hz"] == [9.0] and "9 Hz" in f["message"]
     assert (out / "sweep.pdf").read_bytes()[:5] == b"%PDF-"
+
+
+@pytest.mark.slow  # two cam syntheses in real commands; the quick tier: the next test
+def test_loads_on_the_cam_refuses_the_cam_that_cam_refuses(tmp_path, capsys):
+    """One cam for every caller (issue 25): a cam whose judged stroke misses
+    cam.stroke_tolerance_deg (16 nodes, 0.02 deg: the judge sees 0.108 deg
+    beyond it) is exit 3 for `cam`, and for `loads --roller cam` too, with the
+    same verdict, before any loads are solved."""
+    p = problem_file(tmp_path, "p16", **{"cam.nodes": 16, "cam.harmonics": 3, "cam.march_steps": 90,
+                                         "cam.stroke_tolerance_deg": 0.02})
+    assert main(["cam", str(p), "--design", "baseline", "-o", str(tmp_path / "c")]) == 3
+    refused = capsys.readouterr().err
+    assert "the cam's judged stroke" in refused and "cam.stroke_tolerance_deg" in refused
+    assert main(["loads", str(p), "--design", "baseline", "--roller", "cam", "-o", str(tmp_path / "l")]) == 3
+    err = capsys.readouterr().err
+    verdict = refused.split("p16: ", 1)[1].split(" (details")[0]
+    assert verdict in err, err
+    assert json.loads((tmp_path / "l" / "failure.json").read_text())["success"] is False
+    assert not (tmp_path / "l" / "loads.csv").exists()
+
+
+def test_every_caller_of_the_cam_gets_the_cam_stages_verdict(ye2023, monkeypatch):
+    """loads, animate and codesign on a cam take the Study's cam: the cam
+    stage's run_cam, whose refusal (SolveFailed) they pass on, and which is made once."""
+    import optdesign.cam.run as cam_run
+    from optdesign.errors import SolveFailed
+    from optdesign.pipeline import Study
+
+    made = []
+
+    def refused(*a, **k):
+        made.append(1)
+        raise SolveFailed("ye2023: the cam's judged stroke misses (stubbed)")
+
+    monkeypatch.setattr(cam_run, "run_cam", refused)
+    study = Study(ye2023)
+    for call in (lambda: study.cam("baseline"), lambda: study.loads("baseline", "cam"),
+                 lambda: study.animation("baseline", "cam")):
+        with pytest.raises(SolveFailed, match="judged stroke misses"):
+            call()
+    assert len(made) == 3  # a refusal is not kept: each caller asks the cam stage itself

@@ -49,4 +49,4 @@ def test_run_all_searches_each_problem_once_and_the_cam_takes_that_optimum(run_a
 
 
 def test_run_all_steps_are_a_list_of_named_stages():
-    assert [s.name for s in pipeline.RUN_ALL] == ["optimize", "cam", "loads", "codesign"]
+    assert [s.name for s in pipeline.STEPS] == ["optimize", "cam", "loads", "codesign"]

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from optdesign.codesign import codesign
 from optdesign.design.yield_ import cam_monte_carlo
 from optdesign.model import Design
+from optdesign.pipeline import Study
 from optdesign.problem.load import load_problem
 from tests.conftest import PROBLEMS
 
@@ -18,7 +18,7 @@ def test_codesign_is_never_worse_than_its_sequential_warm_start():
     pr = load_problem(PROBLEMS / "ye2023.yaml", {})
     pr = pr.model_copy(update={"cam": pr.cam.model_copy(update={"nodes": 120, "harmonics": 4}),
                                "robust": pr.robust.model_copy(update={"nodes": 72, "samples": 500})})
-    r = codesign(pr, ROBUST, article=False)
+    r = Study(pr, designs={"robust": ROBUST}).codesign(article=False)
     # a fresh judge: other builds (seed 99) than the ones the stage chose by
     fresh = {name: cam_monte_carlo(pr, route.profile, route.design, 1000, seed=99)
              for name, route in (("codesign", r.codesign), ("sequential", r.sequential))}
@@ -57,7 +57,7 @@ def test_codesign_refuses_what_its_nlp_does_not_model_in_one_line(tol, field):
     pr = pr.model_copy(update={"tolerances": pr.tolerances.model_validate({**pr.tolerances.model_dump(by_alias=True),
                                                                             **tol})})
     with pytest.raises(UserError) as e:
-        codesign(pr, ROBUST, article=False)
+        Study(pr, designs={"robust": ROBUST}).codesign(article=False)
     assert str(e.value).startswith(field) and "\n" not in str(e.value)
 
 

@@ -95,11 +95,12 @@ def test_bad_choices_exit_2_with_one_line(tmp_path, capsys, bound, message):
 
 
 def test_every_stage_of_the_optimum_runs_on_the_chosen_entry(searched):
-    from optdesign.pipeline.stages import chosen
+    from optdesign.pipeline import Study
 
     _, problem, table = searched
-    assert chosen(problem, "baseline") is problem  # the baseline keeps the file's bearing
-    mine = chosen(problem, "optimum")  # no upstream: the stage enumerates the choices itself
+    study = Study(problem)
+    assert study.chosen("baseline") is problem  # the baseline keeps the file's bearing
+    mine = study.chosen("optimum")  # no outcome yet: the study enumerates the choices itself
     best = next(e for e in CATALOGUE if str(e["name"]) == table.best.choice.label)
     assert mine.bounds.r3.lower == mine.bounds.r3.upper == pytest.approx(best["outer_diameter"] / 2 + T / 2)
     assert mine.loads.losses.bearing_bore_radius == best["bore"] / 2

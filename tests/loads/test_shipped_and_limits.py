@@ -14,6 +14,7 @@ from optdesign.loads.params import load_model
 from optdesign.loads.periodic import judge, robust_collocation
 from optdesign.loads.rollers import CircleRoller
 from optdesign.loads.run import check_judge, make_roller, solve_loads
+from optdesign.pipeline import Study
 from optdesign.problem import design_of, load_problem, parse_problem
 
 PROBLEMS = sorted((Path(__file__).resolve().parents[2] / "problems").glob("*.yaml"))
@@ -43,7 +44,7 @@ def test_shipped_circles_only_pull(path, drive):
 @pytest.mark.parametrize("path", PROBLEMS, ids=lambda p: p.stem)
 def test_shipped_cams_only_pull(path):
     problem = load_problem(path)
-    roller = make_roller(problem, design_of(problem), "cam")
+    roller = make_roller(design_of(problem), "cam", Study(problem).cam("baseline").outcome)
     for drive in ("frequency", "voltage"):
         T, i = tensions_and_currents(roller, load_model(problem, drive), 360)
         assert min(float(t.min()) for t in T) >= 0.0

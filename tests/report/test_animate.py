@@ -4,10 +4,11 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from optdesign.cam.frames import FRAMES, mechanism_frames
 from optdesign.cli import main
 from optdesign.geometry.support import FourierSupport
 from optdesign.model import Design
-from optdesign.report.animate import DPI, FRAMES, SIZE_IN, loop_polyline, mechanism_frames, write_animation
+from optdesign.report.animate import DPI, SIZE_IN, loop_polyline, write_animation
 
 from ..conftest import PROBLEMS, TABLE2
 

@@ -70,8 +70,8 @@ def test_unreachable_yield_fails_naming_the_limiting_constraint():
     assert "limits it" in r.message and "stroke_m" in r.message and "points short" in r.message
 
 
-def test_design_for_robust_is_the_robust_search_design(ye_robust):
-    from optdesign.pipeline import design_for
+def test_a_studys_robust_design_is_the_robust_search_design(ye_robust):
+    from optdesign.pipeline import Study
 
     problem, _, _, r = ye_robust
-    assert design_for(problem, "robust") == r.point.design  # same seed, same searches
+    assert Study(problem).design("robust") == r.point.design  # same seed, same searches
