@@ -103,7 +103,8 @@ def cmd_optimize(args) -> int:
 
     problem = _load(args)
     with _results("optimize", _folder(args, problem, "optimize"), problem) as out:
-        line = write_optimize(out, pipeline.optimize(problem))
+        study = pipeline.Study(problem)
+        line = write_optimize(out, study.outcome, study.figures)
     print(line)
     return EXIT_OK
 

@@ -51,7 +51,7 @@ class Step:
 def optimize_step(run: Run) -> str:
     from ..report.stages import write_optimize
 
-    return write_optimize(run.out, run.study.outcome)
+    return write_optimize(run.out, run.study.outcome, run.study.figures)
 
 
 def cam_step(run: Run) -> str:

@@ -108,6 +108,13 @@ class Study:
 
         return self._keep("outcome", make)
 
+    def figures(self):
+        """What the optimize stage's report.pdf draws beyond the Outcome (design.figures.DesignFigures):
+        the region grids, the backed-off margins, Figure 5's region and the parts page's Monte Carlos."""
+        from ..design.figures import design_figures
+
+        return self._keep("figures", lambda: design_figures(self.outcome))
+
     def _search(self):
         """(SolveResult) the design search of the chosen problem, the outcome's when it is made."""
         from ..design.choices import has_choices

@@ -7,11 +7,12 @@ import numpy as np
 
 from .. import precision
 from ..design.choices import choice_records
+from ..design.figures import DesignFigures, robust_designs
 from ..design.optimize import Outcome
 from ..problem.pitch import part_radius
 from ..problem.schema import VARIABLES
 from .kinematics import plot_flapping, write_kinematics
-from .regions import backed_off, plot_figure5, plot_region, slice_margins, ties_d_to_span
+from .regions import plot_figure5, plot_region
 from .robust_report import robust_page, robust_record, tradeoff_columns
 from .style import crank_axis, new_figure, pdf_pages, save
 
@@ -183,16 +184,14 @@ def write_choices(out, pages, o: Outcome) -> None:
                       "Infeasible: the worst broken constraint and by how much; ruled out: before any search."))
 
 
-def write_design_outputs(out, o: Outcome) -> dict:
+def write_design_outputs(out, o: Outcome, figures: DesignFigures) -> dict:
+    """design.json, report.pdf and its parts: ``figures`` is what the pages draw beyond ``o``
+    (design.figures.design_figures(o), which a Study makes once)."""
     rec = design_record(o)
     out.write_json("design.json", rec)
     opt, base = o.optimum, o.baseline
     at, ref, name = opt.design.as_dict(), base.design.as_dict(), o.problem.name
-    regions = {
-        (x, y): slice_margins(o.problem, o.problem.objective, at, x, y) for x, y in o.problem.plots
-    }
-    rob = o.robust.search.point if o.robust is not None else None
-    extra = backed_off(o.problem, rob) if rob is not None else None
+    regions, extra = figures.regions, figures.robust
     with ExitStack() as files:  # each region page is drawn once, into report.pdf and its own file
         pages = files.enter_context(pdf_pages(out.path("report.pdf")))
         alone = {xy: files.enter_context(pdf_pages(out.path(f"region_{xy[0]}_{xy[1]}.pdf"))) for xy in regions}
@@ -201,13 +200,12 @@ def write_design_outputs(out, o: Outcome) -> dict:
         if o.choices is not None:
             write_choices(out, pages, o)
         for (x, y), region in regions.items():
-            plot_region((pages, alone[(x, y)]), region, at, ref, x, y, name, ties_d_to_span(o.problem, at, x, y), extra)
-        plot_figure5((pages, figure5), o.problem, ref, at)
+            plot_region((pages, alone[(x, y)]), region, at, ref, x, y, name, figures.tied[(x, y)], extra)
+        plot_figure5((pages, figure5), figures.figure5, ref, at)
         _kinematics_page(pages, o)
         _sensitivity_page(pages, o)
         if o.robust is not None:
-            robust_page(pages, o.problem, o.robust, 1e3 * opt.kinematics.stuck_slack_peak,
-                        1e3 * base.kinematics.stuck_slack_peak)
+            robust_page(pages, o.problem, o.robust, robust_designs(o), figures.parts)
     if o.robust is not None:
         out.write_csv("tradeoff.csv", tradeoff_columns(o.robust))
     # What `simulate` writes, for the optimum and (in baseline/) the baseline.

@@ -1,63 +1,13 @@
-"""Feasible-region plots: slices of the design space through the optimum."""
+"""Feasible-region plots: slices of the design space through the optimum
+(the grids: design.figures, made by the study; drawn here)."""
 
 import numpy as np
 from matplotlib.patches import Patch
 
-from ..design.constraints import Quantities, constraints_for, margins_on, stroke_deg
-from ..design.propagation import first_order
-from ..model.batch import stroke_and_peak
-from ..problem.schema import VARIABLES, Problem
+from ..problem.schema import VARIABLES
 from .style import new_figure, save
 
 LABEL = {"r0": "r0 [mm]", "r1": "r1 [mm]", "r3": "r3 [mm]", "d": "d [mm]"}
-
-
-def ties_d_to_span(problem: Problem, centre: dict, xname: str, yname: str) -> bool:
-    """Where the span limit binds at ``centre`` and d is not on an axis, d
-    follows it (d = D_span/2 - r1), as in the article's Figure 5; a plain
-    slice would shrink the region to the line r1 = const."""
-    at_limit = abs(2 * (centre["d"] + centre["r1"]) - problem.envelope.D_span) < 1e-6
-    return at_limit and "d" not in (xname, yname) and "r1" in (xname, yname)
-
-
-FIXED_SPAN = 0.5  # mm either side of a fixed variable's value on a region plot
-
-
-def slice_margins(problem: Problem, objective: str, centre: dict, xname: str, yname: str, n: int = 81):
-    """Grid over the bounds of (x, y), the other variables at ``centre``
-    (d tied to the span limit where ties_d_to_span says so).
-
-    Returns X, Y, stroke_deg, {constraint: margin}, peak stuck/slack [um];
-    NaN where no loop closes."""
-    b = problem.bounds
-
-    def axis(name):  # a fixed variable (equal bounds): the region round its value, +-FIXED_SPAN
-        lo, hi = getattr(b, name).lower, getattr(b, name).upper
-        return np.linspace(max(lo - FIXED_SPAN, 0.0), hi + FIXED_SPAN, n) if lo == hi else np.linspace(lo, hi, n)
-
-    X, Y = np.meshgrid(axis(xname), axis(yname))
-    v = {k: np.full(X.shape, float(centre[k])) for k in VARIABLES}
-    v[xname], v[yname] = X, Y
-    if ties_d_to_span(problem, centre, xname, yname):
-        v["d"] = problem.envelope.D_span / 2 - v["r1"]
-    closes = (v["r0"] + v["r3"] + v["r1"] < v["d"]) & (v["r0"] > 0) & (v["r1"] > 0)
-    stroke, peak = np.full(X.shape, np.nan), np.full(X.shape, np.nan)
-    P = np.array([v["r0"][closes], v["r1"][closes], v["r3"][closes], v["d"][closes]])
-    if P.size:
-        L = 2 * P[3] + 20.0  # L only shifts the angle; long enough to reach
-        exact, peak_mm = stroke_and_peak(np.vstack([P, L]), 120)
-        peak[closes] = 1e3 * peak_mm
-        stroke[closes] = stroke_deg(problem, P[0], P[1], lambda: np.degrees(exact))
-    q = Quantities(v["r0"], v["r1"], v["r3"], v["d"], problem.design.L, stroke)
-    return X, Y, stroke, margins_on(constraints_for(problem, objective), q, closes), peak
-
-
-def backed_off(problem: Problem, point) -> dict:
-    """What the region plots draw of a robust design (design.robust.Point):
-    its dimensions, and each backed-off boundary margin = k sigma_g, with
-    sigma_g from first-order propagation at the robust design."""
-    sigma = first_order(problem, point.design)["sigma"]
-    return {"design": point.design.as_dict(), "k": point.k, "offset": {n: point.k * s for n, s in sigma.items()}}
 
 
 def _band_outline(ax, X, Y, stroke, margins, ok_sizing):
@@ -139,22 +89,9 @@ def _peak_levels(peak) -> np.ndarray:
     return np.arange(np.ceil(lo / step) * step, hi, step)
 
 
-def plot_figure5(pages, problem: Problem, baseline: dict, optimum: dict | None = None, n: int = 301):
-    """The article's Figure 5: the (r1, r3) region of its simplified system,
-    Eq. 11 (stroke fixed through Eq. 14, d from the span) with Eq. 12."""
-    env, man = problem.envelope, problem.manufacturing
-    target = problem.stroke.target_deg if problem.stroke else 160.0
-    kr = (target - 0.3) / 112.5
-    r1, r3 = np.meshgrid(np.linspace(0.5, 3.0, n), np.linspace(0.5, 3.0, n))
-    d = env.D_span / 2 - r1
-    rules = {
-        f"2({kr:.3f} r1 + r3) ≤ D_width": env.D_width - 2 * (kr * r1 + r3),
-        "2 r1 ≤ D_width": env.D_width - 2 * r1,
-        f"{1 + kr:.3f} r1 + r3 < {problem.collision_margin:g} d": problem.collision_margin * d - ((1 + kr) * r1 + r3),
-        f"r1 ≥ {man.r1_min:g}": r1 - man.r1_min,
-        f"r3 ≥ {man.r3_min:g}": r3 - man.r3_min,
-    }
-    ok = np.all([m >= 0 for m in rules.values()], axis=0)
+def plot_figure5(pages, figure5, baseline: dict, optimum: dict | None = None):
+    """The article's Figure 5 (``figure5``: design.figures.figure5_region's grid)."""
+    r1, r3, rules, ok, kr, target = figure5
     fig, ax = new_figure(figsize=(8.27, 6.5))
     ax.contourf(r1, r3, ok.astype(float), levels=[0.5, 1.5], colors=["#7fc97f"])
     for i, (name, m) in enumerate(rules.items()):

@@ -3,9 +3,10 @@ parts of `optimize` (design.json's robust block, tradeoff.csv, a report page).""
 
 import numpy as np
 
+from ..design.figures import PARTS_SAMPLES
 from ..design.propagation import judged
 from ..design.robust import Robustness
-from ..design.yield_ import YieldResult, YieldStudy, monte_carlo
+from ..design.yield_ import YieldResult, YieldStudy
 from ..model import PARAMS
 from ..problem.schema import Problem
 from .style import new_figure, pdf_pages, save
@@ -142,7 +143,9 @@ def tradeoff_columns(rob: Robustness) -> dict:
     return cols
 
 
-def robust_page(pages, problem: Problem, rob: Robustness, nominal_peak: float, baseline_peak: float) -> None:
+def robust_page(pages, problem: Problem, rob: Robustness, designs: list, parts: list) -> None:
+    """The trade-off and the robust design's table (``designs``: design.figures.robust_designs),
+    then the parts page (``parts``: design.figures.parts_yields of the same designs)."""
     fig, (ax, tab) = new_figure(1, 2, figsize=(11.69, 6.5), width_ratios=[1, 1.15])
     pts = [p for _, p in rob.tradeoff if p is not None]
     if pts:
@@ -150,9 +153,6 @@ def robust_page(pages, problem: Problem, rob: Robustness, nominal_peak: float, b
         err = np.array([[100 * (p.mc.value - p.mc.interval[0]), 100 * (p.mc.interval[1] - p.mc.value)] for p in pts]).T
         ax.errorbar(yv, [p.peak_um for p in pts], xerr=err, fmt="o-", color="C0", capsize=3,
                     label="robust optima (Monte Carlo yield, 95 % interval)")
-    designs = [("baseline", rob.baseline, baseline_peak, "s"), ("nominal optimum", rob.nominal, nominal_peak, "*")]
-    if rob.search.point is not None:
-        designs.append(("robust design", rob.search.point.mc, rob.search.point.peak_um, "D"))
     for label, mc, peak, m in designs:
         ax.plot(100 * mc.value, peak, m, ms=11, mfc="gold" if m != "s" else "w", mec="k", label=label)
     ax.axvline(100 * rob.search.target, color="0.4", ls="--", lw=1)
@@ -180,22 +180,18 @@ def robust_page(pages, problem: Problem, rob: Robustness, nominal_peak: float, b
             (f" Back-offs that cost next to nothing are held at k = 4: {', '.join(rob.free)}." if rob.free else ""))
     tab.text(0, 0.05, note, transform=tab.transAxes, fontsize=8, wrap=True, va="bottom")
     save(pages, fig)
-    parts_page(pages, problem, [(label, mc.design) for label, mc, _, _ in designs])
+    parts_page(pages, problem, parts)
 
 
-PARTS_SAMPLES = 4000  # builds per design and parts model on the parts page
-
-
-def parts_page(pages, problem: Problem, designs: list) -> None:
+def parts_page(pages, problem: Problem, parts: list) -> None:
     """Shared against independent parts (issue 13): each design's Monte Carlo
     yield and p95 peak stuck/slack when left and right parts err together and
-    when they err apart (the bearing one part, each roller and string its own)."""
+    when they err apart (``parts``: design.figures.parts_yields)."""
     rows = []
-    for label, design in designs:
+    for label, by_parts in parts:
         row = [label]
-        for parts in ("shared", "independent"):
-            pr = problem.model_copy(update={"tolerances": problem.tolerances.model_copy(update={"parts": parts})})
-            mc = monte_carlo(pr, design, PARTS_SAMPLES)
+        for kind in ("shared", "independent"):
+            mc = by_parts[kind]
             lo, hi = mc.interval
             row += [f"{100 * mc.value:.1f} [{100 * lo:.1f}, {100 * hi:.1f}]",
                     f"{np.nanpercentile(mc.builds.peak_um, 95):.1f}"]

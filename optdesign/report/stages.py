@@ -23,9 +23,11 @@ def write_sweep_result(out, problem, s) -> str:
     return f"{msg} -> {out.target}"
 
 
-def write_optimize(out, o) -> str:
+def write_optimize(out, o, figures=None) -> str:
     """The optimize stage's files. A failed search writes only failure.json
-    over the earlier results and raises SolveFailed."""
+    over the earlier results and raises SolveFailed. ``figures``: what makes
+    the report's grids and Monte Carlos, called only for a success (a Study's
+    ``figures``; default design.figures.design_figures of ``o``)."""
     from ..design.choices import choice_records
     from .design_report import failure_record, write_design_outputs
 
@@ -37,7 +39,13 @@ def write_optimize(out, o) -> str:
     if rb is not None and not rb.success:  # no design reaches the yield: the stage failed
         raise out.record_failure(name, "robust", rb.message, say=f"{name}: {rb.message}", target_yield=rb.target,
                                  **({"choices": choice_records(o.choices)} if o.choices is not None else {}))
-    write_design_outputs(out, o)
+    if figures is None:
+        from ..design.figures import design_figures
+
+        def figures():
+            return design_figures(o)
+
+    write_design_outputs(out, o, figures())
     out.remove("failure.json")
     f = o.optimum.figures()
     robust = f"; robust {rb.point.peak_um:.1f} um at yield {100 * rb.point.mc.value:.2f} %" if rb else ""

@@ -155,7 +155,7 @@ def stub_run_all(monkeypatch, calls):
                               robust=SimpleNamespace(search=SimpleNamespace(success=True,
                                                                             point=SimpleNamespace(design=ROBUST))))
     monkeypatch.setattr(design_optimize, "optimize", lambda problem, result=None: calls.append("optimize") or outcome)
-    monkeypatch.setattr(report_stages, "write_optimize", lambda out, o: out.write_json("design.json", {}) or "opt")
+    monkeypatch.setattr(report_stages, "write_optimize", lambda out, o, figures: out.write_json("design.json", {}) or "opt")
     cams = {ROBUST: fake_cam(ROBUST, 34.9, "robust profile"), Design(**TABLE2): fake_cam(Design(**TABLE2), 34.8,
                                                                                         "article profile")}
     monkeypatch.setattr(cam_run, "cam_spec", lambda problem, design, *a: design)

@@ -69,7 +69,10 @@ def test_a_failed_search_writes_failure_json_with_its_stage(tmp_path, capsys, mo
 
     result = SimpleNamespace(success=False, exit_status="Infeasible_Problem_Detected", message="no feasible start",
                              violated=lambda: [], design=None, constraints=[], iterations=3, starts=1)
-    monkeypatch.setattr(pipeline, "optimize", lambda problem: SimpleNamespace(result=result, problem=problem, choices=None))
+    import optdesign.design.optimize as design_optimize  # where the command's Study finds the stage
+
+    monkeypatch.setattr(design_optimize, "optimize",
+                        lambda problem, *searched: SimpleNamespace(result=result, problem=problem, choices=None))
     f = tmp_path / "p.yaml"
     f.write_text(yaml.safe_dump({"name": "p", "design": TABLE2}))
     assert main(["optimize", str(f), "-o", str(tmp_path / "o")]) == 3

@@ -5,7 +5,6 @@ import json
 
 import yaml
 
-import optdesign.pipeline as pipeline
 from optdesign.cli import main
 from optdesign.design.constraints import RELAXED_BY, constraints_for
 from optdesign.errors import SolveFailed
@@ -30,10 +29,12 @@ def test_a_newcomers_wingtip_failure_names_redundancy_and_stroke_tolerance(tmp_p
     f = tmp_path / "p.yaml"
     f.write_text(yaml.safe_dump({"name": "p", "design": TABLE2}))
 
-    def fail(problem):
+    import optdesign.design.optimize as design_optimize  # where the command's Study finds the stage
+
+    def fail(problem, *searched):
         raise SolveFailed("p: no feasible design from 8 starts; worst: wingtip_clearance by 9.161 deg")
 
-    monkeypatch.setattr(pipeline, "optimize", fail)
+    monkeypatch.setattr(design_optimize, "optimize", fail)
     assert main(["optimize", str(f), "-o", str(tmp_path / "o")]) == 3
     err = capsys.readouterr().err
     assert "settings that relax it: wingtip_clearance: wing.redundancy, stroke.tolerance_deg" in err, err

@@ -7,8 +7,8 @@ import pytest
 
 from optdesign.design.candidates import STRING_ALLOWANCE, string_length
 from optdesign.design.constraints import constraints_for, evaluate
+from optdesign.design.figures import slice_margins, ties_d_to_span
 from optdesign.design.objectives import objective_value
-from optdesign.report.regions import slice_margins, ties_d_to_span
 
 
 def with_wing(problem, **changes):
