@@ -78,12 +78,15 @@ DESIGN_LENGTH = Limit(1e-6, 1e9, unit="mm")
 SIMULATE_POINTS = Limit(8, 100_000)  # simulate --points: crank angles of one turn
 SWEEP_POINTS = Limit(8, 3600)  # sweep --points: crank angles per run
 SWEEP_COUNT = Limit(2, 1000)  # sweep --values START:STOP:COUNT, loads --sweep-frequency A:B:N
-CAM_NODES = Limit(16, 4000, even=True)  # cam.nodes and cam --nodes
+# The node-count rule of every crank-node NLP (cam, co-design, periodic loads): even (the right roller
+# is read half a turn later), and at least FEWEST_NODES (the transcription's and the collocation's accuracy).
+FEWEST_NODES = 16
+CAM_NODES = Limit(FEWEST_NODES, 4000, even=True)  # cam.nodes, cam --nodes and robust.nodes
 CAM_HARMONICS = Limit(1, 120)  # cam.harmonics
 MARCH_STEPS = Limit(8, 20_000)  # cam.march_steps
 SOLVER_NODES = Limit(8, 2000)  # solver.nodes
 SOLVER_STARTS = Limit(1, 200)  # solver.starts
-LOADS_NODES = Limit(16, 20_000, even=True)  # loads.operating.nodes: collocation nodes over one turn
+LOADS_NODES = Limit(FEWEST_NODES, 20_000, even=True)  # loads.operating.nodes: collocation nodes over one turn
 # tolerances.samples and yield --samples: 1,000,000 builds take about 1 GB and a minute (issue 16);
 # the 10,000,000 allowed before would have needed about 10 GB.
 YIELD_SAMPLES = Limit(100, 1_000_000)

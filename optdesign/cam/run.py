@@ -7,7 +7,7 @@ import numpy as np
 
 from ..errors import SolveFailed, UserError
 from ..geometry.support import FourierSupport
-from ..limits import check_cam_memory
+from ..limits import CAM_NODES, check_cam_memory
 from ..model import Design
 from ..model.kinematics import crank_grid
 from ..problem.schema import Problem
@@ -46,8 +46,7 @@ def cam_spec(problem: Problem, design: Design, nodes=None, point_bearing=False, 
         raise UserError(f"cam: envelope [{rmin:g}, {rmax:g}] mm does not hold "
                         f"the roller (r1 = {design.r1:g} mm), the cam's warm start")
     N = nodes or c.nodes
-    if N % 2 or N < 16:
-        raise UserError(f"--nodes: must be even and >= 16, got {N}")
+    CAM_NODES.check(N, "--nodes" if nodes else "cam.nodes")
     check_cam_memory(N, c.harmonics, "--nodes" if nodes else "cam.nodes")
     wave = None if waveform is None else at_nodes(*waveform, crank_grid(N))
     return CamSpec(nodes=N, harmonics=c.harmonics, min_radius_of_curvature=roc, min_radius=rmin,

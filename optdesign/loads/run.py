@@ -282,8 +282,7 @@ def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", no
     ``enforce=False`` (a sweep that reports every point), the result with
     ``judged_ok`` false."""
     nodes = nodes or problem.loads.operating.nodes
-    if nodes % 2 or nodes < 16:
-        raise UserError(f"loads.operating.nodes: must be even and >= 16, got {nodes}")
+    limits.LOADS_NODES.check(nodes, "loads.operating.nodes")
     check_stall(problem, roller, model)
     if x0 is None:
         x0 = attracted_start(roller, model, nodes)

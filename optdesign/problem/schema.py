@@ -471,7 +471,7 @@ class RobustSettings(Strict):
                      "95th percentile of the built peak, first order (nominal + 1.645 sigma, exact derivatives "
                      "with respect to every part's error), judged by the Monte Carlo"),
     )
-    nodes: int = Field(72, ge=16, le=CAM_NODES.upper, multiple_of=2,
+    nodes: int = Field(72, **CAM_NODES.bounds(),
                        description="crank nodes of the co-design NLP over a turn (even); the forward simulator judges at 360")
     samples: int = Field(2000, **limits.CODESIGN_SAMPLES.bounds(),
                          description="Monte Carlo builds that judge each co-design route (forward simulator)")

@@ -28,11 +28,30 @@ def test_sizes_beyond_their_limit_exit_2_before_any_work(tmp_path, capsys, args,
 
 def test_the_schema_states_the_same_limits_as_the_options():
     defs = Problem.model_json_schema()["$defs"]
-    for section, field, limit in (("Cam", "nodes", limits.CAM_NODES), ("Cam", "harmonics", limits.CAM_HARMONICS),
+    for section, field, limit in (("Cam", "nodes", limits.CAM_NODES), ("RobustSettings", "nodes", limits.CAM_NODES),
+                                  ("Cam", "harmonics", limits.CAM_HARMONICS),
                                   ("Cam", "march_steps", limits.MARCH_STEPS),
                                   ("Solver", "nodes", limits.SOLVER_NODES), ("Solver", "starts", limits.SOLVER_STARTS)):
         prop = defs[section]["properties"][field]
         assert (prop["minimum"], prop["maximum"]) == (limit.lower, limit.upper), (section, field)
+
+
+def test_the_node_count_rule_has_one_home(ye2023):
+    """Even, and at least limits.FEWEST_NODES, for the cam's nodes, the co-design's and the loads'
+    collocation: the library's own checks say it as limits.py does (they said 'even and >= 16')."""
+    from optdesign.cam.run import cam_spec
+    from optdesign.errors import UserError
+    from optdesign.loads.run import solve_loads
+    from optdesign.problem import design_of
+
+    assert limits.CAM_NODES.lower == limits.LOADS_NODES.lower == limits.FEWEST_NODES
+    assert limits.CAM_NODES.even and limits.LOADS_NODES.even
+    with pytest.raises(UserError, match="--nodes: must be between 16 and 4000, got 14"):
+        cam_spec(ye2023, design_of(ye2023), 14)
+    with pytest.raises(UserError, match="--nodes: must be even, got 17"):
+        cam_spec(ye2023, design_of(ye2023), 17)
+    with pytest.raises(UserError, match="loads.operating.nodes: must be even, got 41"):
+        solve_loads(ye2023, None, None, nodes=41)
 
 
 # Peak RSS of one cam (build and solve), measured on ye2023 with /tmp scripts
