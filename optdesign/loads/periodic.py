@@ -8,7 +8,6 @@ the kinematic solution (beta the mean of the two taut flapping angles, the
 crank at the set frequency or the motor's no-load speed).
 """
 
-import time
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -253,13 +252,6 @@ def judge(roller, m: LoadModel, p: PeriodicState, turns: int = 4) -> LoadsJudgem
         energy_change=e(end) - e(start), turns=turns,
         losses={name: float(end[n + 3 + i] - start[n + 3 + i]) for i, name in enumerate((*LOSSES, "gear"))},
     )
-
-
-def solve_periodic(roller, m: LoadModel, nodes=360, turns=4):
-    t0 = time.perf_counter()
-    p = collocation(roller, m, nodes)
-    j = judge(roller, m, p, turns)
-    return p, j, time.perf_counter() - t0
 
 
 def quasi_static(roller, m: LoadModel, alpha, iters: int = 30):

@@ -11,7 +11,6 @@ row writes or keeps (a user's notes, the results root): nothing is deleted
 that another command wrote.
 """
 
-import fnmatch
 import json
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -77,10 +76,6 @@ def owns(command: str) -> tuple[str, ...]:
 def default_folder(command: str, **choices) -> str:
     """The command's folder under RESULTS/<name>/, e.g. default_folder("cam", design="robust")."""
     return WRITES[command].folder.format(**choices)
-
-
-def is_unit(name: str) -> bool:
-    return any(fnmatch.fnmatchcase(name, u) for u in UNITS)
 
 
 def results_folder(command: str, target, problem: str | None = None) -> OutputDir:
