@@ -191,7 +191,7 @@ def add_waveform_tolerance(p) -> None:
 
 
 def check_waveform_tolerance(value):
-    from .problem.schema import WAVEFORM_TOLERANCE_MAX_DEG as top
+    top = limits.WAVEFORM_TOLERANCE_MAX_DEG
 
     if value is not None and not 0 < value <= top:  # NaN fails this too
         raise UserError(f"--waveform-tolerance must be in (0, {top:g}] deg, got {value:g}")

@@ -141,3 +141,5 @@ STRING_STIFFNESS = Limit(0.1, 1000.0, unit="N/mm")  # loads.string.stiffness
 # ended, at 1e-6 scipy warned (issue 27 items 6, 14); 0.01 um to 100 um (pretensions are tens of um)
 LOADS_SMOOTHING = Limit(0.01, 100.0, unit="um")
 WAVEFORM_FLAP_DEG = Limit(-360.0, 360.0, unit="deg")  # flap_deg values of a --waveform file
+WAVEFORM_POINTS_MIN = 16  # rows of a --waveform file: fewer cannot set the cam's turn
+WAVEFORM_TOLERANCE_MAX_DEG = 180.0  # cam.waveform_tolerance_deg and --waveform-tolerance alike (above 0)

@@ -9,8 +9,6 @@ from .. import limits
 from ..errors import UserError
 from ..limits import WAVEFORM_FLAP_DEG
 
-MIN_POINTS = 16
-
 
 def load_waveform(path) -> tuple[np.ndarray, np.ndarray]:
     """(alpha [rad], flap [rad]); every way it can be wrong is one UserError line."""
@@ -34,8 +32,8 @@ def load_waveform(path) -> tuple[np.ndarray, np.ndarray]:
     worst = f[np.argmax(np.abs(f))] if f.size else 0.0
     if not WAVEFORM_FLAP_DEG.lower <= worst <= WAVEFORM_FLAP_DEG.upper:  # 1e300 would reach IPOPT (exit 3)
         raise UserError(f"{path}: waveform flap_deg must lie in {WAVEFORM_FLAP_DEG.text()}, got {worst:g}")
-    if a.size < MIN_POINTS:
-        raise UserError(f"{path}: waveform has {a.size} points; at least {MIN_POINTS} are needed")
+    if a.size < limits.WAVEFORM_POINTS_MIN:
+        raise UserError(f"{path}: waveform has {a.size} points; at least {limits.WAVEFORM_POINTS_MIN} are needed")
     if np.any(np.diff(a) <= 0):
         raise UserError(f"{path}: waveform alpha_deg must increase strictly")
     step = np.max(np.diff(a))

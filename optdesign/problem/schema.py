@@ -257,9 +257,6 @@ class Solver(Strict):
     nodes: int = Field(90, ge=SOLVER_NODES.lower, le=SOLVER_NODES.upper, description="crank nodes over half a turn for stuck/slack")
 
 
-WAVEFORM_TOLERANCE_MAX_DEG = 180.0  # cam.waveform_tolerance_deg and --waveform-tolerance alike
-
-
 class Cam(Strict):
     """Settings of the cam synthesis (`optdesign cam`)."""
 
@@ -294,7 +291,7 @@ class Cam(Strict):
     )
     march_steps: int = Field(360, ge=MARCH_STEPS.lower, le=MARCH_STEPS.upper, description="steps of the article's march (baseline)")
     waveform_tolerance_deg: float = Field(
-        1.0, gt=0, le=WAVEFORM_TOLERANCE_MAX_DEG,
+        1.0, gt=0, le=limits.WAVEFORM_TOLERANCE_MAX_DEG,
         description=("largest peak error of the re-simulated left flapping angle against a --waveform target "
                      "(best constant offset) [deg]; beyond it the cam exits 3"),
     )
