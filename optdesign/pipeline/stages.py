@@ -1,8 +1,10 @@
 """The pipeline's stages as library functions, for the command line and
 notebooks alike.
 
-A stage takes a Problem (and a design or an upstream result) and returns a
-result object; it writes nothing. The writers in optdesign/report/stages.py
+A stage takes a Problem and returns a result object; it writes nothing. The
+stages that need a derived result (an optimum, a cam) are one-shot wrappers
+over a ``Study`` (pipeline/study.py), which makes each result once and keeps
+it: to reuse results across stages, use one Study. The writers in optdesign/report/stages.py
 write a result into an OutputDir and return the one line the CLI prints.
 Logs and progress bars follow ``optdesign.options`` (set once, by the CLI or
 a notebook's ``with using(Options(verbose=True)):``), not arguments.
