@@ -1,0 +1,52 @@
+"""od.Study: each derived result made once, by one path, and kept (issue 25 item 1)."""
+
+from types import SimpleNamespace
+
+import pytest
+
+import optdesign as od
+from optdesign.errors import UserError
+from optdesign.model import Design
+from tests.conftest import TABLE2
+
+
+def counting_cam(monkeypatch):
+    """run_cam stubbed: each call recorded, a fresh outcome each time."""
+    import optdesign.cam.run as cam_run
+
+    made = []
+
+    def run_cam(problem, design, spec, tol):
+        made.append((design, spec.nodes))
+        return SimpleNamespace(design=design, transcription=SimpleNamespace(L=34.9),
+                               solution=SimpleNamespace(profile=f"profile {len(made)}"))
+
+    monkeypatch.setattr(cam_run, "run_cam", run_cam)
+    return made
+
+
+def test_a_cam_asked_for_twice_is_made_once(ye2023, monkeypatch):
+    made = counting_cam(monkeypatch)
+    study = od.Study(ye2023)
+    first = study.cam("baseline")
+    assert study.cam("baseline", method="march").outcome is first.outcome  # the method only chooses the export
+    assert study.made_cam("baseline") == (Design(**TABLE2).with_(L=34.9), "profile 1")
+    assert len(made) == 1
+    study.cam("baseline", nodes=72)  # other settings: another cam
+    assert [n for _, n in made] == [ye2023.cam.nodes, 72]
+    assert od.Study(ye2023).cam("baseline").outcome is not first.outcome  # one study, one set of results
+
+
+def test_known_designs_stand_in_for_their_searches(ye2023, monkeypatch):
+    import optdesign.design.optimize as design_optimize
+
+    monkeypatch.setattr(design_optimize, "design_search", lambda problem: pytest.fail("searched"))
+    robust = Design(r0=1.6, r1=1.2, r3=1.9, d=10.15, L=34.7)
+    study = od.Study(ye2023, designs={"robust": robust})
+    assert study.design("robust") is robust and study.design("baseline") == Design(**TABLE2)
+    with pytest.raises(UserError, match="designs: unknown design nominal"):
+        od.Study(ye2023, designs={"nominal": robust})
+    with pytest.raises(UserError, match="--design 'best': use baseline, optimum or robust"):
+        study.design("best")
+    with pytest.raises(UserError, match="--roller 'square': use circle or cam"):
+        study.loads("baseline", "square")
