@@ -4,7 +4,7 @@ by the cam Monte Carlo (forward simulator, independent parts)."""
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -30,6 +30,7 @@ class Route:
     stroke_deg: float
     mc: CamYield
     wound: dict = field(default_factory=dict)  # the nominal build's wrap and axle clearance (forward simulator)
+    nominal: object = None  # the nominal build's CamKinematics (720 crank angles): what the writer draws its pose from
 
     def record(self) -> dict:
         lo, hi = self.mc.interval
@@ -66,7 +67,7 @@ def _judged_route(problem, name, design, profile, samples) -> Route:
     k = simulate_cam(profile, design, 720)
     mc = cam_monte_carlo(problem, profile, design, samples, precisions=PRECISION_SWEEP)
     return Route(name, design, profile, 1e3 * k.stuck_slack_peak, float(np.degrees(k.stroke_left)), mc,
-                 wound(problem, profile, k))
+                 wound(problem, profile, k), k)
 
 
 def wound(problem: Problem, profile: FourierSupport, k) -> dict:
@@ -128,8 +129,7 @@ def codesign(problem: Problem, cam: Callable[[str], tuple], samples: int | None 
         except ValueError as exc:  # the forward simulator cannot run it: keep the sequential route
             info["judge_failed"] = str(exc)
     if fell_back:
-        route = Route("codesign", sequential.design, sequential.profile, sequential.nominal_um,
-                      sequential.stroke_deg, sequential.mc, sequential.wound)
+        route = replace(sequential, name="codesign")
     t4 = time.perf_counter()
     art, art_failed = None, None
     if article:

@@ -4,7 +4,6 @@ conventions and exporters), sequential/profile.csv, codesign.pdf."""
 
 import numpy as np
 
-from ..cam.simulate import simulate_cam
 from ..codesign import CodesignResult, Route
 from ..design.yield_ import part_errors
 from ..errors import SolveFailed
@@ -14,7 +13,7 @@ from .style import new_figure, pdf_pages, save
 
 def _outline(route: Route, string_diameter: float):
     """(part outline, pitch curve or None) at the left roller's crank-0 pose."""
-    pose = float(simulate_cam(route.profile, route.design, 720).theta_left[0])
+    pose = float(route.nominal.theta_left[0])
     return part_and_pitch(route.profile, pose, string_diameter)
 
 
@@ -46,8 +45,7 @@ def write_codesign(result: CodesignResult, out) -> dict:
     cert = certify_part(part, result.problem.manufacturing.min_radius_of_curvature, t)
     if not cert.convex:
         raise SolveFailed(f"{result.problem.name}: the co-design's profile failed its convexity certificate; nothing written")
-    write_profile(out, part, pitch, marks=marks(result.codesign.profile,
-                                                simulate_cam(result.codesign.profile, result.codesign.design, 720)))
+    write_profile(out, part, pitch, marks=marks(result.codesign.profile, result.codesign.nominal))
     (sx, sy), spitch = _outline(result.sequential, t)
     seq = {"x_mm": sx, "y_mm": sy, **({"pitch_x_mm": spitch[0], "pitch_y_mm": spitch[1]} if spitch else {})}
     out.write_csv("sequential/profile.csv", seq)

@@ -24,7 +24,7 @@ def route(pr, name, profile):
     design = Design(**TABLE2)
     k = simulate_cam(profile, design, 720)
     return Route(name, design, profile, 1e3 * k.stuck_slack_peak, float(np.degrees(k.stroke_left)),
-                 cam_monte_carlo(pr, profile, design, 200))
+                 cam_monte_carlo(pr, profile, design, 200), nominal=k)
 
 
 @pytest.mark.slow
