@@ -15,7 +15,7 @@
 # # optdesign quickstart
 #
 # Load the article's prototype (Ye et al. 2023), simulate its baseline,
-# search a better design, make a cam for it, and look at a figure. Open it
+# search a better design, make a cam for it, the loads on that cam, and look at a figure. Open it
 # as a notebook with `jupytext --to notebook examples/quickstart.py`, or run
 # it as a script. `QUICK=1` (what the tests set) uses fewer starts, nodes and
 # Monte Carlo builds.
@@ -63,6 +63,15 @@ print(f"optimum {o.optimum.design}: stroke {best['stroke_deg']:.2f} deg, "
 cam = study.cam("optimum")  # refused (SolveFailed) when the judged stroke misses its tolerance
 peak = {name: 1e3 * getattr(cam.outcome, name).stuck_slack_peak for name in ("circle", "march", "transcription")}
 print({name: round(v, 1) for name, v in peak.items()}, "um")
+
+# %% [markdown]
+# ## Loads on that cam (periodic collocation, judged by solve_ivp)
+#
+# The study hands the loads stage the cam it made above: not a second one.
+
+# %%
+f = study.loads("optimum", "cam").summary()
+print(f"peak tension {f['tension_peak_N']:.2f} N, RMS current {f['current_rms_mA']:.0f} mA at {f['frequency_hz']:g} Hz")
 
 # %% [markdown]
 # ## A figure: the optimum's kinematics
