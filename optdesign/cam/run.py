@@ -98,9 +98,23 @@ class CamOutcome:
                               "(cam.waveform_tolerance_deg or --waveform-tolerance)")
 
 
-def run_cam(problem: Problem, design: Design, spec: CamSpec,
-            waveform_tolerance_deg: float | None = None) -> CamOutcome:
-    """Transcription, march and circle, each judged by the forward simulator.
+@dataclass
+class Transcribed:
+    """The cam stage's transcription judged by the forward simulator, past its
+    stroke verdict: what loads, animate and the co-design take (run_cam adds the march)."""
+
+    design: Design  # with r3 = 0 under --point-bearing
+    solution: CamSolution
+    circle: CamKinematics
+    transcription: CamKinematics
+    spec: CamSpec
+    tracking: Tracking | None = None
+
+
+def transcribe(problem: Problem, design: Design, spec: CamSpec,
+               waveform_tolerance_deg: float | None = None) -> Transcribed:
+    """The transcription and the circle, each judged by the forward simulator;
+    SolveFailed (exit 3) when the judged stroke misses cam.stroke_tolerance_deg.
     Under a prescribed waveform, also its tracking error, against
     ``waveform_tolerance_deg`` (default: the problem's cam.waveform_tolerance_deg)."""
     sol = synthesise(design, spec, max_iter=problem.solver.max_iter * 5)
@@ -108,34 +122,45 @@ def run_cam(problem: Problem, design: Design, spec: CamSpec,
         raise SolveFailed(f"{problem.name}: the cam transcription did not converge "
                           f"(IPOPT {sol.exit_status}){what_broke(sol.violations)}")
     judged = sol.design  # the design the cam works on (r3 = 0 under point bearing)
-    circle = FourierSupport.circle(judged.r1)
-    try:
-        march, misses, failure = *march_cam(judged, problem.cam.march_steps, spec), None
-    except ValueError as exc:  # the QP or the convex fit found no profile: say so, export none
-        march, misses, failure = circle, 0, f"the march's profile cannot be made convex: {exc}"
     track = None
     if spec.waveform is not None:
         tol = problem.cam.waveform_tolerance_deg if waveform_tolerance_deg is None else waveform_tolerance_deg
         k = _judge(problem, "transcription", sol.profile, judged, False)  # at the L the NLP tracked at
         track = tracking(crank_grid(spec.nodes), spec.waveform, k.alpha, k.flap_left, tol)
-    circle_k = _judge(problem, "circle", circle, judged, False)
+    circle_k = _judge(problem, "circle", FourierSupport.circle(judged.r1), judged, False)
     cam_k = _judge(problem, "transcription", sol.profile, judged, True)
     if spec.waveform is None:
         check_stroke(problem.name, cam_k.stroke_left, circle_k.stroke_left if spec.stroke is None else spec.stroke,
                      spec.stroke_tolerance)
+    return Transcribed(judged, sol, circle_k, cam_k, spec, track)
+
+
+def with_march(problem: Problem, t: Transcribed) -> CamOutcome:
+    """The cam stage's outcome: ``t`` and the article's march for the same design, judged alike."""
+    circle = FourierSupport.circle(t.design.r1)
+    try:
+        march, misses, failure = *march_cam(t.design, problem.cam.march_steps, t.spec), None
+    except ValueError as exc:  # the QP or the convex fit found no profile: say so, export none
+        march, misses, failure = circle, 0, f"the march's profile cannot be made convex: {exc}"
     return CamOutcome(
-        design=judged,
-        circle=circle_k,
-        march=_judge(problem, "march", march, judged, True),
+        design=t.design,
+        circle=t.circle,
+        march=_judge(problem, "march", march, t.design, True),
         march_profile=march,
         march_misses=misses,
-        transcription=cam_k,
-        solution=sol,
-        spec=spec,
-        tracking=track,
+        transcription=t.transcription,
+        solution=t.solution,
+        spec=t.spec,
+        tracking=t.tracking,
         march_failure=failure,
         string_diameter=problem.string.diameter,
     )
+
+
+def run_cam(problem: Problem, design: Design, spec: CamSpec,
+            waveform_tolerance_deg: float | None = None) -> CamOutcome:
+    """Transcription, march and circle, each judged by the forward simulator (transcribe, then with_march)."""
+    return with_march(problem, transcribe(problem, design, spec, waveform_tolerance_deg))
 
 
 def check_stroke(name: str, judged: float, target: float, tolerance: float) -> None:

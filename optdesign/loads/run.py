@@ -44,7 +44,7 @@ HARMONICS = 4  # the crank harmonics that count
 
 def make_roller(design: Design, kind: str, cam_outcome=None):
     """The circle, or the cam stage's transcription cam at its best assembly
-    (``cam_outcome``: its run_cam result, made by a pipeline Study, with the stroke verdict)."""
+    (``cam_outcome``: its cam.run.transcribe or run_cam result, past the stroke verdict: a pipeline Study's)."""
     if kind == "circle":
         return CircleRoller(design)
     if kind != "cam":

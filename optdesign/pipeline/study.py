@@ -189,22 +189,36 @@ class Study:
         when the judged stroke misses). ``waveform``: (alpha, flap) [rad], as
         cam.waveform.load_waveform reads it; ``waveform_tolerance`` [deg] overrides
         cam.waveform_tolerance_deg (the verdict: ``result.outcome.check_waveform``)."""
-        from ..cam.run import cam_spec, run_cam
+        from ..cam.run import with_march
+
         checked(self.problem, nodes=(nodes, limits.CAM_NODES))
+        key = (which, nodes, point_bearing, waveform, waveform_tolerance)
+        outcome = self._keep(("cam", *self._cam_key(*key)),
+                             lambda: with_march(self.chosen(which), self._transcribed(*key)))
+        return CamResult(self.chosen(which), which, method, outcome)
+
+    @staticmethod
+    def _cam_key(which, nodes, point_bearing, waveform, waveform_tolerance) -> tuple:
         wave = None if waveform is None else tuple(np.asarray(w, float).tobytes() for w in waveform)
+        return which, nodes, point_bearing, wave, waveform_tolerance
+
+    def _transcribed(self, which: str, nodes=None, point_bearing=False, waveform=None, waveform_tolerance=None):
+        """The cam stage's transcription of ``which``, judged and past its stroke verdict (cam.run.Transcribed):
+        the cam of loads, animate and the co-design, and of the cam stage, which adds its march."""
+        from ..cam.run import cam_spec, transcribe
 
         def make():
             problem, design = self.chosen(which), self.design(which)
             spec = cam_spec(problem, design, nodes, point_bearing, waveform)
-            return run_cam(problem, design, spec, waveform_tolerance)
+            return transcribe(problem, design, spec, waveform_tolerance)
 
-        outcome = self._keep(("cam", which, nodes, point_bearing, wave, waveform_tolerance), make)
-        return CamResult(self.chosen(which), which, method, outcome)
+        key = self._cam_key(which, nodes, point_bearing, waveform, waveform_tolerance)
+        return self._keep(("transcribed", *key), make)
 
     def made_cam(self, which: str) -> tuple[Design, object]:
         """(design with its cam's best L, profile) of the cam stage's cam of ``which``."""
-        o = self.cam(which).outcome
-        return o.design.with_(L=o.transcription.L), o.solution.profile
+        t = self._transcribed(which)
+        return t.design.with_(L=t.transcription.L), t.solution.profile
 
     def loads(self, which: str = "baseline", roller: str = "circle", *, frequency=None, voltage=None, sweep=None):
         """The loads stage (optdesign/loads/run.py) on the circle or on the cam
@@ -216,7 +230,7 @@ class Study:
 
         def make():
             problem, design = self.chosen(which), self.design(which)
-            rol = make_roller(design, roller, self.cam(which).outcome if roller == "cam" else None)
+            rol = make_roller(design, roller, self._transcribed(which) if roller == "cam" else None)
             if sweep is not None:
                 return sweep_frequency(problem, rol, sweep, which)
             return run_loads(problem, rol, which, frequency, voltage)
@@ -248,8 +262,8 @@ class Study:
             problem = self.chosen(which)
             if roller == "circle":
                 return mechanism_frames(self.design(which), problem.wing.length)
-            o = self.cam(which).outcome
-            return mechanism_frames(o.design, problem.wing.length, o.solution.profile)
+            t = self._transcribed(which)
+            return mechanism_frames(t.design, problem.wing.length, t.solution.profile)
 
         _check_roller(roller)
         return AnimationResult(self.chosen(which), which, roller, self._keep(("animation", which, roller), make))

@@ -129,7 +129,8 @@ def test_loads_on_the_cam_refuses_the_cam_that_cam_refuses(tmp_path, capsys):
 
 def test_every_caller_of_the_cam_gets_the_cam_stages_verdict(ye2023, monkeypatch):
     """loads, animate and codesign on a cam take the Study's cam: the cam
-    stage's run_cam, whose refusal (SolveFailed) they pass on, and which is made once."""
+    stage's transcription (cam.run.transcribe, where the stroke verdict is), whose refusal (SolveFailed)
+    they pass on."""
     import optdesign.cam.run as cam_run
     from optdesign.errors import SolveFailed
     from optdesign.pipeline import Study
@@ -140,7 +141,7 @@ def test_every_caller_of_the_cam_gets_the_cam_stages_verdict(ye2023, monkeypatch
         made.append(1)
         raise SolveFailed("ye2023: the cam's judged stroke misses (stubbed)")
 
-    monkeypatch.setattr(cam_run, "run_cam", refused)
+    monkeypatch.setattr(cam_run, "transcribe", refused)
     study = Study(ye2023)
     for call in (lambda: study.cam("baseline"), lambda: study.loads("baseline", "cam"),
                  lambda: study.animation("baseline", "cam")):

@@ -11,17 +11,18 @@ from tests.conftest import TABLE2
 
 
 def counting_cam(monkeypatch):
-    """run_cam stubbed: each call recorded, a fresh outcome each time."""
+    """The cam stage's transcription stubbed (each call recorded, a fresh one each time), and its march."""
     import optdesign.cam.run as cam_run
 
     made = []
 
-    def run_cam(problem, design, spec, tol):
+    def transcribe(problem, design, spec, tol):
         made.append((design, spec.nodes))
         return SimpleNamespace(design=design, transcription=SimpleNamespace(L=34.9),
                                solution=SimpleNamespace(profile=f"profile {len(made)}"))
 
-    monkeypatch.setattr(cam_run, "run_cam", run_cam)
+    monkeypatch.setattr(cam_run, "transcribe", transcribe)
+    monkeypatch.setattr(cam_run, "with_march", lambda problem, t: SimpleNamespace(march="marched", **vars(t)))
     return made
 
 
@@ -30,7 +31,7 @@ def test_a_cam_asked_for_twice_is_made_once(ye2023, monkeypatch):
     study = od.Study(ye2023)
     first = study.cam("baseline")
     assert study.cam("baseline", method="march").outcome is first.outcome  # the method only chooses the export
-    assert study.made_cam("baseline") == (Design(**TABLE2).with_(L=34.9), "profile 1")
+    assert study.made_cam("baseline") == (Design(**TABLE2).with_(L=34.9), "profile 1")  # the co-design's: the same
     assert len(made) == 1
     study.cam("baseline", nodes=72)  # other settings: another cam
     assert [n for _, n in made] == [ye2023.cam.nodes, 72]
