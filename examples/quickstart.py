@@ -15,7 +15,7 @@
 # # optdesign quickstart
 #
 # Load the article's prototype (Ye et al. 2023), simulate its baseline,
-# search a better design, make a cam for it, and look at a figure. Open it
+# search a better design, make a cam for it, the loads on that cam, and look at a figure. Open it
 # as a notebook with `jupytext --to notebook examples/quickstart.py`, or run
 # it as a script. `QUICK=1` (what the tests set) uses fewer starts, nodes and
 # Monte Carlo builds.
@@ -44,9 +44,13 @@ print(f"stroke {np.degrees(k.stroke_left):.2f} deg, peak stuck/slack {1e3 * k.st
 
 # %% [markdown]
 # ## The design search (multi-start IPOPT, judged by the exact model)
+#
+# A Study makes each result once and keeps it: the cam and the loads below
+# reuse the optimum found here.
 
 # %%
-o = od.optimize(problem)
+study = od.Study(problem)
+o = study.outcome
 best = o.optimum.figures()
 print(o.result.message)
 print(f"optimum {o.optimum.design}: stroke {best['stroke_deg']:.2f} deg, "
@@ -56,9 +60,18 @@ print(f"optimum {o.optimum.design}: stroke {best['stroke_deg']:.2f} deg, "
 # ## A cam for the optimum (transcription NLP, judged by the forward simulator)
 
 # %%
-cam = od.synthesise_cam(problem, "optimum", o)
+cam = study.cam("optimum")  # refused (SolveFailed) when the judged stroke misses its tolerance
 peak = {name: 1e3 * getattr(cam.outcome, name).stuck_slack_peak for name in ("circle", "march", "transcription")}
 print({name: round(v, 1) for name, v in peak.items()}, "um")
+
+# %% [markdown]
+# ## Loads on that cam (periodic collocation, judged by solve_ivp)
+#
+# The study hands the loads stage the cam it made above: not a second one.
+
+# %%
+f = study.loads("optimum", "cam").summary()
+print(f"peak tension {f['tension_peak_N']:.2f} N, RMS current {f['current_rms_mA']:.0f} mA at {f['frequency_hz']:g} Hz")
 
 # %% [markdown]
 # ## A figure: the optimum's kinematics

@@ -103,7 +103,8 @@ def cmd_optimize(args) -> int:
 
     problem = _load(args)
     with _results("optimize", _folder(args, problem, "optimize"), problem) as out:
-        line = write_optimize(out, pipeline.optimize(problem))
+        study = pipeline.Study(problem)
+        line = write_optimize(out, study.outcome, study.figures)
     print(line)
     return EXIT_OK
 
@@ -190,7 +191,7 @@ def add_waveform_tolerance(p) -> None:
 
 
 def check_waveform_tolerance(value):
-    from .problem.schema import WAVEFORM_TOLERANCE_MAX_DEG as top
+    top = limits.WAVEFORM_TOLERANCE_MAX_DEG
 
     if value is not None and not 0 < value <= top:  # NaN fails this too
         raise UserError(f"--waveform-tolerance must be in (0, {top:g}] deg, got {value:g}")

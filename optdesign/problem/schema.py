@@ -274,9 +274,6 @@ class Solver(Strict):
     nodes: int = Field(90, ge=SOLVER_NODES.lower, le=SOLVER_NODES.upper, description="crank nodes over half a turn for stuck/slack")
 
 
-WAVEFORM_TOLERANCE_MAX_DEG = 180.0  # cam.waveform_tolerance_deg and --waveform-tolerance alike
-
-
 class Cam(Strict):
     """Settings of the cam synthesis (`optdesign cam`)."""
 
@@ -311,7 +308,7 @@ class Cam(Strict):
     )
     march_steps: int = Field(360, ge=MARCH_STEPS.lower, le=MARCH_STEPS.upper, description="steps of the article's march (baseline)")
     waveform_tolerance_deg: float = Field(
-        1.0, gt=0, le=WAVEFORM_TOLERANCE_MAX_DEG,
+        1.0, gt=0, le=limits.WAVEFORM_TOLERANCE_MAX_DEG,
         description=("largest peak error of the re-simulated left flapping angle against a --waveform target "
                      "(best constant offset) [deg]; beyond it the cam exits 3"),
     )
@@ -511,7 +508,7 @@ class RobustSettings(Strict):
                      "95th percentile of the built peak, first order (nominal + 1.645 sigma, exact derivatives "
                      "with respect to every part's error), judged by the Monte Carlo"),
     )
-    nodes: int = Field(72, ge=16, le=CAM_NODES.upper, multiple_of=2,
+    nodes: int = Field(72, **CAM_NODES.bounds(),
                        description="crank nodes of the co-design NLP over a turn (even); the forward simulator judges at 360")
     samples: int = Field(2000, **limits.CODESIGN_SAMPLES.bounds(),
                          description="Monte Carlo builds that judge each co-design route (forward simulator)")
