@@ -165,7 +165,8 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
     d_stroke = g(k_max) - g(k_min)
     sigma_stroke = part_sigma(d_stroke, 0 * d_stroke, s, "independent")  # one wing: its own part, and the bearing
     w_mid = 0.5 * (arm[i_hi] + arm[i_lo])
-    sigma_peak = 1e3 * w_mid * part_sigma(g(i_hi) - g(i_lo), g(i_hi + half) - g(i_lo + half), s, tol.parts)
+    # the peak is w (S_hi - S_lo) / 2 about the best centre: half of w times the range's sigma
+    sigma_peak = 0.5e3 * w_mid * part_sigma(g(i_hi) - g(i_lo), g(i_hi + half) - g(i_lo + half), s, tol.parts)
 
     # --- each wing's stroke in the band, backed off ----------------------------------
     from ..cam.transcription import vertex
