@@ -39,3 +39,11 @@ def test_phase_errors_fill_the_band_and_vanish_at_zero():
     assert np.degrees(e.max()) > 0.99 and np.degrees(e.min()) < -0.99 and np.degrees(np.abs(e).max()) <= 1.0
     A.precision_deg = 0.0
     assert not assembly.phase_errors(A, 10, 0).any()
+
+
+def test_phase_errors_at_another_precision_are_the_same_builds_scaled():
+    class A:
+        precision_deg = 1.0
+    e = assembly.phase_errors(A, 200, 3)
+    assert np.allclose(assembly.phase_errors(A, 200, 3, 0.5), 0.5 * e)  # a sweep over P: the same builds
+    assert not assembly.phase_errors(A, 10, 3, 0.0).any()
