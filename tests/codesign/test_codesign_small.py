@@ -67,6 +67,8 @@ def test_the_record_carries_the_judges_figures(small, result):
     sweep = [p["p95_um"] for p in rec["precision_sweep"]]
     assert sweep == sorted(sweep) and sweep[3] == pytest.approx(cd.p95())  # P = 1 deg: ye2023's own
     assert 0 < rec["max_wrap_turns"] <= small.cam.max_wrap_turns + 1e-6
+    assert 0 <= rec["min_wrap_turns"] <= rec["max_wrap_turns"]  # turns, each strand's least and largest wrap
+    assert result.sequential.name == "sequential" and result.article.name == "article" and cd.name == "codesign"
     assert rec["least_axis_distance_mm"] >= rec["axle_min_mm"] - 1e-9
     assert result.sequential.record()["least_axis_distance_mm"] == pytest.approx(ROBUST.r1)  # a circle: its radius
     assert result.article is not None and result.article_failed is None
@@ -82,3 +84,11 @@ def test_a_codesign_that_loses_reports_the_sequential_route(small, monkeypatch):
     assert r.fell_back and r.article is None and r.nlp["success"]
     assert r.codesign.name == "codesign" and r.codesign.design == ROBUST and r.codesign.mc is r.sequential.mc
     assert r.codesign.p95() == r.sequential.p95()
+
+
+def test_an_nlp_stopped_by_its_iteration_limit_keeps_the_sequential_route(small):
+    """solver.max_iter 2: the co-design NLP gets 5 x 2 = 10 iterations (it needs about 40 here)."""
+    stopped = small.model_copy(update={"solver": small.solver.model_copy(update={"max_iter": 2})})
+    r = codesign(stopped, samples=200, article=False, sequential=(ROBUST, CIRCLE))
+    assert not r.nlp["success"] and r.nlp["iterations"] <= 10
+    assert r.fell_back and r.codesign.design == ROBUST and "sigma_peak_um" not in r.nlp

@@ -111,3 +111,34 @@ def test_exact_stretch_is_the_length_past_taut(rollers):
     assert np.allclose(cam.exact_stretch(ALPHA, x[0], "left", x), 0.0, atol=1e-10)
     s = cam.exact_stretch(ALPHA, x[0] + 0.01, "left", x, s0=0.003)
     assert np.allclose(s, 0.003 + 2 * TABLE2.r1 * 0.01, atol=1e-8)
+
+
+def test_a_circle_written_in_symbols_is_the_same_circle(rollers):
+    """The design NLP's roller: r0, r1, r3, d, L as CasADi symbols, evaluated at Table 2."""
+    circle, _ = rollers
+    q = ca.SX.sym("q", 5)
+    sym = CircleRoller(TABLE2, p=q)
+    a = ca.SX.sym("a")
+    for side in ("left", "right"):
+        f = ca.Function("f", [a, q], [ca.vertcat(*sym.taut(a, side), *sym.pulls(a, side), sym.r3)])
+        got = np.asarray(f(1.1, TABLE2.as_vector())).ravel()
+        want = [*circle.taut(1.1, side), *circle.pulls(1.1, side), TABLE2.r3]
+        assert np.allclose(got, np.asarray(want, float), atol=1e-12)
+
+
+def test_a_cams_stretch_is_the_forward_simulators_to_second_order():
+    """An oval cam (2nd harmonic): s0 + a D + b D^2 / 2 against the forward simulator's length
+    residual D = 0.05 rad past taut; the quadratic term is 10-100 times the miss."""
+    from optdesign.cam.simulate import solve_taut
+
+    oval = FourierSupport(np.array([TABLE2.r1, 0.0, 0.06]), np.array([0.0, 0.0, 0.03]))
+    cam = CamRoller(oval, TABLE2, TABLE2.L)
+    x = solve_taut(oval, ALPHA, "left", TABLE2.r0, TABLE2.r3, TABLE2.d, TABLE2.L)
+    th, a, b = cam.taut(ALPHA, "left")
+    assert np.allclose(th, x[0], atol=1e-6)
+    D = 0.05
+    exact = cam.exact_stretch(ALPHA, x[0] + D, "left", x)
+    quad = 0.5 * np.asarray(b) * D * D
+    miss = exact - (np.asarray(a) * D + quad)
+    assert np.max(np.abs(miss)) < 0.1 * np.max(np.abs(quad))
+    assert np.max(np.abs(quad)) > 1e-5  # the oval's b is not zero

@@ -10,10 +10,12 @@ from optdesign.design.propagation import sigmas
 from optdesign.design.yield_ import (
     PART_ERRORS,
     Builds,
+    CamYield,
     YieldResult,
     YieldStudy,
     draw,
     draw_parts,
+    monte_carlo,
     part_errors,
     peak_first_order,
     regression_shares,
@@ -122,6 +124,13 @@ def test_peak_sigma_is_the_central_difference_of_the_exact_model(ye2023):
     assert fo["sigma_um"] == pytest.approx(sigma, rel=1e-5)
     terms = {n: (grad[n] * s[n]) ** 2 for n in PARAMS}
     assert fo["share"] == pytest.approx({n: t / sigma**2 for n, t in terms.items()}, abs=1e-6)
+    assert fo["phase_modelled"] == "adjusted"
+    # independent parts: the bearing (r0, r3) is one part of both loops, so its gradient is the same
+    # central difference; each side's r1 is its own part, and the two sides' together are the shared r1's
+    ind = peak_first_order(ye2023, TABLE2)["gradient_um_per_mm"]
+    assert ind["r0"] == pytest.approx(grad["r0"], rel=1e-4) and ind["r3"] == pytest.approx(grad["r3"], rel=1e-4)
+    for n in ("r1", "d", "L"):
+        assert ind[f"{n}_left"] + ind[f"{n}_right"] == pytest.approx(grad[n], rel=1e-4, abs=1e-3)
 
 
 def test_influential_reads_the_limiting_constraint_or_else_the_stroke():
@@ -132,3 +141,16 @@ def test_influential_reads_the_limiting_constraint_or_else_the_stroke():
     assert limited.influential() == ["d", "r1"] and limited.influential(1) == ["d"]
     every = YieldStudy("x", result({"span": np.ones(4)}, closes), fo, {})
     assert every.influential(3) == ["r1", "L", "r0"]  # every build passes: the stroke's shares
+
+
+def test_cam_peaks_percentiles_and_the_monte_carlos_design(ye2023, monkeypatch):
+    peaks = np.arange(1.0, 102.0)
+    r = result({}, np.ones(101, bool), peak=peaks)
+    cy = CamYield(TABLE2, r.builds, 101, 101)
+    assert cy.stuck_slack_um(7.0) == {"nominal": 7.0, "p50": 51.0, "p95": 96.0, "p99": 100.0}
+    shown = []
+    from optdesign import options
+
+    monkeypatch.setattr(options, "progress", lambda it, what: shown.append(what) or it)
+    mc = monte_carlo(ye2023, TABLE2, 300, bar="ye2023")
+    assert mc.design == TABLE2 and mc.samples == 300 and shown == ["ye2023"]  # the one bar, over the chunks
