@@ -18,18 +18,22 @@ CIRCLE = FourierSupport(np.array([ROBUST.r1, 0.0]), np.array([0.0, 0.0]))
 Z95 = 1.644854  # normal table
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture
 def small():
     pr = load_problem(PROBLEMS / "ye2023.yaml", {})
     return pr.model_copy(update={"robust": pr.robust.model_copy(update={"nodes": 48})})
 
 
-@pytest.fixture(scope="module")
-def result(small):
-    return codesign(small, samples=200, article=(ROBUST, CIRCLE), sequential=(ROBUST, CIRCLE))
+def test_the_codesign_from_a_circle_start_against_its_judges(small):
+    """One run (4 s), three checks: in one test, since mutmut's coverage sees a module
+    fixture's calls in its first reader only."""
+    result = codesign(small, samples=200, article=(ROBUST, CIRCLE), sequential=(ROBUST, CIRCLE))
+    beats_its_start_in_a_fresh_monte_carlo(small, result)
+    nlps_figures_are_the_judges(small, result)
+    record_carries_the_judges_figures(small, result)
 
 
-def test_the_codesign_beats_its_circle_start_in_a_fresh_monte_carlo(small, result):
+def beats_its_start_in_a_fresh_monte_carlo(small, result):
     assert not result.fell_back and result.nlp["success"]
     assert result.sequential.design == ROBUST and result.codesign.design != ROBUST
     fresh = {r.name: cam_monte_carlo(small, r.profile, r.design, 400, seed=99) for r in (result.codesign, result.sequential)}
@@ -38,7 +42,7 @@ def test_the_codesign_beats_its_circle_start_in_a_fresh_monte_carlo(small, resul
     assert p95["codesign"] < 0.5 * p95["sequential"]  # measured: 75 against 232 um
 
 
-def test_the_nlps_figures_are_the_judges(small, result):
+def nlps_figures_are_the_judges(small, result):
     """The NLP's nominal peak and stroke against the forward simulator's, and
     its first-order p95 (nominal + swing/2 + ((1.645 sigma)^2 + (0.45 swing)^2)^0.5,
     swing = the arm 2 r1 times P = 1 deg) against the Monte Carlo's."""
@@ -56,7 +60,7 @@ def test_the_nlps_figures_are_the_judges(small, result):
     assert info["sigma_peak_um"] == pytest.approx((at0["p95_um"] - cd.nominal_um) / Z95, rel=0.15)
 
 
-def test_the_record_carries_the_judges_figures(small, result):
+def record_carries_the_judges_figures(small, result):
     cd = result.codesign
     rec = cd.record()
     assert rec["design"] == cd.design.as_dict() and rec["stroke_deg"] == cd.stroke_deg

@@ -52,10 +52,10 @@ def named_at_start(nl):
     return {c.name: np.asarray(nl.opti.value(c.expr, nl.opti.initial())).ravel() for c in nl.opti.named}
 
 
-@pytest.fixture(scope="module")
-def built():
-    """The NLP at the circle's warm start, P = 0 and P = 1 deg, and target yields 0.95 and 0.8."""
-    return {key: codesign_nlp.build(variant(*key), ROBUST, CIRCLE) for key in ((0.0, None), (1.0, None), (0.0, 0.8))}
+def built(precision_deg=0.0, target_yield=None):
+    """The NLP at the circle's warm start (0.4 s; built in each test that reads it, so that mutmut's
+    coverage, which sees a fixture's calls in its first reader only, runs every reader)."""
+    return codesign_nlp.build(variant(precision_deg, target_yield), ROBUST, CIRCLE)
 
 
 # --- the first-order p95's quantile --------------------------------------------------
@@ -74,8 +74,8 @@ def test_first_order_p95_adds_the_phase_swing_of_2_r1_P():
     assert fo["p95_um"] == pytest.approx(want, rel=1e-6)
 
 
-def test_nlp_sigmas_at_a_circle_are_the_circles_first_order(built):
-    nl = built[(0.0, None)]
+def test_nlp_sigmas_at_a_circle_are_the_circles_first_order():
+    nl = built()
     fo = first_order(variant(0.0), ROBUST)
     # the stroke: the vertex of the nodes' parabolas against the exact extremes (72 nodes: 0.05 %)
     assert np.degrees(at_start(nl, nl.sigma_stroke)) == pytest.approx(fo["stroke"]["sigma"], rel=2e-3)
@@ -84,10 +84,10 @@ def test_nlp_sigmas_at_a_circle_are_the_circles_first_order(built):
 
 
 @pytest.mark.parametrize("precision_deg", [0.0, 1.0])
-def test_nlp_objective_is_the_one_sided_p95(built, precision_deg):
+def test_nlp_objective_is_the_one_sided_p95(precision_deg):
     """At a circle's warm start the smoothing term (no harmonics) and L's
     regularisation (L at its start) vanish: the objective is p95 / 100 um."""
-    nl = built[(precision_deg, None)]
+    nl = built(precision_deg)
     z, sigma = at_start(nl, nl.z), at_start(nl, nl.sigma_peak)
     swing = 1e3 * 2 * ROBUST.r1 * np.radians(precision_deg)
     want = z + swing / 2 + np.hypot(Z95 * sigma, Z95_OF_UNIFORM * swing) if swing else z + Z95 * sigma
@@ -101,11 +101,11 @@ def test_backoff_gives_each_tail_a_quarter_of_the_failure_budget():
     assert codesign_nlp.backoff_k(0.98) == pytest.approx(Z995, abs=1e-6)  # 0.02 / 4 = 0.005
 
 
-def test_every_backed_off_rule_moves_by_k_sigma(built):
+def test_every_backed_off_rule_moves_by_k_sigma():
     """Between target yields 0.95 and 0.8 every backed-off row moves by
     (k(0.95) - k(0.8)) times the rule's own first-order sigma, the stroke's band too."""
     k = {0.95: 2.241403, 0.8: 1.644854}  # z(1 - 0.05/4) = z(0.9875), z(1 - 0.2/4) = z(0.95)
-    g95, g80 = named_at_start(built[(0.0, None)]), named_at_start(built[(0.0, 0.8)])
+    g95, g80 = named_at_start(built()), named_at_start(built(0.0, 0.8))
     sig = first_order(variant(0.0), ROBUST)["sigma"]  # each rule's sigma in its own units (degrees for strokes)
     moved = {name: float((g80[name] - g95[name])[0]) / (k[0.95] - k[0.8]) for name in g95 if name.endswith("_backed_off")}
     assert set(moved) >= {"wingtip_clearance_backed_off", "span_backed_off", "stroke_min_backed_off"}

@@ -52,7 +52,7 @@ def test_pull_of_two_strands():
     assert np.allclose(pull_of(np.pi / 6, np.pi / 6), (-1.0, np.sqrt(3.0)))
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture  # each test's own (0.3 s): mutmut's coverage sees a module fixture's calls in its first reader only
 def rollers():
     circle_cam = FourierSupport(np.array([TABLE2.r1, 0.0]), np.array([0.0, 0.0]))
     return CircleRoller(TABLE2), CamRoller(circle_cam, TABLE2, TABLE2.L)
