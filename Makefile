@@ -56,11 +56,15 @@ schema: $(STAMP)
 # quick tier's tests of them ([tool.mutmut] in pyproject.toml: -m "not slow");
 # slow, so not part of CI.
 # Survivors: `$(BIN)/mutmut results`, one diff: `$(BIN)/mutmut show NAME`.
+# MUTANTS: mutant names or globs (e.g. 'optdesign.codesign.run.*'), run on top of the kept
+# mutants/; empty: every mutant from scratch (hours on two cores). Scores: tests/mutmut_scores.py.
+MUTANTS ?=
 mutants: $(STAMP)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[test,mutation]'
-	rm -rf mutants
-	$(BIN)/mutmut run --max-children 2
+	$(if $(MUTANTS),,rm -rf mutants)
+	$(BIN)/mutmut run --max-children 2 $(MUTANTS)
 	$(BIN)/mutmut export-cicd-stats && cat mutants/mutmut-cicd-stats.json
+	$(BIN)/python tests/mutmut_scores.py
 
 clean-venv:
 	rm -rf $(VENV)
