@@ -141,6 +141,29 @@ def test_influential_reads_the_limiting_constraint_or_else_the_stroke():
     assert limited.influential() == ["d", "r1"] and limited.influential(1) == ["d"]
     every = YieldStudy("x", result({"span": np.ones(4)}, closes), fo, {})
     assert every.influential(3) == ["r1", "L", "r0"]  # every build passes: the stroke's shares
+    loose = YieldStudy("x", result({"span": np.array([1.0, 1.0, 1.0, np.nan])}, np.array([True, True, True, False])), fo, {})
+    assert loose.mc.limiting() == ("closes", 0.75) and loose.influential() == ["r1", "L"]  # not a constraint: the stroke's
+
+
+def test_yield_study_checks_the_first_order_by_the_monte_carlo(ye2023, monkeypatch):
+    from optdesign import options
+    from optdesign.design.propagation import first_order
+    from optdesign.design.yield_ import yield_study
+
+    shown = []
+    monkeypatch.setattr(options, "progress", lambda it, what: shown.append(what) or it)
+    st = yield_study(ye2023, TABLE2, "table2", samples=2000)
+    assert st.which == "table2" and st.mc.samples == 2000 and shown == ["ye2023"]
+    # the Monte Carlo's regression slopes of the stroke against the exact first-order gradients (left wing: left parts)
+    fo = first_order(ye2023, TABLE2)["stroke"]["gradient_per_mm"]
+    mc = st.mc_shares["stroke"]["gradient_per_mm"]
+    for n in ("r0", "r1", "d"):
+        assert mc[n] == pytest.approx(fo[n], rel=0.05), n
+    assert set(st.mc_shares) == {"stroke", "stuck_slack_peak"}
+    # independent parts: the peak's first order is by part error
+    pk = st.first_order["stuck_slack_peak"]
+    assert pk["unit"] == "um" and set(pk["share"]) == set(PART_ERRORS)
+    assert pk["sigma"] == pytest.approx(peak_first_order(ye2023, TABLE2)["sigma_um"], rel=1e-12)
 
 
 def test_cam_peaks_percentiles_and_the_monte_carlos_design(ye2023, monkeypatch):
