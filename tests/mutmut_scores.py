@@ -1,10 +1,11 @@
 """Per-module score of `make mutants` (mutmut 3 keeps each mutant's exit code in mutants/**/*.py.meta).
 
-    .venv/bin/python tests/mutmut_scores.py [--sample] [-v] [module ...]
+    .venv/bin/python tests/mutmut_scores.py [--sample] [-v] [--names] [module ...]
 
 Killed: the tests failed (exit 1) or the mutant timed out. ``--sample``: only the
 mutants numbered 1, 11, 21, ... of each function (the stated sample of
-docs/validation.md, "Mutation testing"); ``-v``: list the ones not killed."""
+docs/validation.md, "Mutation testing"); ``-v``: list the ones not killed;
+``--names``: print the selected mutants' names (for ``mutmut run``) instead."""
 
 import glob
 import json
@@ -24,6 +25,9 @@ def main(argv):
         codes = json.load(open(meta))["exit_code_by_key"]
         if "--sample" in argv:
             codes = {k: v for k, v in codes.items() if int(re.search(r"_(\d+)$", k).group(1)) % 10 == 1}
+        if "--names" in argv:
+            print("\n".join(codes))
+            continue
         done = {k: v for k, v in codes.items() if v is not None}
         if not done:
             continue

@@ -142,3 +142,29 @@ def test_keep_rule_reads_the_p95_not_the_nominal_or_the_p99():
     seq = route(0.95, 21.0, nominal=15.0, p99=30.0)
     assert not better(route(0.95, 22.0, nominal=10.0, p99=25.0), seq)
     assert better(route(0.95, 20.0, nominal=18.0, p99=35.0), seq)
+
+
+@pytest.mark.parametrize("samples", [None, 720])
+def test_the_profile_rows_at_a_circle_start(samples):
+    """A circle: h = r1 and h' = h'' = 0 at every normal angle, so each shape row is known by hand:
+    radius of curvature r1 (held above roc, with some room on the coarse grid), inner envelope
+    h - r1/2, outer (0.995 (d - r0 - r3 - 0.1))^2 - r1^2; the warm start closes at every node."""
+    nl = codesign_nlp.build(variant(), ROBUST, CIRCLE, samples=samples)
+    rows = {c.name: c for c in nl.opti.named}
+    value = {n: np.asarray(nl.opti.value(c.expr, nl.opti.initial())).ravel() for n, c in rows.items()}
+    n = samples or 180
+    r1, roc = ROBUST.r1, variant().manufacturing.min_radius_of_curvature
+    assert value["radius_of_curvature"].shape == (n,) and np.allclose(value["radius_of_curvature"], r1, rtol=1e-12)
+    lower = rows["radius_of_curvature"].lower
+    assert (roc < lower <= 1.05 * roc) if samples is None else (lower == pytest.approx(1.001 * roc))
+    inner = value["envelope_inner"]
+    assert inner.shape == (n,)
+    if samples is None:  # the coarse grid keeps room for the dips between its samples
+        assert np.all(inner < 0.5 * r1) and np.all(inner > 0.499 * r1)
+    else:
+        assert np.allclose(inner, 0.5 * r1, rtol=1e-12)
+    reach = ROBUST.d - ROBUST.r0 - ROBUST.r3 - 0.1  # 0.1 mm clear of the bearing (as the cam stage)
+    assert np.allclose(value["envelope_outer"], (0.995 * reach) ** 2 - r1**2, rtol=1e-12)
+    assert value["closure"].shape == (3 * 72,) and np.abs(value["closure"]).max() < 1e-9
+    for side in ("stroke_window_lo", "stroke_window_hi"):
+        assert value[side].shape == (72,) and value[side].min() == pytest.approx(0.0, abs=1e-12)
