@@ -177,3 +177,55 @@ def test_cam_peaks_percentiles_and_the_monte_carlos_design(ye2023, monkeypatch):
     monkeypatch.setattr(options, "progress", lambda it, what: shown.append(what) or it)
     mc = monte_carlo(ye2023, TABLE2, 300, bar="ye2023")
     assert mc.design == TABLE2 and mc.samples == 300 and shown == ["ye2023"]  # the one bar, over the chunks
+
+
+def _problem(**tolerances):
+    from optdesign.problem.load import parse_problem
+    from tests.conftest import TABLE2 as T2
+
+    string = tolerances.pop("string", None)
+    return parse_problem({"name": "p", "design": T2, "tolerances": tolerances, **({"string": string} if string else {})})
+
+
+def test_a_spools_diameter_error_moves_both_pitch_radii_of_both_sides_by_half():
+    zero = dict(r0=0.0, r1=0.0, r3=0.0, d=0.0, L=0.0, parts="independent", distribution="uniform")
+    left, right = draw_parts(TABLE2, _problem(**zero, string={"tolerance": 0.02}), 300, seed=1)
+    x0 = np.asarray(TABLE2.as_vector())[:, None]
+    dl, dr = left - x0, right - x0
+    assert np.allclose(dl[[0, 3, 4]], 0) and np.allclose(dr[[0, 3, 4]], 0)  # no part error: only r1, r3 move
+    assert np.allclose(dl[1], dl[2]) and np.allclose(dl, dr)  # one spool: both pitch radii, both sides
+    assert np.abs(dl[1]).max() <= 0.01 and np.abs(dl[1]).max() > 0.0095 and dl[1].std() > 0.004  # half of +-0.02
+
+
+def test_with_exact_parts_the_peaks_spread_is_the_phase_error_of_its_seed():
+    """Zero part tolerances, P = 1 deg: each build's peak is the nominal one plus 2 r1 |e|, e within +-1 deg."""
+    pr = _problem(r0=0.0, r1=0.0, r3=0.0, d=0.0, L=0.0, assembly={"phase": "adjusted", "precision_deg": 1.0})
+    nominal = 1e3 * simulate(TABLE2, 3600).stuck_slack_peak
+    peaks = {s: monte_carlo(pr, TABLE2, 400, seed=s).builds.peak_um for s in (7, 8)}
+    swing = 1e3 * 2 * TABLE2.r1 * np.radians(1.0)
+    for v in peaks.values():
+        assert v.min() >= nominal - 0.05 and v.max() <= nominal + swing + 0.05 and v.max() > nominal + 0.95 * swing
+    assert not np.allclose(peaks[7], peaks[8])  # each seed its own phase errors
+
+
+def test_form_errors_largest_deviation_is_uniform_up_to_cam_form():
+    from optdesign.design.yield_ import draw_form_errors
+
+    pr = _problem(cam_form=0.01, cam_form_harmonics=6)
+    a, b = draw_form_errors(pr, 6, 500, seed=3)
+    phi = np.linspace(0, 2 * np.pi, 720, endpoint=False)
+    k = np.arange(2, 7)
+    dev = np.abs(np.cos(np.outer(phi, k)) @ a[2:7] + np.sin(np.outer(phi, k)) @ b[2:7]).max(axis=0)
+    assert dev.max() <= 0.01 + 1e-12 and dev.min() < 0.001 and abs(np.median(dev) - 0.005) < 0.001  # U(0, 10 um)
+    assert not a[:2].any() and not b[:2].any()  # no mean radius or centre offset: those are r1's and the assembly's
+
+
+def test_the_cam_monte_carlos_builds_are_the_draw_of_its_seed():
+    from optdesign.design.yield_ import cam_monte_carlo
+    from optdesign.geometry.support import FourierSupport
+
+    pr = _problem()
+    circle = FourierSupport(np.array([TABLE2.r1, 0.0]), np.array([0.0, 0.0]))
+    y = cam_monte_carlo(pr, circle, TABLE2, samples=100, seed=5)
+    left, right = draw_parts(TABLE2, pr, 100, seed=5)
+    assert np.array_equal(y.builds.P, left) and np.array_equal(y.builds.PR, right)
