@@ -1,0 +1,55 @@
+"""What the co-design stage does when a step after its NLP fails: a judge that
+cannot run the NLP's design keeps the sequential route and says why, and an
+answer whose shape fails the fine check is solved once more on the fine grid."""
+
+import numpy as np
+import pytest
+
+from optdesign.codesign import codesign
+from optdesign.codesign import run as codesign_run
+from optdesign.geometry.support import FourierSupport
+from optdesign.model import Design
+from optdesign.problem.load import load_problem
+from tests.conftest import PROBLEMS
+
+ROBUST = Design(r0=1.5173189918877776, r1=1.0654526048258965, r3=2.216351076212769, d=11.41821746337095, L=34.7)
+CIRCLE = FourierSupport(np.array([ROBUST.r1, 0.0]), np.array([0.0, 0.0]))
+
+
+@pytest.fixture
+def small():
+    pr = load_problem(PROBLEMS / "ye2023.yaml", {})
+    return pr.model_copy(update={"robust": pr.robust.model_copy(update={"nodes": 48})})
+
+
+def test_a_judge_that_cannot_run_the_nlps_design_keeps_the_sequential_route(small, monkeypatch):
+    real = codesign_run.simulate_cam
+
+    def simulate_cam(profile, design, points):
+        if design != ROBUST:
+            raise ValueError("the strings cannot reach the cam at alpha = 1.2 rad")
+        return real(profile, design, points)
+
+    monkeypatch.setattr(codesign_run, "simulate_cam", simulate_cam)
+    r = codesign(small, samples=200, article=False, sequential=(ROBUST, CIRCLE))
+    assert r.nlp["success"] and r.fell_back and r.codesign.design == ROBUST
+    assert r.nlp["judge_failed"] == "the strings cannot reach the cam at alpha = 1.2 rad"
+
+
+def test_an_answer_that_fails_the_fine_check_is_solved_once_more_on_the_fine_grid(small, monkeypatch):
+    nlp = codesign_run.codesign_nlp
+    grids = []
+    real = nlp.build
+
+    def build(problem, warm, profile, samples=None, **kw):
+        grids.append(samples)
+        return real(problem, warm, profile, samples=samples, **kw)
+
+    monkeypatch.setattr(nlp, "build", build)
+    monkeypatch.setattr(nlp, "profile_holds", lambda problem, profile, design: False)
+    r = codesign(small, samples=200, article=False, sequential=(ROBUST, CIRCLE))
+    assert grids == [None, nlp.FINE_SAMPLES] and r.nlp["success"]
+    grids.clear()
+    monkeypatch.setattr(nlp, "profile_holds", lambda problem, profile, design: True)
+    codesign(small, samples=200, article=False, sequential=(ROBUST, CIRCLE))
+    assert grids == [None]  # the coarse answer holds: one solve
