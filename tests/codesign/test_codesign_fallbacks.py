@@ -53,3 +53,14 @@ def test_an_answer_that_fails_the_fine_check_is_solved_once_more_on_the_fine_gri
     monkeypatch.setattr(nlp, "profile_holds", lambda problem, profile, design: True)
     codesign(small, samples=200, article=False, sequential=(ROBUST, CIRCLE))
     assert grids == [None]  # the coarse answer holds: one solve
+
+
+def test_cam_for_asks_the_best_assembly_of_its_own_design(small, monkeypatch):
+    from types import SimpleNamespace
+
+    asked = []
+    monkeypatch.setattr(codesign_run, "cam_spec", lambda problem, design, nodes: nodes)
+    monkeypatch.setattr(codesign_run, "synthesise", lambda design, spec, max_iter: SimpleNamespace(success=True, profile=CIRCLE))
+    monkeypatch.setattr(codesign_run, "best_length", lambda profile, design, wrap: asked.append((profile, design)) or 35.0)
+    assert codesign_run.cam_for(small, ROBUST) == (ROBUST.with_(L=35.0), CIRCLE)
+    assert asked == [(CIRCLE, ROBUST)]
