@@ -64,3 +64,12 @@ def test_cam_for_asks_the_best_assembly_of_its_own_design(small, monkeypatch):
     monkeypatch.setattr(codesign_run, "best_length", lambda profile, design, wrap: asked.append((profile, design)) or 35.0)
     assert codesign_run.cam_for(small, ROBUST) == (ROBUST.with_(L=35.0), CIRCLE)
     assert asked == [(CIRCLE, ROBUST)]
+
+
+def test_the_nlp_holds_the_problems_bounds(small):
+    """From the circle start the co-design takes r0 from 1.517 down to 1.32 mm; a lower bound at 1.45 holds it there."""
+    b = small.bounds
+    bounded = small.model_copy(update={"bounds": b.model_copy(update={"r0": b.r0.model_copy(update={"lower": 1.45})})})
+    r = codesign(bounded, samples=200, article=False, sequential=(ROBUST, CIRCLE))
+    assert r.nlp["success"] and not r.fell_back
+    assert r.codesign.design.r0 == pytest.approx(1.45, abs=1e-6)
