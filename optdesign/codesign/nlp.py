@@ -164,7 +164,8 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
         return node_function("left", K)(X[:, i], float(alpha[i]), c, p)[1]
 
     w_mid = 0.5 * (arm_at(i_hi) + arm_at(i_lo))
-    sigma_peak = 1e3 * w_mid * part_sigma(g(i_hi) - g(i_lo), g(i_hi + half) - g(i_lo + half), s, tol.parts)
+    # the peak is w (S_hi - S_lo) / 2 about the best centre: half of w times the range's sigma
+    sigma_peak = 0.5e3 * w_mid * part_sigma(g(i_hi) - g(i_lo), g(i_hi + half) - g(i_lo + half), s, tol.parts)
 
     # --- each wing's stroke in the band, backed off ----------------------------------
     # The nodes' parabolas miss the simulator's stroke by O(h^2): what they
