@@ -96,6 +96,9 @@ CAM_DESIGNS = 3  # cam.designs: baseline, optimum, robust
 # robust.samples and codesign --samples: each route's Monte Carlo simulates every build's cam;
 # 1,000,000 cost about 35 CPU-minutes (issue 27 item 13), 100,000 about 3.5
 CODESIGN_SAMPLES = Limit(100, 100_000)
+# bounds: every combination of the listed and catalogue values is one design search (ye2023: about 1 s
+# each at 8 starts), so 100 values on each of four variables (1e8 searches) are refused at once
+CHOICES = 200
 KEEP_SAMPLES = Limit(0, 1_000_000)  # yield --keep-samples: rows of samples.csv (and points of its scatter)
 
 # --- memory of a cam NLP -------------------------------------------------------

@@ -37,7 +37,8 @@ class DesignNLP:
         if self.start_near is not None:
             start = self.start_near(start)
         for var, guess in self.starters:
-            self.opti.start_at(var, guess(start))
+            g = np.asarray(guess(start), dtype=float)  # NaN where the start's loop does not close
+            self.opti.start_at(var, np.where(np.isfinite(g), g, 0.0))  # (fixed r3, d that cannot close)
 
 
 def _p0(start, L):

@@ -58,7 +58,7 @@ def check_line_fits(problem: Problem, source: str) -> None:
     rollers = [("design.r1", problem.design.r1)]
     if "bounds" in problem.model_fields_set and "r1" in problem.bounds.model_fields_set:
         b = problem.bounds.r1
-        rollers.append(("bounds.r1.lower", b.lower))
+        rollers.append(("bounds.r1.fixed" if b.fixed is not None else "bounds.r1.lower", b.lower))
         rollers += [("bounds.r1.values", v) for v in b.values or ()]
     for field, r1 in rollers:
         if t >= 2.0 * r1:
@@ -67,8 +67,18 @@ def check_line_fits(problem: Problem, source: str) -> None:
 
 
 def pitch_radius(name: str, value: float, problem: Problem) -> float:
-    """A part radius given outside the file (a sweep's values) to the model's pitch radius [mm]."""
-    return value + 0.5 * problem.string.diameter if name in PITCH else value
+    """A part radius given outside the file (a sweep's values) to the model's
+    pitch radius [mm]; a negative part, or a roller the line is too thick
+    for, is one line naming the value (as the file's radii are)."""
+    if name not in PITCH:
+        return value
+    t = problem.string.diameter
+    if value < 0:
+        raise UserError(f"sweep {name} = {value:g} mm: a part radius cannot be negative")
+    if name == "r1" and t > 0 and t >= 2.0 * value:
+        raise UserError(f"sweep r1 = {value:g} mm: a {t:g} mm line (string.diameter) is thicker "
+                        f"than that roller (diameter {2 * value:g} mm, by {t - 2 * value:.4g} mm)")
+    return value + 0.5 * t
 
 
 def part_radius(name: str, value: float, problem: Problem) -> float:

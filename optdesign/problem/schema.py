@@ -6,6 +6,7 @@ taken from the article's Table 1 (Ye et al. 2023), so a short file still
 states a complete problem.
 """
 
+import math
 import types
 import typing
 from typing import Literal
@@ -41,12 +42,22 @@ class Strict(BaseModel):
         """YAML reads yes/true as True, which pydantic would take for 1, and
         r0: "1.7" (a quoted number) as text, which pydantic would parse: a
         number field takes numbers only."""
-        numeric = _numeric(cls.model_fields[info.field_name].annotation)
-        if isinstance(v, bool) and numeric:
-            raise ValueError("booleans are not numbers")
-        if isinstance(v, str) and numeric and _parses(v):
-            raise ValueError("must be a number, not text (remove the quotes)")
+        annotation = cls.model_fields[info.field_name].annotation
+        numeric = _numeric(annotation)
+        if isinstance(v, (list, tuple)) and _numeric_items(annotation):  # bounds.r3: ["1.5", true] too
+            for x in v:
+                _strict_number(x)
+            return v
+        if numeric:
+            _strict_number(v)
         return v
+
+
+def _strict_number(v) -> None:
+    if isinstance(v, bool):
+        raise ValueError("booleans are not numbers")
+    if isinstance(v, str) and _parses(v):
+        raise ValueError("must be a number, not text (remove the quotes)")
 
 
 def _parses(text: str) -> bool:
@@ -55,6 +66,14 @@ def _parses(text: str) -> bool:
     except ValueError:
         return False
     return True
+
+
+def _numeric_items(annotation) -> bool:
+    """list[float], tuple[float, ...], or either or None: a list of numbers."""
+    if typing.get_origin(annotation) in (typing.Union, types.UnionType):
+        return any(_numeric_items(a) for a in typing.get_args(annotation) if a is not type(None))
+    return typing.get_origin(annotation) in (list, tuple) and all(
+        a in (int, float, Ellipsis) for a in typing.get_args(annotation))
 
 
 def _numeric(annotation) -> bool:
@@ -144,7 +163,8 @@ class StringLine(Strict):
         "pitch radii r1 + t/2, r3 + t/2; 0 = a line of no thickness (the article's radii are pitch radii)"))
     tolerance: float = Field(0.0, ge=0, le=0.5, description=(
         "error of the line diameter, +-t [mm], distributed as tolerances.distribution: one spool, so every "
-        "pitch radius r1, r3 moves by half of it (the Monte Carlo's; first-order figures leave it out)"))
+        "pitch radius r1, r3 moves by half of it (Monte Carlo, first-order sigmas and back-offs; the co-design "
+        "NLP's p95 leaves it out)"))
 
 
 def _bound_schema(schema: dict) -> None:
@@ -167,7 +187,7 @@ class Bound(Strict):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True, json_schema_extra=_bound_schema)
 
     lower: float = Field(ge=0, description="[mm]")
-    upper: float = Field(gt=0, description="[mm]")
+    upper: float = Field(ge=0, description="[mm]")  # a fixed pin r3 = 0 has lower = upper = 0
     fixed: float | None = Field(None, ge=0, description="the variable takes this value (lower = upper = it) [mm]")
     values: list[float] | None = Field(
         None, min_length=1, max_length=100, description="the search tries each value (also written as a plain list) [mm]")
@@ -245,7 +265,20 @@ class Bounds(Strict):
         for name in VARIABLES:
             if name != "r3" and getattr(self, name).catalogue is not None:
                 raise ValueError(f"{name}: a catalogue gives bearings, so r3 (the outer radius) only")
+        counts = [(n, _count(getattr(self, n))) for n in VARIABLES if _count(getattr(self, n)) > 1]
+        if math.prod(c for _, c in counts) > limits.CHOICES:
+            raise ValueError(f"{' x '.join(f'{c} ({n})' for n, c in counts)} = {math.prod(c for _, c in counts)} "
+                             f"choices, each a design search: at most {limits.CHOICES}")
         return self
+
+
+def _count(bound: Bound) -> int:
+    """How many choices a bound gives (1: an interval or a fixed value)."""
+    if bound.catalogue is not None:
+        from .catalogue import bearings
+
+        return len(bearings(bound.catalogue))
+    return len(bound.values) if bound.values is not None else 1
 
 
 class Solver(Strict):
