@@ -19,7 +19,7 @@ from ..solvers.collocation import stationary_extremes
 from .constraints import DEG, constraints_for, quantities
 from .margins import margin_function
 from .objectives import objective as get_objective
-from .propagation import sigma_of, sigmas
+from .propagation import line_sigma, sigma_of, sigmas
 
 REQUIREMENT_WEIGHT = 100.0  # elastic mode relaxes the stroke requirement last
 
@@ -124,7 +124,7 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
         fn, names = margin_function(problem, objective)
         backoff = opti.parameter(len(names))
         opti.set_value(backoff, np.zeros(len(names)))
-        sig = sigma_of(fn(p, *turning)[1], sigmas(problem.tolerances))
+        sig = sigma_of(fn(p, *turning)[1], sigmas(problem.tolerances), line_sigma(problem))
         sigma = {n: sig[i] for i, n in enumerate(names)}
     sizing, slacks, penalty = [], {}, 0
     for c in constraints_for(problem, objective):

@@ -18,7 +18,7 @@ from ..model.dimensions import closes_mask, valid_stroke_mask
 from ..model.symbolic import peak_parts_gradient_function
 from ..problem.schema import Problem
 from .constraints import Quantities, margins_on
-from .propagation import first_order, judged, sigmas
+from .propagation import first_order, judged, line_sigma, sigmas
 
 MC_POINTS = 180  # crank grid that locates the extremes; values are exact (see batch._vertex)
 CHUNK = 1 << 16  # builds x crank angles per chunk: 0.5 MB working arrays stay in cache
@@ -282,6 +282,9 @@ def peak_first_order(problem: Problem, design: Design, kinematics=None) -> dict:
         for side, gs in (("left", gl), ("right", gr)):
             grad.update({f"r1_{side}": gs[1], f"d_{side}": gs[3], f"L_{side}": gs[4]})
         sig = {n: s[n.split("_")[0]] for n in PART_ERRORS}
+    if problem.string.tolerance > 0:  # one spool: the line moves r1 (both sides) and r3 by half its error
+        grad["string"] = 0.5 * (sum(v for n, v in grad.items() if n.split("_")[0] == "r1") + grad["r3"])
+        sig = {**sig, "string": line_sigma(problem)}
     terms = {n: float((grad[n] * sig[n]) ** 2) for n in grad}
     sigma = float(np.sqrt(sum(terms.values())))
     nominal = 1e3 * float(peak)

@@ -60,7 +60,7 @@ def make_roller(problem: Problem, design: Design, kind: str, cam_outcome=None):
     sol = synthesise(design, cam_spec(problem, design), max_iter=problem.solver.max_iter * 5)
     if not sol.success:
         raise SolveFailed(f"{problem.name}: the cam transcription did not converge (IPOPT {sol.exit_status})")
-    return CamRoller(sol.profile, sol.design, best_length(sol.profile, sol.design))
+    return CamRoller(sol.profile, sol.design, best_length(sol.profile, sol.design, 2 * np.pi * problem.cam.max_wrap_turns))
 
 
 @dataclass

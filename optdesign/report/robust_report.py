@@ -34,6 +34,8 @@ def yield_record(problem: Problem, study: YieldStudy) -> dict:
               "first_order_share": fo[key]["share"], "monte_carlo_share": mcs[key]["share"]}
         for key in ("stroke", "stuck_slack_peak")
     }
+    if problem.tolerances.assembly.phase == "fixed":  # the first order holds each build at its best phase
+        check["stuck_slack_peak"]["first_order_phase"] = "adjusted: not the fixed assembly the Monte Carlo builds"
     margins = {n: {"first_order_sigma": fo["sigma"][n], "monte_carlo_sigma": float(np.nanstd(m))}
                for n, m in b.margins.items()}
     return {
