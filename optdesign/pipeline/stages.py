@@ -8,6 +8,7 @@ Logs and progress bars follow ``optdesign.options`` (set once, by the CLI or
 a notebook's ``with using(Options(verbose=True)):``), not arguments.
 """
 
+import math
 import numbers
 from dataclasses import dataclass
 
@@ -52,7 +53,11 @@ def sweep(problem: Problem, param: str, values, points: int = DEFAULT_SWEEP_POIN
     from ..model.sweep import sweep as sweep_design
     from ..problem.pitch import pitch_radius
 
-    checked(problem, points=(points, limits.SWEEP_POINTS))
+    values = list(values)  # as the CLI's START:STOP:COUNT: 2 to 1000 finite numbers
+    checked(problem, points=(points, limits.SWEEP_POINTS), **{"number of values": (len(values), limits.SWEEP_COUNT)})
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
+            raise UserError(f"values: {v!r} is not a finite number")
     return sweep_design(design or design_of(problem), param, [pitch_radius(param, v, problem) for v in values], points)
 
 

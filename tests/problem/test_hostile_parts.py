@@ -77,3 +77,17 @@ def test_fixed_variables_whose_loop_cannot_close_are_no_optimum_not_a_traceback(
     f = problem_file(tmp_path, **{"bounds.r3": {"fixed": 3.5}, "bounds.d": {"fixed": 6.0}, "solver.starts": 1})
     result = design_search(load_problem(f))
     assert not result.success and "no feasible design" in result.message
+
+
+@pytest.mark.parametrize("values, message", [
+    ([1.0] * 100_000, "number of values: must be between 2 and 1000, got 100000"),  # it ran 100,000 closures
+    ([], "number of values: must be between 2 and 1000, got 0"),  # an empty sweep was returned, nothing said
+    ([float("nan"), 1.0], "values: nan is not a finite number"),
+    (["1.0", 1.2], "values: '1.0' is not a finite number"),  # a TypeError deep in the sweep
+])
+def test_the_api_sweep_checks_its_values_as_the_cli_does(values, message):
+    import optdesign as od
+
+    p = parse_problem({"name": "t", "design": dict(TABLE2)})
+    with pytest.raises(UserError, match=message):
+        od.sweep(p, "r1", values)
