@@ -20,7 +20,7 @@ from ..solvers.collocation import stationary_extremes
 from .constraints import DEG, constraints_for, judged_loaded, quantities
 from .margins import margin_function
 from .objectives import objective as get_objective
-from .propagation import sigma_of, sigmas
+from .propagation import line_sigma, sigma_of, sigmas
 
 REQUIREMENT_WEIGHT = 100.0  # elastic mode relaxes the stroke requirement last
 
@@ -38,7 +38,8 @@ class DesignNLP:
         if self.start_near is not None:
             start = self.start_near(start)
         for var, guess in self.starters:
-            self.opti.start_at(var, guess(start))
+            g = np.asarray(guess(start), dtype=float)  # NaN where the start's loop does not close
+            self.opti.start_at(var, np.where(np.isfinite(g), g, 0.0))  # (fixed r3, d that cannot close)
 
 
 def _p0(start, L):
@@ -134,7 +135,7 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
         fn, names = margin_function(problem, objective)
         backoff = opti.parameter(len(names))
         opti.set_value(backoff, np.zeros(len(names)))
-        sig = sigma_of(fn(p, *turning)[1], sigmas(problem.tolerances))
+        sig = sigma_of(fn(p, *turning)[1], sigmas(problem.tolerances), line_sigma(problem))
         sigma = {n: sig[i] for i, n in enumerate(names)}
     sizing, slacks, penalty = [], {}, 0
     terms = Terms(problem, x, p, stroke_deg, sizing, L, opti, variable)
