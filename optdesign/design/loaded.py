@@ -90,11 +90,12 @@ def stroke_against_frequency(problem: Problem, designs: dict) -> dict:
     FLIGHT_SWEEP_HZ at the file's loads model (loads.run.sweep_frequency: the
     loads stage's own solves, each judged; a point whose judge disagrees is
     kept and marked), with its kinematic stroke and one-loop mode."""
+    from ..loads.rollers import CircleRoller
     from ..loads.run import sweep_frequency
 
     out = {}
     for label, design in designs.items():
-        rs = sweep_frequency(problem, design, FLIGHT_SWEEP_HZ, label)
+        rs = sweep_frequency(problem, CircleRoller(design), FLIGHT_SWEEP_HZ, label)
         s = [r.summary() for r in rs]
         out[label] = {"frequency_hz": [x["frequency_hz"] for x in s], "stroke_loaded_deg": [x["stroke_loaded_deg"] for x in s],
                       "judged_ok": [r.judged_ok for r in rs], "stroke_kinematic_deg": s[0]["stroke_kinematic_deg"],

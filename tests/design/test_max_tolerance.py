@@ -17,12 +17,13 @@ def test_max_tolerance_moves_to_a_feasible_centre_with_more_tolerance(ye2023):
     # The stroke band (+-1 deg) is what limits it: both of its sides bind.
     assert set(o.optimum.tolerance.binding) == {"stroke_min", "stroke_max"}
     # So the stroke sits mid-band and t = 1 deg / |grad stroke|_1, the
-    # gradient by central differences of the exact model (3.0e-9 relative
-    # apart today).
+    # gradient by central differences of the exact model. The optimum is
+    # taken at 1e-9 mm (precision.py), which moves the stroke off mid-band by
+    # up to |g|_1 * 5e-10 mm, about 1e-7 deg: the sides then differ by that.
     from tests.design.test_tolerance_exact import stroke_gradient_fd
 
     g = stroke_gradient_fd(o.optimum.design)
-    assert t == pytest.approx(1.0 / np.abs(g).sum(), rel=1e-8)
+    assert t == pytest.approx(1.0 / np.abs(g).sum(), rel=4e-7)
 
 
 def test_reported_tolerance_holds_at_the_box_corners(ye2023, table2):
