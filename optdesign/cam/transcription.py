@@ -20,6 +20,7 @@ import casadi as ca
 import numpy as np
 
 from ..geometry.support import FourierSupport
+from ..limits import FEWEST_NODES
 from ..model import JUDGE_POINTS, Design, simulate
 from ..model.kinematics import crank_grid
 from ..precision import ANGLE_TIE
@@ -78,8 +79,8 @@ def circle_nodes(design: Design, alpha):
 
 def synthesise(design: Design, spec: CamSpec, max_iter=500) -> CamSolution:
     N, K = spec.nodes, spec.harmonics
-    if N % 2 or N < 16:
-        raise ValueError(f"nodes must be even and >= 16, got {N}")
+    if N % 2 or N < FEWEST_NODES:  # cam_spec refuses such a count as input (limits.CAM_NODES); this guards the API
+        raise ValueError(f"nodes must be even and >= {FEWEST_NODES}, got {N}")
     base = design.with_(r3=0.0 if spec.point_bearing else design.r3)
     alpha = crank_grid(N)
     X0 = circle_nodes(base, alpha)
