@@ -59,7 +59,7 @@ manufacturing:
   min_radius_of_curvature: 0.3   # assumption: a small cam ground from a 1.2 mm roller
 bounds:                    # assumption: search box around the article's design space (Figure 5)
   r0: {lower: 0.5, upper: 3.75}
-  r1: {lower: 0.5, upper: 3.75}
+  r1: {lower: 0.9, upper: 3.75}   # loaded: 0.1 mm above r1_min, so the cam can dip below its roller to centre the loaded stroke (its least radius >= r1_min, issue 26)
   r3: {lower: 0.0, upper: 3.75}
   d: {lower: 3.0, upper: 12.5}
   L: {lower: 20.0, upper: 40.0}
@@ -80,11 +80,14 @@ tolerances:                # assumption: +-0.005 mm, uniform, for small machined
   r1: 0.005                # assumption: turned roller
   r3: 0.005                # assumption: bearing bore/outer radius
   d: 0.005                 # assumption: bored roller-axle position in the frame
-  L: 0.005                 # assumption: string cut and knotted to length; only closure depends on L
+  L: 0.05                  # assumption: a string cut and knotted on a jig to +-0.05 mm (as ye2023.yaml)
   distribution: uniform    # assumption: machined parts inside a +-t band, none favoured
   samples: 20000           # Wilson 95 % half-width ~0.3 % at 95 % yield
   seed: 0
   yield: 0.95              # assumption: a designer's usual target
+  assembly:                # model notes section 8; the article blames its phase error on manual installation (Section 6)
+    phase: adjusted        # each build re-phased to its best phase by hand
+    precision_deg: 1.0     # assumption: a hand sets the phase of a 22 mm drive to about 1 deg (issue 26), as ye2023.yaml
 plots:
   - [r1, r3]
   - [r0, r1]

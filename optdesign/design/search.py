@@ -1,6 +1,6 @@
 """Deterministic multi-start IPOPT over (r0, r1, r3, d), judged by the exact model."""
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from .. import options
 from ..errors import SolveFailed
@@ -168,7 +168,7 @@ def diagnose(problem, objective, statuses, iters, elapsed, tried, last_failed=No
             what = f"the least-violating search did not converge (IPOPT {sol.exit_status}); at its last iterate: {what}"
     else:
         what = "IPOPT found no optimum from any start (" + ", ".join(sorted(set(statuses))) + ")"
-        what += what_broke(last_failed.violations if last_failed else ())
+        what += what_broke(point_names(problem, last_failed.violations if last_failed else ()))
     return SolveResult(
         success=False,
         exit_status=statuses[0] if statuses else sol.exit_status,
@@ -180,3 +180,14 @@ def diagnose(problem, objective, statuses, iters, elapsed, tried, last_failed=No
         starts=tried,
         message=f"no feasible design: {what}",
     )
+
+
+def point_names(problem: Problem, violations) -> list:
+    """The NLP's violations with loaded_stroke's element (one per operating point) named by its point."""
+    if not judged_loaded(problem):
+        return list(violations)
+    from ..loads.params import operating_points
+
+    names = [name for name, _ in operating_points(problem)]
+    return [replace(v, at=names[v.at]) if v.name == "loaded_stroke" and v.at is not None and v.at < len(names) else v
+            for v in violations]

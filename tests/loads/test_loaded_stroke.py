@@ -129,8 +129,8 @@ def test_the_judge_names_the_point(flight):
     assert "stroke_min" not in rows
 
 
-OPTIMUM = dict(r0=1.1172959435882335, r1=0.8000000000294667, r3=2.632704053130024, d=11.699999998973588,
-               L=35.72877096416544)  # the flight optimum (docs/validation.md)
+OPTIMUM = dict(r0=1.251292, r1=0.9, r3=2.498708, d=11.6,
+               L=35.328673)  # the flight optimum (results/ye2023-flight/design.json)
 
 
 def test_sensitivity_to_k_against_the_files_own_points(flight):
