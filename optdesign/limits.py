@@ -140,6 +140,7 @@ ODE_EVALUATIONS = 1_000_000
 LOADS_FREQUENCY = Limit(0.5, 100.0, unit="Hz")  # loads.operating.frequency_hz, --frequency, --sweep-frequency
 LOADS_VOLTAGE = Limit(0.001, 24.0, unit="V")  # loads.operating.voltage, --voltage (below V/R = I0 the stage says stall at once)
 STRING_STIFFNESS = Limit(0.1, 1000.0, unit="N/mm")  # loads.string.stiffness
+PRETENSION = Limit(-1000.0, 10_000.0, unit="um")  # loads.string.pretension_um and a point's: a stretch of 10 mm is no assembly
 # loads.string.smoothing_um: the width of the smooth max(s, 0); at 1e-300 or 1e300 the judge's ODE never
 # ended, at 1e-6 scipy warned (issue 27 items 6, 14); 0.01 um to 100 um (pretensions are tens of um)
 LOADS_SMOOTHING = Limit(0.01, 100.0, unit="um")

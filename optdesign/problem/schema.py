@@ -22,6 +22,7 @@ from ..limits import (
     LOADS_NODES,
     LOADS_VOLTAGE,
     MARCH_STEPS,
+    PRETENSION,
     SOLVER_NODES,
     SOLVER_STARTS,
     STRING_STIFFNESS,
@@ -356,7 +357,7 @@ class StringLoad(Strict):
 
     stiffness: float = Field(20.0, **STRING_STIFFNESS.bounds(),
                              description="one loop's stiffness k = EA / length, frame compliance in series [N/mm]")
-    pretension_um: float = Field(20.0, description="assembly pretension s0: stretch at the taut angle [um]")
+    pretension_um: float = Field(20.0, **PRETENSION.bounds(), description="assembly pretension s0: stretch at the taut angle [um]")
     loss_factor: float = Field(0.05, ge=0, description="hysteresis loss factor of the string (viscous, at twice the crank frequency) [-]")
     smoothing_um: float = Field(0.5, **limits.LOADS_SMOOTHING.bounds(), description="width of the smooth max(s, 0) [um]")
 
@@ -438,7 +439,7 @@ class Point(Strict):
     frequency_hz: float | None = Field(None, **LOADS_FREQUENCY.bounds(), description="a set crank frequency [Hz]")
     voltage: float | None = Field(None, **LOADS_VOLTAGE.bounds(), description="a set motor voltage [V]")
     stiffness: float | None = Field(None, **STRING_STIFFNESS.bounds(), description="loop stiffness here [N/mm]")
-    pretension_um: float | None = Field(None, description="assembly pretension here [um]")
+    pretension_um: float | None = Field(None, **PRETENSION.bounds(), description="assembly pretension here [um]")
     wing: Literal["rod", "plate"] | None = Field(None, description="wing load here (loads.wing_load.model)")
 
     @model_validator(mode="after")
@@ -460,6 +461,14 @@ class Loads(Strict):
     operating: Operating = Operating()
     points: list[Point] = Field(default_factory=list, max_length=12, description=(
         "operating points a loaded design must hold at (stroke.judged: loaded); none: loads.operating alone"))
+
+    @model_validator(mode="after")
+    def _points_named_once(self):
+        names = [p.name for p in self.points if p.name is not None]
+        twice = sorted({n for n in names if names.count(n) > 1})
+        if twice:  # messages and records name a point by its name: two of one name could not be told apart
+            raise ValueError(f"points: the name {twice[0]!r} is given to more than one point")
+        return self
 
 class Assembly(Strict):
     """The phase a person sets between the two rollers: each build's best or the nominal one, within +-P."""
