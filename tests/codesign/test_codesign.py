@@ -7,10 +7,8 @@ from optdesign.design.yield_ import cam_monte_carlo
 from optdesign.model import Design
 from optdesign.pipeline import Study
 from optdesign.problem.load import load_problem
+from tests.codesign.conftest import ROBUST
 from tests.conftest import PROBLEMS
-
-# ye2023's robust geometry before issue 13 (results/ye2023/design.json): the sequential route's start
-ROBUST = Design(r0=1.5173189918877776, r1=1.0654526048258965, r3=2.216351076212769, d=11.41821746337095, L=34.7)
 
 
 @pytest.mark.slow

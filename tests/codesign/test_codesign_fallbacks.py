@@ -2,24 +2,11 @@
 cannot run the NLP's design keeps the sequential route and says why, and an
 answer whose shape fails the fine check is solved once more on the fine grid."""
 
-import numpy as np
 import pytest
 
 from optdesign.codesign import codesign
 from optdesign.codesign import run as codesign_run
-from optdesign.geometry.support import FourierSupport
-from optdesign.model import Design
-from optdesign.problem.load import load_problem
-from tests.conftest import PROBLEMS
-
-ROBUST = Design(r0=1.5173189918877776, r1=1.0654526048258965, r3=2.216351076212769, d=11.41821746337095, L=34.7)
-CIRCLE = FourierSupport(np.array([ROBUST.r1, 0.0]), np.array([0.0, 0.0]))
-
-
-@pytest.fixture
-def small():
-    pr = load_problem(PROBLEMS / "ye2023.yaml", {})
-    return pr.model_copy(update={"robust": pr.robust.model_copy(update={"nodes": 48})})
+from tests.codesign.conftest import CIRCLE, ROBUST
 
 
 def test_a_judge_that_cannot_run_the_nlps_design_keeps_the_sequential_route(small, monkeypatch):

@@ -4,23 +4,13 @@ each route asks for, and what a cam's failure leaves (one message, the other
 routes standing). The NLP and the Monte Carlo run for real (3 s)."""
 
 import numpy as np
-import pytest
 
 from optdesign.codesign import codesign
 from optdesign.errors import SolveFailed
 from optdesign.geometry.support import FourierSupport
 from optdesign.model import Design
-from optdesign.problem.load import load_problem
-from tests.conftest import PROBLEMS, TABLE2
-
-ROBUST = Design(r0=1.5173189918877776, r1=1.0654526048258965, r3=2.216351076212769, d=11.41821746337095, L=34.7)
-CIRCLE = FourierSupport(np.array([ROBUST.r1, 0.0]), np.array([0.0, 0.0]))
-
-
-@pytest.fixture
-def small():
-    pr = load_problem(PROBLEMS / "ye2023.yaml", {})
-    return pr.model_copy(update={"robust": pr.robust.model_copy(update={"nodes": 48})})
+from tests.codesign.conftest import CIRCLE, ROBUST
+from tests.conftest import TABLE2
 
 
 def test_by_default_the_article_route_is_table_2_with_its_own_cam(small):

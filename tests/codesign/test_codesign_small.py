@@ -8,20 +8,11 @@ import pytest
 from optdesign.codesign import codesign
 from optdesign.codesign import run as codesign_run
 from optdesign.design.yield_ import cam_monte_carlo
-from optdesign.geometry.support import FourierSupport
-from optdesign.model import Design
-from optdesign.problem.load import load_problem
-from tests.conftest import PROBLEMS
+from tests.codesign.conftest import CIRCLE, ROBUST
 
-ROBUST = Design(r0=1.5173189918877776, r1=1.0654526048258965, r3=2.216351076212769, d=11.41821746337095, L=34.7)
-CIRCLE = FourierSupport(np.array([ROBUST.r1, 0.0]), np.array([0.0, 0.0]))
 Z95 = 1.644854  # normal table
 
 
-@pytest.fixture
-def small():
-    pr = load_problem(PROBLEMS / "ye2023.yaml", {})
-    return pr.model_copy(update={"robust": pr.robust.model_copy(update={"nodes": 48})})
 
 
 def test_the_codesign_from_a_circle_start_against_its_judges(small):

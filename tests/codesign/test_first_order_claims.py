@@ -20,9 +20,8 @@ from optdesign.codesign import nlp as codesign_nlp
 from optdesign.codesign.run import Route, better
 from optdesign.design.propagation import first_order
 from optdesign.design.yield_ import peak_first_order
-from optdesign.geometry.support import FourierSupport
-from optdesign.model import Design
 from optdesign.problem.load import load_problem
+from tests.codesign.conftest import CIRCLE, ROBUST
 from tests.conftest import PROBLEMS
 
 Z95 = 1.644854  # normal table: P(Z <= z) = 0.95
@@ -30,9 +29,6 @@ Z975 = 1.959964  # P(Z <= z) = 0.975
 Z995 = 2.575829  # P(Z <= z) = 0.995
 Z95_OF_UNIFORM = 0.45  # U(0, 1): its 95th percentile 0.95 less its mean 0.5
 
-# ye2023's robust geometry before issue 13 (tests/codesign/test_p95.py)
-ROBUST = Design(r0=1.5173189918877776, r1=1.0654526048258965, r3=2.216351076212769, d=11.41821746337095, L=34.7)
-CIRCLE = FourierSupport(np.array([ROBUST.r1, 0.0]), np.array([0.0, 0.0]))  # a cam that is the circle r1
 
 
 def variant(precision_deg=0.0, target_yield=None):
