@@ -53,12 +53,17 @@ def roller_points(problem: Problem, roller) -> tuple:
 def loaded_record(problem: Problem, design: Design, roller=None) -> list:
     """design.json's loaded stroke at each point (the judge's figures) [deg, Hz];
     ``roller``: a cam's (loads.rollers.CamRoller), default the design's circle."""
+    return record_of(judged_points(problem, design) if roller is None else roller_points(problem, roller))
+
+
+def record_of(points) -> list:
+    """loaded_record's rows of points already judged (judged_points' or roller_points')."""
     return [{"point": p["name"], "stroke_loaded_deg": p["stroke"], "stroke_kinematic_deg": p["stroke_kinematic"],
              "half_strokes_deg": [p["upper"], p["lower"]], "crank_hz": p["frequency"],
              "mode_one_loop_hz": p["mode_hz"], "mode_both_loops_hz": float(np.sqrt(2.0)) * p["mode_hz"],
              "near_resonance": p["near_resonance"], "judge": "solve_ivp", "judge_beta_max_diff_deg":
              p["judge_beta_deg"], "nodes": p["nodes"]}
-            for p in (judged_points(problem, design) if roller is None else roller_points(problem, roller))]
+            for p in points]
 
 
 SENSITIVITY_STEP = 0.05  # central differences at +-5 % of each number
@@ -130,7 +135,7 @@ def cam_in_band(problem: Problem, design: Design, spec, waveform_tolerance=None)
             break
         o = transcribe(problem, design, replace(spec, stroke=o.transcription.stroke_left
                                              + np.radians(st.target_deg - centre)))
-    o.loaded = loaded_record(problem, o.design, CamRoller(o.solution.profile, o.design, o.transcription.L))
+    o.loaded = record_of(pts)  # the last round's judgement is of this cam
     worst = max(o.loaded, key=lambda p: max(lo - p["stroke_loaded_deg"], p["stroke_loaded_deg"] - hi))
     miss = max(lo - worst["stroke_loaded_deg"], worst["stroke_loaded_deg"] - hi)
     if miss > 0:

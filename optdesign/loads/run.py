@@ -42,13 +42,18 @@ RESONANCE_BAND = 0.15  # a crank harmonic within 15 % of the mode is near resona
 HARMONICS = 4  # the crank harmonics that count
 
 
+def check_roller(kind: str) -> None:
+    """UserError unless ``kind`` is one of ROLLERS (a Study checks before it makes a cam for it)."""
+    if kind not in ROLLERS:
+        raise UserError(f"--roller {kind!r}: use {' or '.join(ROLLERS)}")
+
+
 def make_roller(design: Design, kind: str, cam_outcome=None):
     """The circle, or the cam stage's transcription cam at its best assembly
     (``cam_outcome``: its cam.run.transcribe or run_cam result, past the stroke verdict: a pipeline Study's)."""
+    check_roller(kind)
     if kind == "circle":
         return CircleRoller(design)
-    if kind != "cam":
-        raise UserError(f"--roller {kind!r}: use circle or cam")
     o = cam_outcome
     return CamRoller(o.solution.profile, o.design, o.transcription.L)
 

@@ -30,11 +30,10 @@ DESIGNS = ("baseline", "optimum", "robust")
 
 
 def _check_roller(roller: str) -> None:
-    """Before any cam is made for it (loads.run.make_roller says the same, later)."""
-    from ..loads.run import ROLLERS
+    """Before any cam is made for it (loads.run.check_roller, which make_roller calls too)."""
+    from ..loads.run import check_roller
 
-    if roller not in ROLLERS:
-        raise UserError(f"--roller {roller!r}: use {' or '.join(ROLLERS)}")
+    check_roller(roller)
 
 
 def checked(problem, **sizes):
