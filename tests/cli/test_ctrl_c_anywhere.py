@@ -4,9 +4,9 @@ one line, nothing new on disk (issue 16, defect 4). Real processes and signals.
 The moments, past IPOPT's first iteration header: 0.05 s and 0.6 s (early in
 the command's solves) and 2.5 s (deeper: later solves, the judging, the Monte
 Carlo; for animate --roller cam still the cam's work, not the frames), but
-1.5 s for loads, which ends about 2.8 s past its first header here (at 2.5 s a
-loaded machine's Ctrl-C could land after the command had finished and
-committed). Every command is interrupted deep in its work; early, where
+1.5 s for loads, a 12-point frequency sweep (about 6 s here): one operating
+point ends about 1.5 s past its first header on a quiet machine, so a Ctrl-C
+at 1.5 s could land after the command had finished and committed. Every command is interrupted deep in its work; early, where
 every command is inside the one Ctrl-C guard of solvers/, at 0.05 s for loads
 and run-all (the run-all that once exited 0) and at 0.6 s for yield and cam.
 The guard inside a solve, in-process: tests/solvers/test_solver_path.py."""
@@ -25,7 +25,7 @@ def command(name, tmp_path):
     shutil.copy(PROBLEMS / "ye2023.yaml", f)
     out = ["-o", str(tmp_path / "out")]
     return {
-        "loads": ["loads", str(f), *out],
+        "loads": ["loads", str(f), "--sweep-frequency", "5:15:12", *out],  # twelve solves: still running 1.5 s in
         "yield": ["yield", str(f), "--design", "optimum", "--samples", "200000", *out],  # still running 2.5 s in
         "cam": ["cam", str(f), *out],
         "animate": ["animate", str(f), "--roller", "cam", *out],

@@ -24,7 +24,8 @@ def start(args):
 @pytest.mark.slow
 @pytest.mark.parametrize("after_s", [0.4, 0.8, 1.6])
 def test_ctrl_c_during_the_imports_is_one_line(tmp_path, after_s):
-    p = start(["loads", str(PROBLEMS / "ye2023.yaml"), "-o", str(tmp_path / "out")])
+    # a 12-point sweep (about 6 s): one point's loads can end before 1.6 s on a quiet machine
+    p = start(["loads", str(PROBLEMS / "ye2023.yaml"), "--sweep-frequency", "5:15:12", "-o", str(tmp_path / "out")])
     time.sleep(after_s)
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=120)
