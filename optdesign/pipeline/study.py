@@ -263,10 +263,11 @@ class Study:
 
         def make():
             problem = self.chosen(which)
+            line = problem.string.diameter
             if roller == "circle":
-                return mechanism_frames(self.design(which), problem.wing.length)
+                return mechanism_frames(self.design(which), problem.wing.length, string_diameter=line)
             t = self._transcribed(which)
-            return mechanism_frames(t.design, problem.wing.length, t.solution.profile)
+            return mechanism_frames(t.design, problem.wing.length, t.solution.profile, string_diameter=line)
 
         _check_roller(roller)
         return AnimationResult(self.chosen(which), which, roller, self._keep(("animation", which, roller), make))

@@ -2,7 +2,9 @@
 
 Gear, bearing, both drive strings (external strand, wrap on the bearing's far
 side, crossed strand, and the part wound on the roller), both rollers (circles
-or cams) and both wings, frame by frame. Every pose comes from the closure
+or cams) and both wings, frame by frame. The parts are drawn as made (a line
+of diameter t: the roller outline and the bearing t/2 inside the pitch
+curves), the string along its centre line. Every pose comes from the closure
 code (cam.frames: the poses a Study's animation holds); nothing here
 re-derives a tangent. Plain Figure
 objects drawn once; each frame redraws only what moves (blitting), and Pillow
@@ -65,7 +67,7 @@ class MechanismPlot:
     def __init__(self, ax, wing_ax, f: MechanismFrames, tension=None):
         self.f, self.ax, self.wing_ax = f, ax, wing_ax
         self.tension, self.norm = _tension(tension, f.alpha.size)
-        d, r0, r3, r1 = f.design.d, f.design.r0, f.design.r3, float(f.profile.a[0])
+        d, r0, r3, r1 = f.design.d, f.design.r0, f.part_r3, float(f.part.a[0])  # parts as made
         ax.add_patch(Circle((0, 0), r0 + 0.35 * max(r3, 0.3), fc="0.88", ec="0.55", lw=0.8))  # centre gear
         (self.arm,) = ax.plot([], [], color="0.45", lw=1.2)  # crank arm
         self.bearing = ax.add_patch(Circle((0, 0), max(r3, 0.05), fc="w", ec="k", lw=1.0))
@@ -107,8 +109,8 @@ class MechanismPlot:
         phi = np.linspace(0, 2 * np.pi, 181)
         for j, side in enumerate(SIDES):
             theta, cx = f.poses[side][0, i], roller_centre_x(side, d)
-            self.rollers[side].set_xy(np.column_stack(_on_roller(f.profile, theta, cx, phi)))
-            self.anchors[side].set_data(*_on_roller(f.profile, theta, cx, [0.0]))
+            self.rollers[side].set_xy(np.column_stack(_on_roller(f.part, theta, cx, phi)))
+            self.anchors[side].set_data(*_on_roller(f.profile, theta, cx, [0.0]))  # E, on the string's centre line
             w = wing_angle(f, side, i)
             spar = [cx, cx + f.wing_length * np.cos(w)], [0, f.wing_length * np.sin(w)]
             self.spars[side].set_data(*spar)

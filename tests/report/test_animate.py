@@ -8,6 +8,7 @@ from optdesign.cam.frames import FRAMES, mechanism_frames
 from optdesign.cli import main
 from optdesign.geometry.support import FourierSupport
 from optdesign.model import Design
+from optdesign.model.closure import roller_centre_x
 from optdesign.report.animate import DPI, SIZE_IN, loop_polyline, write_animation
 
 from ..conftest import PROBLEMS, TABLE2
@@ -69,3 +70,54 @@ def test_a_tension_array_of_the_wrong_shape_is_refused(tmp_path):
     with pytest.raises(ValueError, match="tension must have shape"):
         write_animation(tmp_path / "x.gif", f, "t", tension=np.ones((8, 3)))
 
+
+
+def _drawn(f, i):
+    """The plot's artists after frame i is drawn (nothing rendered)."""
+    from matplotlib.figure import Figure
+
+    from optdesign.report.animate import MechanismPlot
+
+    ax, wing_ax = Figure().subplots(1, 2)
+    plot = MechanismPlot(ax, wing_ax, f)
+    plot.draw_frame(i)
+    return plot
+
+
+T = 0.2  # a 0.2 mm line: the parts lie t/2 inside the string's centre line
+
+
+@pytest.mark.parametrize("cam", [None, FourierSupport.circle(1.25, 4, dx=0.06, dy=0.03)])
+def test_a_thick_line_is_drawn_on_the_parts_as_made(cam):
+    # Table 2's radii read as pitch radii: the roller (or the cam, an eccentric circle
+    # of radius R about (dx, dy) in its frame) and the bearing are made t/2 smaller
+    f = mechanism_frames(Design(**TABLE2), 65.0, cam, frames=8, string_diameter=T)
+    R, (dx, dy) = (TABLE2["r1"], (0.0, 0.0)) if cam is None else (1.25, (0.06, 0.03))
+    for i in (0, 3):
+        plot = _drawn(f, i)
+        a = f.alpha[i]
+        bearing = TABLE2["r0"] * np.array([np.cos(a), np.sin(a)])
+        assert plot.bearing.get_radius() == pytest.approx(TABLE2["r3"] - T / 2, abs=1e-12)
+        assert plot.bearing.get_center() == pytest.approx(tuple(bearing), abs=1e-12)
+        for side in ("left", "right"):
+            theta = f.poses[side][0, i]
+            c = np.array([roller_centre_x(side, TABLE2["d"]), 0.0]) + np.array(
+                [np.cos(theta) * dx - np.sin(theta) * dy, np.sin(theta) * dx + np.cos(theta) * dy])
+            outline = plot.rollers[side].get_xy()
+            assert np.hypot(*(outline - c).T) == pytest.approx(R - T / 2, abs=1e-9)  # the part
+            x, y = loop_polyline(f, side, i, n=40)
+            wound = np.r_[0:40, 80:120]  # E -> A and D -> E: the centre line on the roller
+            assert np.hypot(x[wound] - c[0], y[wound] - c[1]) == pytest.approx(R, abs=1e-9)  # at pitch
+            assert np.hypot(x[40:80] - bearing[0], y[40:80] - bearing[1]) == pytest.approx(TABLE2["r3"], abs=1e-12)
+
+
+def test_the_studys_animation_carries_the_files_line(tmp_path):
+    from optdesign.pipeline import Study
+    from optdesign.problem import load_problem
+
+    from ..conftest import problem_file
+
+    frames = Study(load_problem(problem_file(tmp_path, **{"string.diameter": T}))).animation().frames
+    assert frames.string_diameter == T
+    assert frames.design.r3 == pytest.approx(1.9 + T / 2, abs=1e-12)  # ye2023's part r3 = 1.9 mm, at pitch
+    assert frames.part_r3 == pytest.approx(1.9, abs=1e-12)
