@@ -11,6 +11,7 @@ import itertools
 import math
 from dataclasses import dataclass
 
+from .. import precision
 from ..objectives_catalog import INFO as OBJECTIVE_ROWS
 from ..problem.catalogue import Bearing, bearings
 from ..problem.pitch import as_read, at_pitch
@@ -104,16 +105,41 @@ class Choices:
 
 
 def ranked(objective: str, rows: list) -> Choices:
-    better = OBJECTIVE_ROWS[objective].better
-    feasible = [r for r in rows if r.feasible]
-    order = []
-    for r in feasible:  # insertion by `better`: ties keep the file's order
-        i = next((i for i, o in enumerate(order) if better(r.result.objective["value"], o.result.objective["value"])),
-                 len(order))
-        order.insert(i, r)
-    searched = sorted((r for r in rows if not r.feasible and r.misfit is None), key=lambda r: _amount(r.limit()[1]))
-    ruled_out = [r for r in rows if r.misfit is not None]
-    return Choices(objective, order + searched + ruled_out)
+    """Feasible choices by objective, then the infeasible by the amount of
+    their worst broken constraint, then those ruled out before a search.
+    Figures within precision.TIE of the best of their run are a tie, and a
+    tie goes to the smaller part (tie_break): never to the file's order."""
+    info = OBJECTIVE_ROWS[objective]
+    sign = -1.0 if info.sense == "max" else 1.0
+    feasible = _with_ties([r for r in rows if r.feasible], lambda r: sign * r.result.objective["value"])
+    searched = _with_ties([r for r in rows if not r.feasible and r.misfit is None], lambda r: _amount(r.limit()[1]))
+    ruled_out = sorted((r for r in rows if r.misfit is not None), key=tie_break)
+    return Choices(objective, feasible + searched + ruled_out)
+
+
+def _with_ties(rows: list, figure) -> list:
+    """``rows`` by ``figure`` (smaller first); a run whose figures the run's
+    first does not beat by precision.TIE is one tie, ordered by tie_break."""
+    out, run = [], []
+    for r in sorted(rows, key=lambda r: (figure(r), tie_break(r))):
+        if run and not _tied(figure(run[0]), figure(r)):
+            out += sorted(run, key=tie_break)
+            run = []
+        run.append(r)
+    return out + sorted(run, key=tie_break)
+
+
+def _tied(first: float, later: float) -> bool:
+    """Does ``first`` (sorted before ``later``) not beat it by precision.TIE? (inf: no figure; only inf ties it)"""
+    return first == later if math.isinf(later) else not precision.beats(first, later)
+
+
+def tie_break(row: ChoiceRow) -> tuple:
+    """The smaller part first: a bearing's outer diameter, width, then bore;
+    then the chosen values in VARIABLES' order; then the label."""
+    c = row.choice
+    size = () if c.bearing is None else (c.bearing.outer_diameter, c.bearing.width, c.bearing.bore)
+    return size, tuple(c.values.get(n, 0.0) for n in VARIABLES), c.label
 
 
 def _amount(a: float) -> float:

@@ -104,3 +104,42 @@ def test_every_stage_of_the_optimum_runs_on_the_chosen_entry(searched):
     best = next(e for e in CATALOGUE if str(e["name"]) == table.best.choice.label)
     assert mine.bounds.r3.lower == mine.bounds.r3.upper == pytest.approx(best["outer_diameter"] / 2 + T / 2)
     assert mine.loads.losses.bearing_bore_radius == best["bore"] / 2
+
+
+def _row(name, value=None, amount=None):
+    """A searched catalogue choice with an optimum of ``value``, or broken by ``amount`` mm (nan: no optimum)."""
+    from types import SimpleNamespace
+
+    from optdesign.design.choices import Choice, ChoiceRow
+    from optdesign.problem.catalogue import bearings
+
+    b = next(e for e in bearings() if e.name == name)
+    if value is not None:
+        result = SimpleNamespace(success=True, objective={"value": value, "unit": "um"})
+    else:
+        broken = [] if amount != amount else [{"name": "c", "equation": "e", "margin": -amount, "unit": "mm", "bound": 1}]
+        result = SimpleNamespace(success=False, message="m", violated=lambda: broken)
+    return ChoiceRow(Choice(name, {"r3": b.r3}, b), None, result)
+
+
+def test_ties_within_the_stated_tolerance_go_to_the_smaller_bearing_then_the_name():
+    from optdesign.design.choices import ranked
+
+    v = 150.0
+    rows = [_row("681", v * (1 + 3e-9)),  # smallest, but worse by 3e-9 of it: beyond precision.TIE, no tie
+            _row("MR52", v), _row("691X", v * (1 - 1e-12)), _row("682", v), _row("681X", v * (1 + 5e-10)),
+            _row("MR63", v * (1 - 1e-6))]  # better by 1e-6: first, though larger
+    # the tie (within 1e-9 of 691X's): 681X (4 mm), then 682 and MR52 (5 x 1.5, bore 2: by name), then 691X (5 x 2)
+    assert [r.choice.label for r in ranked("min_mismatch", rows).rows] == ["MR63", "681X", "682", "MR52", "691X", "681"]
+    assert [r.choice.label for r in ranked("min_mismatch", rows[::-1]).rows] == \
+        ["MR63", "681X", "682", "MR52", "691X", "681"]  # not the file's order
+    maxed = [_row("691X", 2.0), _row("682", 2.0 * (1 - 1e-10)), _row("683", 2.0 * (1 + 1e-6))]
+    assert [r.choice.label for r in ranked("max_margin", maxed).rows] == ["683", "682", "691X"]
+
+
+def test_infeasible_ties_go_to_the_smaller_bearing_and_no_optimum_comes_last():
+    from optdesign.design.choices import ranked
+
+    rows = [_row("683", amount=float("nan")), _row("MR52", amount=0.25), _row("682", amount=0.25),
+            _row("691X", amount=0.25 * (1 - 1e-12)), _row("681", amount=0.5), _row("681X", amount=float("nan"))]
+    assert [r.choice.label for r in ranked("min_mismatch", rows).rows] == ["682", "MR52", "691X", "681", "681X", "683"]
