@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from .. import precision
 from ..objectives_catalog import INFO as OBJECTIVE_ROWS
-from ..problem.catalogue import Bearing, bearings
+from ..problem.catalogue import Bearing, entries_of
 from ..problem.pitch import as_read, at_pitch
 from ..problem.schema import VARIABLES, Bound, Problem
 
@@ -37,7 +37,7 @@ def choices_of(problem: Problem) -> list[Choice]:
     for n in VARIABLES:
         bound = getattr(b, n)
         if bound.catalogue is not None:
-            axes.append([(e.name, {n: e.r3}, e) for e in bearings(bound.catalogue)])
+            axes.append([(e.name, {n: e.r3}, e) for e in entries_of(bound)])
         elif bound.values is not None:
             axes.append([(f"{n}={v:g}", {n: v}, None) for v in bound.values])
     out = []

@@ -53,3 +53,9 @@ def bearings(name: str = "bearings") -> tuple[Bearing, ...]:
     if not out or bad:
         raise UserError(f"{f}: entries {', '.join(bad) or '(none)'} need 0 < bore < outer_diameter and width > 0")
     return out
+
+
+def entries_of(bound) -> tuple[Bearing, ...]:
+    """The entries a bound's ``catalogue`` (and its ``entries`` filter, checked by the schema) offers, in the catalogue's order."""
+    out = bearings(bound.catalogue)
+    return out if bound.entries is None else tuple(b for b in out if b.name in bound.entries)

@@ -211,6 +211,8 @@ class Bound(Strict):
         None, min_length=1, max_length=100, description="the search tries each value (also written as a plain list) [mm]")
     catalogue: str | None = Field(
         None, description="the search tries each entry of problems/catalogue/<name>.yaml (r3: bearings)")
+    entries: list[str] | None = Field(
+        None, min_length=1, max_length=100, description="with catalogue: only these entries, by name")
 
     @model_validator(mode="before")
     @classmethod
@@ -226,6 +228,14 @@ class Bound(Strict):
             raise ValueError(f"unknown catalogue {v!r} (known: {', '.join(names())})")
         return v
 
+    @field_validator("entries", mode="before")
+    @classmethod
+    def _names(cls, v):
+        """YAML reads 681 unquoted as a number: a whole number names the entry it spells."""
+        if isinstance(v, list):
+            return [str(e) if isinstance(e, int) and not isinstance(e, bool) else e for e in v]
+        return v
+
     @model_validator(mode="after")
     def _ordered(self):
         given = [k for k in CHOICES if getattr(self, k) is not None]
@@ -238,11 +248,26 @@ class Bound(Strict):
             object.__setattr__(self, "upper", self.fixed)
         elif self.lower >= self.upper:
             raise ValueError(f"lower ({self.lower:g}) must be below upper ({self.upper:g})")
+        if self.entries is not None:
+            self._check_entries()
         outside = [v for v in self.values or () if not self.lower <= v <= self.upper]
         if outside:
             raise ValueError(f"values {', '.join(f'{v:g}' for v in outside)} lie outside the bounds "
                              f"[{self.lower:g}, {self.upper:g}]")
         return self
+
+
+    def _check_entries(self) -> None:
+        from .catalogue import bearings
+
+        if self.catalogue is None:
+            raise ValueError("entries: name entries of a catalogue (give catalogue: bearings beside)")
+        known = [b.name for b in bearings(self.catalogue)]
+        unknown = [e for e in self.entries if e not in known]
+        twice = sorted({e for e in self.entries if self.entries.count(e) > 1})
+        if unknown or twice:
+            raise ValueError(f"entries: {', '.join(map(repr, unknown))} not in catalogue {self.catalogue} "
+                             f"(known: {', '.join(known)})" if unknown else f"entries: {', '.join(twice)} given twice")
 
 
 CHOICES = ("fixed", "values", "catalogue")  # a Bound's other forms than an interval
@@ -272,7 +297,7 @@ class Bounds(Strict):
         for name, raw in data.items():
             raw = {"values": raw} if isinstance(raw, list) else raw
             field = cls.model_fields.get(name)
-            if field is not None and isinstance(raw, dict) and any(k in raw for k in CHOICES):
+            if field is not None and isinstance(raw, dict) and any(k in raw for k in (*CHOICES, "entries")):
                 out[name] = {"lower": field.default.lower, "upper": field.default.upper, **raw}
         return out
 
@@ -293,9 +318,9 @@ class Bounds(Strict):
 def _count(bound: Bound) -> int:
     """How many choices a bound gives (1: an interval or a fixed value)."""
     if bound.catalogue is not None:
-        from .catalogue import bearings
+        from .catalogue import entries_of
 
-        return len(bearings(bound.catalogue))
+        return len(entries_of(bound))
     return len(bound.values) if bound.values is not None else 1
 
 

@@ -91,3 +91,37 @@ def test_the_api_sweep_checks_its_values_as_the_cli_does(values, message):
     p = parse_problem({"name": "t", "design": dict(TABLE2)})
     with pytest.raises(UserError, match=message):
         od.sweep(p, "r1", values)
+
+
+# --- the catalogue's entries filter, and issue 24's bad input, end to end ---------------
+
+@pytest.mark.parametrize("changes, needle", [
+    ({"bounds.r3": {"catalogue": "bearings", "entries": [681, "MR5"]}},
+     "bounds.r3: Value error, entries: 'MR5' not in catalogue bearings (known: 681, 691,"),
+    ({"bounds.r3": {"catalogue": "bearings", "entries": []}}, "bounds.r3.entries: List should have at least 1 item"),
+    ({"bounds.r3": {"catalogue": "bearings", "entries": ["681", 681]}}, "bounds.r3: Value error, entries: 681 given twice"),
+    ({"bounds.r3": {"entries": ["681"]}}, "entries: name entries of a catalogue (give catalogue: bearings beside)"),
+    ({"bounds.r3": {"lower": 1.0, "upper": 3.0, "fixed": 3.5}}, "fixed 3.5 lies outside the bounds [1, 3]"),
+    ({"bounds.r3": {"catalogue": "bearing"}}, "unknown catalogue 'bearing' (known: bearings)"),
+    ({"bounds.r1": []}, "bounds.r1.values: List should have at least 1 item"),
+    ({"string.diameter": 0.2, "bounds.r1": {"lower": 0.05, "upper": 3.0, "fixed": 0.09}},
+     "string.diameter: a 0.2 mm line is thicker than the roller of bounds.r1.fixed = 0.09 mm"),
+    ({"string.diameter": 0.3, "bounds.r1": {"lower": 0.1, "upper": 3.0}},
+     "string.diameter: a 0.3 mm line is thicker than the roller of bounds.r1.lower = 0.1 mm"),
+])
+def test_bad_parts_are_one_line_and_exit_2_before_any_search(tmp_path, capsys, changes, needle):
+    f = problem_file(tmp_path, **changes)
+    _exit_2_one_line(capsys, ["optimize", str(f), "-o", str(tmp_path / "o")], needle)
+    assert not (tmp_path / "o").exists()
+
+
+def test_the_entries_filter_offers_those_entries_only_and_counts_them_against_the_limit():
+    p = parse_problem({"name": "t", "design": dict(TABLE2),
+                       "bounds": {"r3": {"catalogue": "bearings", "entries": ["MR52", 681, "681X"]}}})
+    chosen = choices_of(p)
+    assert [c.label for c in chosen] == ["681", "681X", "MR52"]  # the catalogue's order
+    assert [(c.bearing.outer_diameter, c.bearing.bore) for c in chosen] == [(3.0, 1.0), (4.0, 1.5), (5.0, 2.0)]
+    many = [round(1.0 + 0.01 * i, 3) for i in range(100)]
+    with pytest.raises(UserError, match=r"100 \(r0\) x 3 \(r3\) = 300 choices"):
+        parse_problem({"name": "t", "design": dict(TABLE2),
+                       "bounds": {"r0": many, "r3": {"catalogue": "bearings", "entries": ["MR52", 681, "681X"]}}})
