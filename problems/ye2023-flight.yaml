@@ -30,8 +30,8 @@ notes: >
   holds; the report shows its margin, and a test shows 0.7 is infeasible.
 design:            # the baseline: Table 2 as built
   r0: 1.7          # [T2]
-  r1: 1.2          # [T2]
-  r3: 1.9          # [T2]
+  r1: 1.1          # [T2] 1.2, a pitch radius (the article's line has no thickness): the part is 1.2 - t/2
+  r3: 1.8          # [T2] 1.9 - t/2 likewise, so Table 2's kinematics are kept
   d: 10.15         # [T2]
   L: 34.7          # [S4]
 envelope:
@@ -54,15 +54,17 @@ stroke:
   harmonics: 4
 collision_margin: 0.75     # [S3]
 manufacturing:
-  r1_min: 0.8              # [S3]
-  r3_min: 0.8              # [S3]
+  r1_min: 0.7              # [S3] 0.8 as a pitch radius (as Table 2's): the part 0.8 - t/2
+  r3_min: 0.7              # [S3] likewise
   min_radius_of_curvature: 0.3   # assumption: a small cam ground from a 1.2 mm roller
 bounds:                    # assumption: search box around the article's design space (Figure 5)
   r0: {lower: 0.5, upper: 3.75}
-  r1: {lower: 0.9, upper: 3.75}   # loaded: 0.1 mm above r1_min, so the cam can dip below its roller to centre the loaded stroke (its least radius >= r1_min, issue 26)
-  r3: {lower: 0.0, upper: 3.75}
+  r1: {lower: 0.8, upper: 3.75}   # part radius (pitch 0.9); loaded: 0.1 mm above r1_min, so the cam can dip below its roller to centre the loaded stroke (its least radius >= r1_min, issue 26)
+  r3: {catalogue: bearings, entries: ["681", "691", "681X"], lower: 0.0, upper: 3.75}  # the bearing is bought: each entry one search (ranked in choices.csv); the 5 mm and larger ones break Eq. 10 (2 (r0 + r3) <= D_width) by 0.26 mm or more in the kinematic search
   d: {lower: 3.0, upper: 12.5}
   L: {lower: 20.0, upper: 40.0}
+string:
+  diameter: 0.2            # assumption: 0.2 mm braided line (PE/aramid, the class of Dyneema fishing braid #1-1.5); radii above are part radii, the line wraps at r + 0.1
 objective: min_mismatch
 cam:
   designs: [optimum, baseline]   # the baseline is the article's Table 2 design

@@ -143,3 +143,42 @@ def test_infeasible_ties_go_to_the_smaller_bearing_and_no_optimum_comes_last():
     rows = [_row("683", amount=float("nan")), _row("MR52", amount=0.25), _row("682", amount=0.25),
             _row("691X", amount=0.25 * (1 - 1e-12)), _row("681", amount=0.5), _row("681X", amount=float("nan"))]
     assert [r.choice.label for r in ranked("min_mismatch", rows).rows] == ["682", "MR52", "691X", "681", "681X", "683"]
+
+
+# --- the shipped prototype: ye2023-flight buys its bearing and a 0.2 mm line -------------
+
+FLIGHT = PROBLEMS / "ye2023-flight.yaml"
+
+
+def test_the_shipped_prototype_states_its_line_and_keeps_table_2s_pitch_radii():
+    from optdesign.problem.pitch import as_read
+
+    p = load_problem(FLIGHT)
+    read = as_read(p)
+    assert read.string.diameter == 0.2 and read.bounds.r3.catalogue == "bearings"
+    assert [c.label for c in choices_of(p)] == ["681", "691", "681X"]
+    # the article's radii are pitch radii at t = 0: the parts are 0.1 mm smaller, the model's radii are Table 2's
+    assert (p.design.r1, p.design.r3) == pytest.approx((1.2, 1.9), abs=1e-12)
+    assert (p.manufacturing.r1_min, p.manufacturing.r3_min, p.bounds.r1.lower) == pytest.approx((0.8, 0.8, 0.9), abs=1e-12)
+    assert "0.2 mm braided line" in FLIGHT.read_text() and "assumption" in FLIGHT.read_text()
+
+
+@pytest.mark.slow
+def test_the_shipped_catalogue_search_lists_each_entry_and_its_best_is_the_search_with_r3_fixed(tmp_path):
+    problem = load_problem(FLIGHT)
+    table = choose(problem)
+    recs = choice_records(table)
+    assert sorted(r["choice"] for r in recs) == ["681", "681X", "691"]
+    for rec in recs:  # each its figure, or its binding constraint and the amount
+        assert (rec["status"] == "optimum" and rec["objective"] > 0) or (rec["constraint"] and rec["amount"] > 0), rec
+    best = table.best
+    assert best.feasible, best.result.message
+    entry = next(e for e in CATALOGUE if str(e["name"]) == best.choice.label)
+    fixed = load_problem(problem_file(tmp_path, name="flight-fixed", base="ye2023-flight.yaml", **{
+        "bounds.r3": {"fixed": entry["outer_diameter"] / 2}, "solver.starts": problem.solver.starts,
+        "loads.losses.bearing_bore_radius": entry["bore"] / 2}))
+    alone = design_search(fixed)
+    assert alone.success, alone.message
+    assert alone.design.r3 == pytest.approx(entry["outer_diameter"] / 2 + 0.1, abs=1e-12)  # the pitch radius
+    assert best.result.design.as_vector() == pytest.approx(alone.design.as_vector(), abs=1e-9)
+    assert best.result.objective["value"] == pytest.approx(alone.objective["value"], rel=1e-9)
