@@ -191,7 +191,9 @@ def write_choices(out, pages, o: Outcome) -> None:
                 col_widths=[wide.get(c, 0.08) for c in cols],
                 note=("Each choice is a continuous search over the other variables; the search, the robust search "
                       "and the co-design run on rank 1. Radii are part radii as the file states them. "
-                      "Infeasible: the worst broken constraint and by how much; ruled out: before any search."))
+                      "Infeasible: the worst broken constraint and by how much; ruled out: before any search. "
+                      "A tie (within 1e-9 relative) goes to the smaller bearing (outer diameter, width, bore), "
+                      "then the name."))
 
 
 def write_design_outputs(out, o: Outcome, figures: DesignFigures) -> dict:
