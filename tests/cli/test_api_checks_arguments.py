@@ -1,8 +1,7 @@
 """The Python API checks its arguments as the CLI does, by the same limits
 (issue 27 items 11-13)."""
 
-import time
-
+import numpy as np
 import pytest
 
 import optdesign as od
@@ -31,11 +30,23 @@ def ye():
     (lambda p: od.synthesise_cam(p, nodes=101), "nodes: must be even, got 101"),
     (lambda p: od.with_settings("problems/ye2023.yaml"), "problem: expected a Problem"),
 ])
-def test_the_api_refuses_what_the_cli_refuses_before_any_work(ye, call, message):
-    t = time.perf_counter()
+def test_the_api_refuses_what_the_cli_refuses_before_any_work(ye, call, message, monkeypatch):
+    # nothing made first (codesign's cam, 59.6 GiB of samples): every result a
+    # Study keeps, every IPOPT solve, Monte Carlo draw and simulation raises
+    # (was a 2 s wall-clock bound, which a first run's imports could miss)
+    import casadi
+
+    import optdesign.model
+    from optdesign.pipeline.study import Study
+
+    def work(*args, **kwargs):
+        raise AssertionError("work began before the arguments were checked")
+
+    for owner, name in [(Study, "_keep"), (casadi, "nlpsol"), (np.random, "default_rng"),
+                        (optdesign.model, "simulate")]:
+        monkeypatch.setattr(owner, name, work)
     with pytest.raises(UserError, match="^" + message.replace("(", r"\(").replace(")", r"\)")):
         call(ye)
-    assert time.perf_counter() - t < 2  # nothing made first (codesign's cam, 59.6 GiB of samples)
 
 
 def test_with_settings_takes_a_field_by_its_alias_on_a_file_that_sets_it(ye):
