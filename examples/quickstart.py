@@ -18,7 +18,7 @@
 # search a better design, make a cam for it, the loads on that cam, and look at a figure. Open it
 # as a notebook with `jupytext --to notebook examples/quickstart.py`, or run
 # it as a script. `QUICK=1` (what the tests set) uses fewer starts, nodes and
-# Monte Carlo builds.
+# Monte Carlo builds, and one trade-off point.
 
 # %%
 import os
@@ -33,7 +33,7 @@ here = Path(__file__).resolve().parent if "__file__" in globals() else Path.cwd(
 problem = od.load_problem(here.parent / "problems" / "ye2023.yaml")
 if quick:
     problem = od.with_settings(problem, solver={"starts": 2}, cam={"nodes": 72, "harmonics": 3, "march_steps": 90},
-                               tolerances={"samples": 4000})
+                               tolerances={"samples": 4000, "tradeoff_yields": [0.9]})  # one trade-off point
 
 # %% [markdown]
 # ## The baseline: the article's Table 2

@@ -12,8 +12,8 @@ from optdesign import limits
 from optdesign.errors import SolveFailed, UserError
 from optdesign.loads.params import load_model
 from optdesign.loads.periodic import judge, robust_collocation
-from optdesign.loads.rollers import CircleRoller
-from optdesign.loads.run import check_judge, make_roller, solve_loads
+from optdesign.loads.rollers import CamRoller, CircleRoller
+from optdesign.loads.run import check_judge, solve_loads
 from optdesign.pipeline import Study
 from optdesign.problem import design_of, load_problem, parse_problem
 
@@ -44,7 +44,8 @@ def test_shipped_circles_only_pull(path, drive):
 @pytest.mark.parametrize("path", PROBLEMS, ids=lambda p: p.stem)
 def test_shipped_cams_only_pull(path):
     problem = load_problem(path)
-    roller = make_roller(design_of(problem), "cam", Study(problem).cam("baseline").outcome)
+    design, profile = Study(problem).made_cam("baseline")  # the loads stage's cam: no march made
+    roller = CamRoller(profile, design, design.L)
     for drive in ("frequency", "voltage"):
         T, i = tensions_and_currents(roller, load_model(problem, drive), 360)
         assert min(float(t.min()) for t in T) >= 0.0

@@ -34,8 +34,9 @@ def test_lists_and_the_smoothing_width_have_stated_limits(tmp_path, capsys, chan
 
 
 def test_plots_through_one_alias_are_refused_at_once(tmp_path, capsys):
-    """A 4 MiB file held a million plots through one alias: 14 s to validate, 19 CPU-hours to run."""
+    """A 4 MiB file held a million plots through one alias: 14 s to validate, 19 CPU-hours to run.
+    Here 20,000 (PyYAML reads 200,000 in seconds: the list's length is refused the same way)."""
     f = _file(tmp_path, lambda d: d.pop("plots", None))
-    f.write_text(f.read_text() + "plots: [&a [r1, r3], " + "*a, " * 200_000 + "*a]\n")
+    f.write_text(f.read_text() + "plots: [&a [r1, r3], " + "*a, " * 20_000 + "*a]\n")
     assert main(["simulate", str(f), "-o", str(tmp_path / "o")]) == 2  # no timed assert: shared machines are noisy
     assert "plots: List should have at most 12 items" in capsys.readouterr().err
