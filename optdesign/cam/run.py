@@ -42,6 +42,7 @@ def cam_spec(problem: Problem, design: Design, nodes=None, point_bearing=False, 
     if rmax < roc:
         raise UserError("cam.max_radius: envelope too small for any profile: "
                         f"{rmax:g} mm < the minimum radius of curvature {roc:g} mm")
+    check_axle_room(problem, rmax)
     if not rmin <= design.r1 <= rmax:
         raise UserError(f"cam: envelope [{rmin:g}, {rmax:g}] mm does not hold "
                         f"the roller (r1 = {design.r1:g} mm), the cam's warm start")
@@ -62,6 +63,22 @@ def axle_min(problem: Problem) -> float:
     problem.pitch already moved out by t/2)."""
     wall = problem.loads.losses.axle_radius + problem.cam.axle_wall + 0.5 * problem.string.diameter
     return max(wall, problem.manufacturing.r1_min)
+
+
+def check_axle_room(problem: Problem, rmax: float) -> None:
+    """UserError (exit 2, before any NLP) when the profile cannot both clear
+    its axle (axle_min) and lie inside the envelope's rmax [mm]."""
+    amin, lo = axle_min(problem), problem.loads.losses
+    if amin < rmax:
+        return
+    wall = lo.axle_radius + problem.cam.axle_wall + 0.5 * problem.string.diameter
+    field = (f"cam.axle_wall: {problem.cam.axle_wall:g} mm" if wall >= problem.manufacturing.r1_min
+             else f"manufacturing.r1_min: {problem.manufacturing.r1_min:g} mm")
+    raise UserError(f"{field} leaves the cam no room: its profile must keep {amin:.4g} mm from the axis "
+                    f"(loads.losses.axle_radius {lo.axle_radius:g} + cam.axle_wall {problem.cam.axle_wall:g} "
+                    f"+ string.diameter/2, and at least manufacturing.r1_min), but lie within its envelope "
+                    f"(cam.max_radius, by default min(1.5 r1, d - r0 - r3 - {CLEARANCE:g})) of {rmax:.4g} mm: "
+                    f"{amin - rmax:.4g} mm too much")
 
 
 def least_axis_distance(profile: FourierSupport) -> float:

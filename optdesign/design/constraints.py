@@ -104,7 +104,19 @@ RELAXED_BY = {
     "string_reaches": ("bounds.L",),
     "loaded_stroke": ("stroke.target_deg", "stroke.tolerance_deg", "loads.points", "loads.string.pretension_um"),
     "mode_separation": ("stroke.separation", "stroke.harmonics", "loads.points", "loads.string.stiffness"),
+    # the cam and co-design NLPs' named rows (cam/rows.py, cam/transcription.py, codesign/nlp.py)
+    "axle_clearance": ("cam.axle_wall", "loads.losses.axle_radius", "manufacturing.r1_min"),
+    "wrap": ("cam.max_wrap_turns",),
+    "radius_of_curvature": ("manufacturing.min_radius_of_curvature",),
+    "envelope_inner": ("cam.min_radius",),
+    "envelope_outer": ("cam.max_radius",),
+    "stroke_window": ("cam.stroke_tolerance_deg", "stroke.tolerance_deg"),
+    "stroke_window_lo": ("cam.stroke_tolerance_deg",),
+    "stroke_window_hi": ("cam.stroke_tolerance_deg",),
+    "stroke_at_turning_nodes": ("cam.stroke_tolerance_deg",),
 }
+RELAXED_BY |= {f"{name}_backed_off": (*hints, "tolerances.yield", "tolerances")  # the co-design's backed-off rows
+               for name, hints in list(RELAXED_BY.items())}
 LOADED_RELAX = ("wing.redundancy", "stroke.tolerance_deg", "wing.clearance_reading", "loads.points")
 
 

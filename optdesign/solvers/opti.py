@@ -57,7 +57,8 @@ class Violation:
     at: int | None = None  # the element of a vector constraint
 
     def __str__(self) -> str:
-        return f"{self.name} by {self.amount:.4g}" + (f" at {self.at}" if self.at is not None else "")
+        how = f"by {self.amount:.4g}" if np.isfinite(self.amount) else "not finite at the last iterate (the model has no value there)"
+        return f"{self.name} {how}" + (f" at {self.at}" if self.at is not None else "")
 
 
 class Opti(ca.Opti):
