@@ -144,6 +144,12 @@ PRETENSION = Limit(-1000.0, 10_000.0, unit="um")  # loads.string.pretension_um a
 # loads.string.smoothing_um: the width of the smooth max(s, 0); at 1e-300 or 1e300 the judge's ODE never
 # ended, at 1e-6 scipy warned (issue 27 items 6, 14); 0.01 um to 100 um (pretensions are tens of um)
 LOADS_SMOOTHING = Limit(0.01, 100.0, unit="um")
+# The plate wing (wing.mass_mg, chord, drag_coefficient): a flapping-wing MAV's wing, far either side
+# (ye2023-flight: 200 mg, 25 mm, 3.4). At 1e300 mg the loads said "stroke 0.0 deg" with exit 0; at 1e-300
+# mg the judge's Radau step raised a traceback; a flat plate's C_D is at most about 3.5.
+WING_MASS = Limit(0.01, 100_000.0, unit="mg")
+WING_CHORD = Limit(0.01, 1000.0, unit="mm")
+WING_DRAG = Limit(0.0, 10.0)
 WAVEFORM_FLAP_DEG = Limit(-360.0, 360.0, unit="deg")  # flap_deg values of a --waveform file
 WAVEFORM_POINTS_MIN = 16  # rows of a --waveform file: fewer cannot set the cam's turn
 WAVEFORM_TOLERANCE_MAX_DEG = 180.0  # cam.waveform_tolerance_deg and --waveform-tolerance alike (above 0)

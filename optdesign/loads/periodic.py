@@ -211,8 +211,11 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     start = 2 * np.pi * (turns - 1)
     t_eval = None if alpha is None else start + alpha
     y0 = np.concatenate([np.asarray(x0, float), np.zeros(3 + len(split))])
-    res = solve_ivp(rhs, (0.0, 2 * np.pi * turns), y0, rtol=rtol, atol=atol, t_eval=t_eval,
-                    dense_output=True, **kw)
+    try:
+        res = solve_ivp(rhs, (0.0, 2 * np.pi * turns), y0, rtol=rtol, atol=atol, t_eval=t_eval,
+                        dense_output=True, **kw)
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:  # Radau's LU of a non-finite Jacobian
+        raise RuntimeError(f"solve_ivp failed: {exc}") from None
     if not res.success:
         raise RuntimeError(f"solve_ivp failed: {res.message}")
     return res, Outputs(roller, m, jetf)

@@ -14,14 +14,23 @@ import math
 import numbers
 
 from .. import limits
-from ..design.optimize import design_search as design_search  # the design search and optimize stages, as they are
-from ..design.optimize import optimize as optimize
+from ..design import optimize as _design
 from ..errors import UserError
 from ..model import Design, Kinematics
 from ..model.kinematics import DEFAULT_SIMULATE_POINTS
 from ..model.sweep import DEFAULT_SWEEP_POINTS
 from ..problem import Problem, design_of
 from .study import AnimationResult, CamResult, Study, checked
+
+
+def design_search(problem: Problem):
+    """The design search (design.optimize.design_search): a SolveResult."""
+    return _design.design_search(checked(problem))
+
+
+def optimize(problem: Problem, result=None):
+    """The design stage (design.optimize.optimize): the search, judged; an Outcome."""
+    return _design.optimize(checked(problem), result)
 
 
 def simulate(problem: Problem, design: Design | None = None, points: int = DEFAULT_SIMULATE_POINTS) -> Kinematics:

@@ -41,6 +41,7 @@ def checked(problem, **sizes):
     ``problem`` a Problem, each size (name=(value, Limit)) an integer within its limit, or None."""
     if not isinstance(problem, Problem):
         raise UserError(f"problem: expected a Problem (optdesign.load_problem(path)), got {type(problem).__name__}")
+    revalidated(problem)
     for name, (value, limit) in sizes.items():
         if value is None:
             continue
@@ -50,6 +51,15 @@ def checked(problem, **sizes):
             raise UserError(f"{name}: must be an integer, got {value!r}")
         limit.check(value, name)
     return problem
+
+
+def revalidated(problem: Problem) -> None:
+    """UserError when ``problem`` breaks the schema: pydantic's model_copy(update=...) skips
+    validation, so a Problem made so (wing.mass_mg = 1e-300) reached the stages unchecked."""
+    from ..problem import parse_problem
+    from ..problem.pitch import as_read
+
+    parse_problem(as_read(problem).model_dump(by_alias=True), f"{problem.name} (Python API)")
 
 
 @dataclass

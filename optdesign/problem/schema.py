@@ -26,6 +26,9 @@ from ..limits import (
     SOLVER_NODES,
     SOLVER_STARTS,
     STRING_STIFFNESS,
+    WING_CHORD,
+    WING_DRAG,
+    WING_MASS,
     YIELD_SAMPLES,
 )
 
@@ -126,10 +129,10 @@ class Wing(Strict):
     theta_allow_max_deg: float | None = Field(
         None, gt=0, le=360, description="allowed flapping angle when clearance_reading = fixed [deg]"
     )
-    mass_mg: float | None = Field(None, gt=0, description=(
+    mass_mg: float | None = Field(None, **WING_MASS.bounds(), description=(
         "mass of one wing [mg]: a flat plate of length l_w from the roller axis (loads.wing_load.model: plate)"))
-    chord: float | None = Field(None, gt=0, description="mean chord of the plate wing [mm]")
-    drag_coefficient: float = Field(3.4, ge=0, description=(
+    chord: float | None = Field(None, **WING_CHORD.bounds(), description="mean chord of the plate wing [mm]")
+    drag_coefficient: float = Field(3.4, **WING_DRAG.bounds(), description=(
         "quasi-steady C_D of the plate wing (3.4 at 90 deg angle of attack, Dickinson, Lehmann and Sane 1999) [-]"))
 
     @model_validator(mode="after")

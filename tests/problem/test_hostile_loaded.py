@@ -1,0 +1,57 @@
+"""A hostile pass over issue 23's surfaces (the plate wing, operating points,
+the loaded stroke) and the Python API on them. Each test failed before its fix."""
+
+import pytest
+
+import optdesign as od
+from optdesign.errors import SolveFailed, UserError
+from optdesign.loads.run import loads as loads_stage
+from optdesign.loads.run import make_roller
+from optdesign.problem import design_of, load_problem, parse_problem
+
+from ..conftest import PROBLEMS
+
+
+@pytest.fixture(scope="module")
+def flight():
+    return load_problem(PROBLEMS / "ye2023-flight.yaml")
+
+
+# --- the plate wing has stated limits -------------------------------------------------------
+
+@pytest.mark.parametrize("field, value, message", [
+    ("mass_mg", 1e300, "wing.mass_mg: Input should be less than or equal to 100000"),  # was exit 0, stroke 0.0 deg
+    ("mass_mg", 1e-300, "wing.mass_mg: Input should be greater than or equal to 0.01"),  # was a Radau traceback
+    ("chord", 1e300, "wing.chord: Input should be less than or equal to 1000"),
+    ("drag_coefficient", 1e300, "wing.drag_coefficient: Input should be less than or equal to 10"),
+])
+def test_the_plate_wing_beyond_its_stated_limits_is_one_line(flight, field, value, message):
+    from optdesign.problem.pitch import as_read
+
+    data = as_read(flight).model_dump(by_alias=True)
+    data["wing"][field] = value
+    with pytest.raises(UserError, match=message):
+        parse_problem(data, "f.yaml")
+
+
+# --- the Python API: a Problem that skipped validation --------------------------------------
+
+def test_a_problem_made_by_model_copy_is_validated_by_the_api(flight):
+    # pydantic's model_copy(update=...) skips every validator
+    bad = flight.model_copy(update={"wing": flight.wing.model_copy(update={"mass_mg": 1e-300})})
+    with pytest.raises(UserError, match=r"ye2023-flight \(Python API\): wing\.mass_mg: .* 0\.01"):
+        od.Study(bad)
+    with pytest.raises(UserError, match=r"wing\.mass_mg"):
+        od.loads(bad)
+    zero = flight.model_copy(update={"stroke": flight.stroke.model_copy(update={"harmonics": 0})})
+    with pytest.raises(UserError, match=r"stroke\.harmonics"):
+        od.optimize(zero)
+
+
+# --- the judge's integration: scipy's own errors are a solver failure (exit 3) ----------------
+
+def test_a_judge_whose_step_meets_a_non_finite_jacobian_is_a_solve_failure(flight):
+    # below the schema (the stage called directly): a wing of 1e-300 mg; Radau's LU raised ValueError
+    bad = flight.model_copy(update={"wing": flight.wing.model_copy(update={"mass_mg": 1e-300})})
+    with pytest.raises(SolveFailed):
+        loads_stage(bad, make_roller(design_of(bad), "circle"))
