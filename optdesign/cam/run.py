@@ -72,8 +72,12 @@ def check_axle_room(problem: Problem, rmax: float) -> None:
     if amin < rmax:
         return
     wall = lo.axle_radius + problem.cam.axle_wall + 0.5 * problem.string.diameter
-    field = (f"cam.axle_wall: {problem.cam.axle_wall:g} mm" if wall >= problem.manufacturing.r1_min
-             else f"manufacturing.r1_min: {problem.manufacturing.r1_min:g} mm")
+    if wall < problem.manufacturing.r1_min:
+        field = f"manufacturing.r1_min: {problem.manufacturing.r1_min:g} mm"
+    elif lo.axle_radius + 0.5 * problem.string.diameter >= rmax:  # the axle alone leaves no room
+        field = f"loads.losses.axle_radius: {lo.axle_radius:g} mm"
+    else:
+        field = f"cam.axle_wall: {problem.cam.axle_wall:g} mm"
     raise UserError(f"{field} leaves the cam no room: its profile must keep {amin:.4g} mm from the axis "
                     f"(loads.losses.axle_radius {lo.axle_radius:g} + cam.axle_wall {problem.cam.axle_wall:g} "
                     f"+ string.diameter/2, and at least manufacturing.r1_min), but lie within its envelope "

@@ -100,7 +100,9 @@ def yield_pages(pages, problem: Problem, study: YieldStudy, shown: int | None = 
                  "tolerances", fontsize=10)
     save(pages, fig)
 
-    x, y = study.influential()
+    # the scatter's axes are part dimensions: the line's diameter error (string.tolerance) is no column of b.P
+    parts = [n.split("_")[0] for n in study.influential(99)]  # r1_left is r1's row
+    x, y = list(dict.fromkeys(n for n in parts if n in PARAMS))[:2]
     i, j = PARAMS.index(x), PARAMS.index(y)
     x0 = mc.design.as_vector()
     fig, ax = new_figure(figsize=(8.27, 6.5))

@@ -104,3 +104,9 @@ def test_a_violation_that_is_not_a_number_says_so_in_words():
     assert str(Violation("turning_point_max", float("inf"), 3)) == \
         "turning_point_max not finite at the last iterate (the model has no value there) at 3"
     assert str(Violation("closure", 0.0123)) == "closure by 0.0123"
+
+
+def test_an_axle_that_alone_fills_the_cams_room_names_the_axle_radius(ye2023):
+    p = with_settings(ye2023, loads={"losses": {"axle_radius": 5.0}})
+    with pytest.raises(UserError, match=r"^loads\.losses\.axle_radius: 5 mm leaves the cam no room"):
+        cam_spec(p, Design(1.7, 1.2, 1.9, 10.15, 34.7))

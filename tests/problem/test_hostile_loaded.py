@@ -55,3 +55,18 @@ def test_a_judge_whose_step_meets_a_non_finite_jacobian_is_a_solve_failure(fligh
     bad = flight.model_copy(update={"wing": flight.wing.model_copy(update={"mass_mg": 1e-300})})
     with pytest.raises(SolveFailed):
         loads_stage(bad, make_roller(design_of(bad), "circle"))
+
+
+# --- the yield page of a line whose diameter error dominates (issue 24's string.tolerance) -----
+
+def test_a_yield_whose_most_influential_error_is_the_lines_writes_its_pages(tmp_path, capsys):
+    from optdesign.cli import main
+
+    from ..conftest import problem_file
+
+    small = {f"tolerances.{n}": 0.001 for n in ("r0", "r1", "r3", "d", "L")}
+    f = problem_file(tmp_path, **small, **{"string.diameter": 0.2, "string.tolerance": 0.05})
+    assert main(["yield", str(f), "--design", "baseline", "--samples", "1000", "-o", str(tmp_path / "o")]) == 0
+    out = capsys.readouterr().out
+    assert "most influential: string" in out, out  # the scatter page plotted PARAMS.index('string'): a traceback
+    assert (tmp_path / "o" / "yield.pdf").stat().st_size > 0
