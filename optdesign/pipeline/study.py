@@ -239,6 +239,10 @@ class Study:
         from ..loads.run import loads as run_loads
         from ..loads.run import make_roller, sweep_frequency
         checked(self.problem, frequency=(frequency, limits.LOADS_FREQUENCY), voltage=(voltage, limits.LOADS_VOLTAGE))
+        if sweep is not None:  # as --sweep-frequency A:B:N's N (an empty list returned [], an int a TypeError)
+            if isinstance(sweep, (str, bytes)) or not hasattr(sweep, "__len__"):
+                raise UserError(f"sweep: a list of frequencies [Hz], got {sweep!r}")
+            checked(self.problem, **{"number of sweep frequencies": (len(sweep), limits.SWEEP_COUNT)})
         _check_roller(roller)
 
         def make():

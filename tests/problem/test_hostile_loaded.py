@@ -70,3 +70,13 @@ def test_a_yield_whose_most_influential_error_is_the_lines_writes_its_pages(tmp_
     out = capsys.readouterr().out
     assert "most influential: string" in out, out  # the scatter page plotted PARAMS.index('string'): a traceback
     assert (tmp_path / "o" / "yield.pdf").stat().st_size > 0
+
+
+@pytest.mark.parametrize("sweep, message", [
+    ([], r"number of sweep frequencies: must be between 2 and 1000, got 0"),  # returned [] before
+    (5, r"sweep: a list of frequencies \[Hz\], got 5"),  # a TypeError before
+    ("10", r"sweep: a list of frequencies"),
+])
+def test_the_apis_loads_sweep_is_checked_as_the_options_count_is(flight, sweep, message):
+    with pytest.raises(UserError, match=message):
+        od.loads(flight, sweep=sweep)
