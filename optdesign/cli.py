@@ -474,7 +474,9 @@ def _relaxing(text) -> str:
     from .design.constraints import RELAXED_BY
 
     text = str(text)
-    named = [c for c in RELAXED_BY if re.search(rf"\b{c}\b", text)]
+    # a name where a failure names a constraint ("span by 0.3", "span (Eq. 10...", "span not finite",
+    # "span limits it"), not the word in prose ("the loaded strokes span 163-164 deg", "would wrap onto itself")
+    named = [c for c in RELAXED_BY if re.search(rf"\b{c}(?= by | \(| not finite| limits)", text)]
     if not named or "relax it" in text:
         return text
     hints = "; ".join(f"{c}: {', '.join(RELAXED_BY[c])}" for c in named)

@@ -110,3 +110,23 @@ def test_an_axle_that_alone_fills_the_cams_room_names_the_axle_radius(ye2023):
     p = with_settings(ye2023, loads={"losses": {"axle_radius": 5.0}})
     with pytest.raises(UserError, match=r"^loads\.losses\.axle_radius: 5 mm leaves the cam no room"):
         cam_spec(p, Design(1.7, 1.2, 1.9, 10.15, 34.7))
+
+
+@pytest.mark.parametrize("text, hinted, not_hinted", [
+    # the unreachable loaded band's line (ye2023-flight at stroke.tolerance_deg 0.01) hinted span from its prose
+    ("c: no feasible design: loaded_stroke (Eq. 11, loaded (new): ...) violated by 2.283 deg at 9.5 Hz; at the "
+     "kinematic optimum the loaded strokes span 163.898-164.523 deg", "loaded_stroke", "span:"),
+    ("c: IPOPT found no optimum, and the least-violating design is not a mechanism: stroke 361 deg is a full "
+     "turn or more: the string would wrap onto itself", None, "wrap:"),
+    ("c: worst: wrap by 0.3 at 7", "wrap", None),
+    ("c: worst: turning_point_max by 1, span not finite at the last iterate", "span", None),
+    ("c: no design reaches yield 95 %: stroke_min limits it", "stroke_min", None),
+])
+def test_a_hint_follows_a_constraint_named_as_one_not_the_word_in_prose(text, hinted, not_hinted):
+    from optdesign.cli import _relaxing
+
+    out = _relaxing(text)
+    if hinted:
+        assert f"{hinted}: " in out.split("settings that relax it:", 1)[-1], out
+    if not_hinted:
+        assert not_hinted not in out.split(text, 1)[-1], out
