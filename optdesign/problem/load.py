@@ -125,6 +125,8 @@ def _describe(err: dict) -> str:
         return f"{path}: unknown key{hint} (valid: {', '.join(valid)})"
     if err["type"] == "missing":
         return f"{path}: required field is missing"
+    if not loc and err["type"] == "value_error":  # a rule across sections: its message names the fields
+        return err["msg"].removeprefix("Value error, ")
     got = err.get("input")
     shown = f" (got {got!r})" if not isinstance(got, (dict, list)) else ""
     return f"{path}: {err['msg']}{shown}"

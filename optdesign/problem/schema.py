@@ -596,5 +596,7 @@ class Problem(Strict):
         """A plate wing load needs the wing's mass and chord (no default: a wing is a design fact)."""
         plates = self.loads.wing_load.model == "plate" or any(p.wing == "plate" for p in self.loads.points)
         if plates and (self.wing.mass_mg is None or self.wing.chord is None):
-            raise ValueError("loads: a plate wing load needs wing.mass_mg and wing.chord")
+            missing = " and ".join(f"wing.{n}" for n in ("mass_mg", "chord") if getattr(self.wing, n) is None)
+            raise ValueError(f"{missing}: a plate wing load (loads.wing_load.model or a point's wing: plate) "
+                             "needs the wing's mass and chord")
         return self

@@ -162,7 +162,7 @@ def test_bad_loaded_input_is_one_line(flight):
 
     data = yaml.safe_load(FLIGHT.read_text())
     del data["wing"]["mass_mg"]
-    with pytest.raises(UserError, match="plate wing load needs wing.mass_mg"):
+    with pytest.raises(UserError, match=r"wing\.mass_mg: a plate wing load"):
         parse_problem(data, "f.yaml")
     data = yaml.safe_load(FLIGHT.read_text())
     data["loads"]["points"] = [{"frequency_hz": 10.0, "voltage": 2.0}]

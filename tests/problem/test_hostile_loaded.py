@@ -80,3 +80,16 @@ def test_a_yield_whose_most_influential_error_is_the_lines_writes_its_pages(tmp_
 def test_the_apis_loads_sweep_is_checked_as_the_options_count_is(flight, sweep, message):
     with pytest.raises(UserError, match=message):
         od.loads(flight, sweep=sweep)
+
+
+@pytest.mark.parametrize("changes, message", [
+    ({"loads": {"wing_load": {"model": "plate"}}}, r"^f\.yaml: wing\.mass_mg and wing\.chord: a plate wing load "),
+    ({"wing": {"mass_mg": 200.0}, "loads": {"points": [{"frequency_hz": 10, "wing": "plate"}]}},
+     r"^f\.yaml: wing\.chord: a plate wing load \(loads\.wing_load\.model or a point's wing: plate\)"),
+])
+def test_a_plate_wing_without_its_mass_or_chord_names_the_missing_field_first(changes, message):
+    from ..conftest import TABLE2
+
+    # was '<top level>: Value error, loads: a plate wing load needs wing.mass_mg and wing.chord'
+    with pytest.raises(UserError, match=message):
+        parse_problem({"name": "t", "design": dict(TABLE2), **changes}, "f.yaml")
