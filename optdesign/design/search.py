@@ -7,7 +7,7 @@ from ..errors import SolveFailed
 from ..model import JUDGE_POINTS, Design, GeometryError, simulate
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import OptiSolution, SolveResult, what_broke
-from .box import box_misfits
+from .box import box_message, box_misfits
 from .candidates import design_from, nlp_string_length, starts
 from .constraints import evaluate, judged_loaded, kinematic_twin
 from .loaded import judged_points
@@ -123,8 +123,8 @@ def search(problem: Problem, objective: str | None = None) -> SolveResult:
     if misfits:  # no design in the bounds meets these: said before any NLP, with finite amounts
         return SolveResult(success=False, exit_status="Infeasible_Bounds", iterations=0, time_s=0.0,
                            objective={"name": objective, "value": None, "unit": row.unit}, design=None,
-                           constraints=[], starts=0, message="no feasible design: within the bounds every design breaks "
-                           + "; ".join(misfits))
+                           constraints=misfits, starts=0,
+                           message=f"no feasible design: within the bounds every design breaks {box_message(misfits)}")
     nlp = build(problem, objective, nlp_string_length(problem))
     if judged_loaded(problem):
         ms, how, first, note = loaded_multi_start(problem, nlp, objective)

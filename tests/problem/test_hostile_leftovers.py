@@ -130,3 +130,10 @@ def test_a_hint_follows_a_constraint_named_as_one_not_the_word_in_prose(text, hi
         assert f"{hinted}: " in out.split("settings that relax it:", 1)[-1], out
     if not_hinted:
         assert not_hinted not in out.split(text, 1)[-1], out
+
+
+def test_choices_that_the_bounds_rule_out_are_ranked_by_their_least_violation(tmp_path, capsys):
+    # r1 listed 0.5 and 0.6, both below r1_min 0.8: the nearer one (0.2 mm short) is the one named
+    f = problem_file(tmp_path, **{"bounds.r1": [0.5, 0.6], "solver.starts": 1})
+    err = _one_line(capsys, ["optimize", str(f), "-o", str(tmp_path / "o")], 3)
+    assert "roller_min (Eq. 12: r1 >= 0.8) by at least 0.2 mm (the least-violating choice, r1=0.6)" in err, err
