@@ -59,7 +59,7 @@ def revalidated(problem: Problem) -> None:
     from ..problem import parse_problem
     from ..problem.pitch import as_read
 
-    parse_problem(as_read(problem).model_dump(by_alias=True), f"{problem.name} (Python API)")
+    parse_problem(as_read(problem).model_dump(exclude_unset=True, by_alias=True), f"{problem.name} (Python API)")
 
 
 @dataclass

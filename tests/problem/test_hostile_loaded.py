@@ -93,3 +93,12 @@ def test_a_plate_wing_without_its_mass_or_chord_names_the_missing_field_first(ch
     # was '<top level>: Value error, loads: a plate wing load needs wing.mass_mg and wing.chord'
     with pytest.raises(UserError, match=message):
         parse_problem({"name": "t", "design": dict(TABLE2), **changes}, "f.yaml")
+
+
+def test_the_apis_revalidation_reads_the_problem_as_its_file_does(tmp_path):
+    # bounds the file leaves out are no rule on its baseline: a full dump made them explicit
+    # ("design.r0: baseline 6 lies outside bounds.r0 [0.5, 5]" for a file that simulate runs)
+    from ..conftest import minimal_file
+
+    f = minimal_file(tmp_path, "name: big\ndesign: {r0: 6.0, r1: 4.5, r3: 1.9, d: 30, L: 80}\n")
+    assert od.simulate(load_problem(f)).stroke_left > 0
