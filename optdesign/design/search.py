@@ -106,10 +106,13 @@ def holdable_band(problem: Problem, design) -> tuple[float, str]:
     """(spread of the points' judged loaded strokes at ``design`` [deg], the
     sentence a failure adds: the narrowest band the mechanism holds there)."""
     try:
-        s = [p["stroke"] for p in judged_points(problem, design)]
+        pts = judged_points(problem, design)
     except SolveFailed as exc:
         return 0.0, f"; the loads stage cannot judge the kinematic optimum: {exc}"
+    s = [p["stroke"] for p in pts]
     spread = max(s) - min(s)
+    if len(s) == 1:  # one point: no band to narrow; where its loaded stroke lies
+        return 0.0, f"; at the kinematic optimum the loaded stroke is {s[0]:.3f} deg at {pts[0]['name']}"
     return spread, (f"; at the kinematic optimum the loaded strokes span {min(s):.3f}-{max(s):.3f} deg over "
                     f"loads.points: a band narrower than {spread:.3g} deg (stroke.tolerance_deg below "
                     f"{0.5 * spread:.3g}) is not held there")

@@ -102,3 +102,16 @@ def test_the_apis_revalidation_reads_the_problem_as_its_file_does(tmp_path):
 
     f = minimal_file(tmp_path, "name: big\ndesign: {r0: 6.0, r1: 4.5, r3: 1.9, d: 30, L: 80}\n")
     assert od.simulate(load_problem(f)).stroke_left > 0
+
+
+def test_one_operating_point_says_where_its_loaded_stroke_lies_not_a_band_of_0_deg(flight, monkeypatch):
+    # a point at k = 0.1 N/mm: 'a band narrower than 0 deg (stroke.tolerance_deg below 0) is not held there'
+    import optdesign.design.search as search
+
+    monkeypatch.setattr(search, "judged_points", lambda p, d: ({"name": "10 Hz, k 0.1 N/mm", "stroke": 25.632},))
+    spread, note = search.holdable_band(flight, design_of(flight))
+    assert note == "; at the kinematic optimum the loaded stroke is 25.632 deg at 10 Hz, k 0.1 N/mm", note
+    monkeypatch.setattr(search, "judged_points", lambda p, d: ({"name": "a", "stroke": 163.898},
+                                                               {"name": "b", "stroke": 164.523}))
+    spread, note = search.holdable_band(flight, design_of(flight))
+    assert spread == pytest.approx(0.625) and "a band narrower than 0.625 deg" in note, note
