@@ -170,10 +170,7 @@ def diagnose(problem, objective, statuses, iters, elapsed, tried, last_failed=No
     elif unjudged is not None:
         what = f"IPOPT found no optimum from any start, and the loads stage cannot judge the least-violating design: {unjudged}"
     elif broken:
-        what = "; ".join(
-            f"{r['name']} ({r['equation']}: {r['text']}) violated by {-r['margin']:.4g} {r['unit']}"
-            + (f" at {r['point']}" if "point" in r else "") for r in broken
-        )
+        what = "; ".join(violation_text(r) for r in broken)
         if judged_loaded(problem) and not sol.success:  # the elastic NLP's last iterate, not a least-violating design
             what = f"the least-violating search did not converge (IPOPT {sol.exit_status}); at its last iterate: {what}"
     else:
@@ -190,6 +187,13 @@ def diagnose(problem, objective, statuses, iters, elapsed, tried, last_failed=No
         starts=tried,
         message=f"no feasible design: {what}",
     )
+
+
+def violation_text(r: dict) -> str:
+    """'collision (Eq. 10: ...) violated by 0.2229 mm at 10 Hz' of an evaluate row (a unit '-' left out)."""
+    unit = "" if r["unit"] == "-" else f" {r['unit']}"
+    return (f"{r['name']} ({r['equation']}: {r['text']}) violated by {-r['margin']:.4g}{unit}"
+            + (f" at {r['point']}" if "point" in r else ""))
 
 
 def point_names(problem: Problem, violations) -> list:

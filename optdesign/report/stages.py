@@ -49,12 +49,19 @@ def write_optimize(out, o, figures=None) -> str:
     out.remove("failure.json")
     f = o.optimum.figures()
     robust = f"; robust {rb.point.peak_um:.1f} um at yield {100 * rb.point.mc.value:.2f} %" if rb else ""
-    loaded = [p["stroke_loaded_deg"] for p in f.get("loaded", ())]
-    judged = f" (loaded {min(loaded):.3f}-{max(loaded):.3f} deg at {len(loaded)} points, solve_ivp)" if loaded else ""
+    judged = loaded_note(f.get("loaded", ()))
     return (f"{name}: {r.objective['name']} = {r.objective['value']:.6g} {r.objective['unit']}; "
             f"stroke {f['stroke_deg']:.3f} deg{judged}, peak stuck/slack {f['stuck_slack_peak_um']:.1f} um "
             f"(baseline {o.baseline.figures()['stuck_slack_peak_um']:.1f}{robust}) -> {out.target} "
             f"(IPOPT {r.time_s:.1f} s)")
+
+
+def loaded_note(rows) -> str:
+    """' (loaded 159.2-160.8 deg at 5 points, solve_ivp)' of design.loaded's rows ('' for none)."""
+    loaded = [p["stroke_loaded_deg"] for p in rows]
+    if len(loaded) == 1:  # was 'loaded 159.245-159.245 deg at 1 points'
+        return f" (loaded {loaded[0]:.3f} deg at {rows[0]['point']}, solve_ivp)"
+    return f" (loaded {min(loaded):.3f}-{max(loaded):.3f} deg at {len(loaded)} points, solve_ivp)" if loaded else ""
 
 
 def write_yield_result(out, problem, study, keep: int | None = None) -> str:

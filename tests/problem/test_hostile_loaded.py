@@ -115,3 +115,18 @@ def test_one_operating_point_says_where_its_loaded_stroke_lies_not_a_band_of_0_d
                                                                {"name": "b", "stroke": 164.523}))
     spread, note = search.holdable_band(flight, design_of(flight))
     assert spread == pytest.approx(0.625) and "a band narrower than 0.625 deg" in note, note
+
+
+def test_failure_and_result_lines_read_as_english_for_one_point_and_a_unitless_rule():
+    from optdesign.design.search import violation_text
+    from optdesign.report.stages import loaded_note
+
+    row = {"name": "mode_separation", "equation": "new", "text": "|n f / f_mode - 1| >= 0.99", "margin": -0.9828,
+           "unit": "-", "point": "10 Hz, 0.8 k"}
+    assert violation_text(row) == "mode_separation (new: |n f / f_mode - 1| >= 0.99) violated by 0.9828 at 10 Hz, 0.8 k"
+    assert violation_text({**row, "unit": "deg"}).endswith("violated by 0.9828 deg at 10 Hz, 0.8 k")
+    # ye2023-flight-like file with no loads section: '(loaded 159.245-159.245 deg at 1 points, solve_ivp)'
+    assert loaded_note([{"point": "10 Hz", "stroke_loaded_deg": 159.245}]) == " (loaded 159.245 deg at 10 Hz, solve_ivp)"
+    assert loaded_note([{"point": "a", "stroke_loaded_deg": 159.2}, {"point": "b", "stroke_loaded_deg": 160.8}]) == \
+        " (loaded 159.200-160.800 deg at 2 points, solve_ivp)"
+    assert loaded_note([]) == ""
