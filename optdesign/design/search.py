@@ -7,6 +7,7 @@ from ..errors import SolveFailed
 from ..model import JUDGE_POINTS, Design, GeometryError, simulate
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import OptiSolution, SolveResult, what_broke
+from .box import box_message, box_misfits
 from .candidates import design_from, nlp_string_length, starts
 from .constraints import evaluate, judged_loaded, kinematic_twin
 from .loaded import judged_points
@@ -105,10 +106,13 @@ def holdable_band(problem: Problem, design) -> tuple[float, str]:
     """(spread of the points' judged loaded strokes at ``design`` [deg], the
     sentence a failure adds: the narrowest band the mechanism holds there)."""
     try:
-        s = [p["stroke"] for p in judged_points(problem, design)]
+        pts = judged_points(problem, design)
     except SolveFailed as exc:
         return 0.0, f"; the loads stage cannot judge the kinematic optimum: {exc}"
+    s = [p["stroke"] for p in pts]
     spread = max(s) - min(s)
+    if len(s) == 1:  # one point: no band to narrow; where its loaded stroke lies
+        return 0.0, f"; at the kinematic optimum the loaded stroke is {s[0]:.3f} deg at {pts[0]['name']}"
     return spread, (f"; at the kinematic optimum the loaded strokes span {min(s):.3f}-{max(s):.3f} deg over "
                     f"loads.points: a band narrower than {spread:.3g} deg (stroke.tolerance_deg below "
                     f"{0.5 * spread:.3g}) is not held there")
@@ -118,6 +122,12 @@ def search(problem: Problem, objective: str | None = None) -> SolveResult:
     """Best exact-feasible optimum over the starts, or an honest failure."""
     objective = objective or problem.objective
     row = get_objective(objective, "search")
+    misfits = box_misfits(problem)
+    if misfits:  # no design in the bounds meets these: said before any NLP, with finite amounts
+        return SolveResult(success=False, exit_status="Infeasible_Bounds", iterations=0, time_s=0.0,
+                           objective={"name": objective, "value": None, "unit": row.unit}, design=None,
+                           constraints=misfits, starts=0,
+                           message=f"no feasible design: within the bounds every design breaks {box_message(misfits)}")
     nlp = build(problem, objective, nlp_string_length(problem))
     if judged_loaded(problem):
         ms, how, first, note = loaded_multi_start(problem, nlp, objective)
@@ -160,10 +170,7 @@ def diagnose(problem, objective, statuses, iters, elapsed, tried, last_failed=No
     elif unjudged is not None:
         what = f"IPOPT found no optimum from any start, and the loads stage cannot judge the least-violating design: {unjudged}"
     elif broken:
-        what = "; ".join(
-            f"{r['name']} ({r['equation']}: {r['text']}) violated by {-r['margin']:.4g} {r['unit']}"
-            + (f" at {r['point']}" if "point" in r else "") for r in broken
-        )
+        what = "; ".join(violation_text(r) for r in broken)
         if judged_loaded(problem) and not sol.success:  # the elastic NLP's last iterate, not a least-violating design
             what = f"the least-violating search did not converge (IPOPT {sol.exit_status}); at its last iterate: {what}"
     else:
@@ -180,6 +187,13 @@ def diagnose(problem, objective, statuses, iters, elapsed, tried, last_failed=No
         starts=tried,
         message=f"no feasible design: {what}",
     )
+
+
+def violation_text(r: dict) -> str:
+    """'collision (Eq. 10: ...) violated by 0.2229 mm at 10 Hz' of an evaluate row (a unit '-' left out)."""
+    unit = "" if r["unit"] == "-" else f" {r['unit']}"
+    return (f"{r['name']} ({r['equation']}: {r['text']}) violated by {-r['margin']:.4g}{unit}"
+            + (f" at {r['point']}" if "point" in r else ""))
 
 
 def point_names(problem: Problem, violations) -> list:
