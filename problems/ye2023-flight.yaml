@@ -11,6 +11,7 @@ sources:
   - "[T2] Ye et al. 2023, Table 2: r0, r1, r3, d, l_w"
   - "[S3] Ye et al. 2023, Section 3: stroke fixed at 160 deg; collision margin 0.75 (Eq. 10); r1, r3 >= 0.8 (Eq. 12)"
   - "[S4] Ye et al. 2023, Section 4: string length L = 34.7"
+  - "[S1] Ye et al. 2023, Section 2 and Figure 1: two independent drive strings wrap the double-layer bearing; two phase keeper strings connect the rollers"
   - "[S5] Ye et al. 2023, Section 5 (Table 5): 8 cm, 0.75 mm radius carbon fibre rod on each roller; 2 V and 2.5 V; low flapping speed"
 notes: >
   stroke.judged is loaded: the 160 +- 1 deg band holds for the wing's loaded
@@ -93,6 +94,11 @@ plots:
   - [r0, r1]
   - [r0, d]
 loads:                     # optdesign loads (model notes section 7)
+  bearings: per_string     # [S1] two independent drive strings on the double-layer bearing: one bearing per string
+  phase_keeper:            # [S1] two strings between the rollers keep them in phase; their numbers are assumptions
+    stiffness: 120.0       # assumption: the drive line's 85.5 N/mm over 34.7 mm, on a ~25 mm keeper string (2 d + wraps)
+    radius: 1.2            # assumption: wound on a hub of Table 2's roller radius r1 = 1.2 mm [T2]
+    pretension_um: 20.0    # assumption: set as the drive strings' (loads.string.pretension_um)
   string:
     stiffness: 85.5        # benchmarks/table5.py: fitted on the circle's two Table 5 currents (10-100 N/mm range)
     pretension_um: 20.0    # assumption: assembly pretension

@@ -14,6 +14,7 @@ import numpy as np
 
 from .. import objectives_catalog
 from ..geometry import backend as B
+from ..loads.model import string_wing_modes
 from ..model import JUDGE_POINTS, Design, simulate
 from ..model.symbolic import string_needed
 from ..problem import design_of
@@ -128,11 +129,12 @@ def kinematic_twin(problem: Problem) -> Problem:
     return problem.model_copy(update={"stroke": problem.stroke.model_copy(update={"judged": "kinematic"})})
 
 
-def modes(k, I_wing, r1):
+def modes(k, I_wing, r1, K_keeper=None):
     """The string-wing modes [Hz] of a circle (lever arm 2 r1): one loop taut,
-    sqrt(k a^2 / (2 I_w)) / 2 pi (LoadModel.mode_frequency), and both (sqrt 2 higher)."""
-    one = B.sqrt(k * (2.0 * r1) ** 2 / (2.0 * I_wing)) / (2.0 * np.pi)
-    return one, np.sqrt(2.0) * one
+    sqrt(k a^2 / (2 I_w)) / 2 pi (LoadModel.mode_frequency), and both (sqrt 2
+    higher); with a compliant phase keeper (K_keeper [N mm/rad]) its four
+    modes (loads.model.string_wing_modes)."""
+    return string_wing_modes(k * (2.0 * r1) ** 2, I_wing, K_keeper)
 
 
 def _entries(rows):
@@ -156,7 +158,7 @@ def loaded_constraints(problem: Problem, objective: str) -> list[Constraint]:
     def separation(q):  # |n f / f_mode - 1| for every point, harmonic and mode
         rows = []
         for pt in q.loaded:
-            for f_mode in modes(pt["k"], pt["I_wing"], q.r1):
+            for f_mode in modes(pt["k"], pt["I_wing"], q.r1, pt.get("K_keeper")):
                 rows += [abs(n * pt["frequency"] / f_mode - 1.0) for n in range(1, st.harmonics + 1)]
         return _entries(rows)
 

@@ -27,7 +27,8 @@ def _point(name, r) -> dict:
     s = r.summary()
     return {"name": name, "stroke": DEG * float(np.ptp(beta)), "upper": DEG * float(beta.max() - centre),
             "lower": DEG * float(centre - beta.min()), "frequency": s["frequency_hz"], "k": r.model.k,
-            "I_wing": r.model.I_wing, "mode_hz": s["mode_frequency_hz"], "near_resonance": s["near_resonance"],
+            "I_wing": r.model.I_wing, "K_keeper": r.model.keeper_stiffness, "mode_hz": s["mode_frequency_hz"],
+            "near_resonance": s["near_resonance"],
             "stroke_kinematic": s["stroke_kinematic_deg"], "judge_beta_deg": r.judged.beta_error_deg,
             "nodes": int(r.periodic.alpha.size)}
 

@@ -21,7 +21,7 @@ import numpy as np
 from ..model.kinematics import crank_grid
 from ..model.symbolic import pair_sum_function
 from ..solvers.collocation import hermite_simpson_periodic, stationary_extremes
-from .model import FIELDS, JET, MOTOR_FIELDS, OUTPUTS, as_vector, jet_function, jets, loads_node_function
+from .model import JET, OUTPUTS, as_vector, jet_function, jets, node_function, parameter_count, state_names
 from .params import load_model
 from .periodic import collocation, warm_start
 from .rollers import CircleRoller
@@ -52,7 +52,7 @@ def _start(start, L, m, alpha):
     if state.success:
         return (a_hi, a_lo), state.x, state.out
     X0 = warm_start(roller, m, alpha)
-    out = np.asarray(loads_node_function(m.drive).map(alpha.size)(X0, jets(roller, alpha), as_vector(m))[1])
+    out = np.asarray(node_function(m).map(alpha.size)(X0, jets(roller, alpha), as_vector(m))[1])
     return (a_hi, a_lo), X0, out
 
 
@@ -110,13 +110,13 @@ def periodic_on_design(t, m, nodes=DESIGN_NODES, name="loads_collocation"):
     t.opti.prefer(**IPOPT)
     t.start_near = t.feasible_near  # begin at a design that meets the design constraints
     assembly_offset(t)
-    scales = [1.0, 2 * np.pi * m.frequency * 1.5]
-    rows = [t.variable(lambda s, i=i: start_of(s)[1][i], scales[i], n=N) for i in range(2)]
+    scales = [1.0, 2 * np.pi * m.frequency * 1.5] * (len(state_names("frequency", m.keeper)) // 2)
+    rows = [t.variable(lambda s, i=i: start_of(s)[1][i], scales[i], n=N) for i in range(len(scales))]
     X = ca.horzcat(*rows).T
     jk, jm = design_jets(t, N)
     P = np.asarray(as_vector(m), float)
-    assert P.size == len(FIELDS) + len(MOTOR_FIELDS)
-    gap, (_, out) = hermite_simpson_periodic(loads_node_function("frequency").map(N), X, (jk, P), (jm, P), h)
+    assert P.size == parameter_count(m.keeper) and m.drive == "frequency"
+    gap, (_, out) = hermite_simpson_periodic(node_function(m).map(N), X, (jk, P), (jm, P), h)
     t.constrain(name, ca.vec(gap / ca.repmat(ca.DM(scales) * h, 1, N)), lower=0.0, upper=0.0)
     return X, out, lambda s: start_of(s)[1:]
 

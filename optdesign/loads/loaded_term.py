@@ -9,8 +9,9 @@ the curvature's sign), as the kinematic stroke's turning points are. So the
 loaded stroke, and each loaded half-stroke about the kinematic centre of the
 stroke, are smooth functions of the design. The crank frequency is the
 collocation's own (1 / the period), the string-wing modes those of
-LoadModel.mode_frequency with the circle's lever arm 2 r1, one loop taut and
-both (sqrt 2 higher). The loads stage judges every optimum at its own nodes
+loads.model.string_wing_modes with the circle's lever arm 2 r1, one loop taut
+and both (with a compliant phase keeper, K_keeper, four modes). With a
+compliant keeper beta (X[0]) is the left wing's angle. The loads stage judges every optimum at its own nodes
 by solve_ivp (design/loaded.py)."""
 
 import casadi as ca
@@ -87,7 +88,8 @@ def loaded_quantities(t, centre, nodes: int = LOADED_NODES) -> tuple:
         hi, lo = stationary_extremes(t, f"loaded_turning_{i}", fn, a_max, a_min, ca.vec(X[0, :]))
         period = ca.sum2(o[OUTPUTS.index("dt_dalpha"), :]) * (2 * np.pi / nodes)
         out.append({"name": name, "stroke": DEG * (hi - lo), "upper": DEG * (hi - centre),
-                    "lower": DEG * (centre - lo), "frequency": 1.0 / period, "k": m.k, "I_wing": m.I_wing})
+                    "lower": DEG * (centre - lo), "frequency": 1.0 / period, "k": m.k, "I_wing": m.I_wing,
+                    "K_keeper": m.keeper_stiffness})
 
     def start_near(s):
         """The start on the article's rules (kinematic stroke at the target), then

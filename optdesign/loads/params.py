@@ -95,5 +95,13 @@ def load_model(problem: Problem, drive=None, frequency=None, voltage=None, wing=
         tau0=loss.drag_torque, motor=motor, drive=drive or op.drive,
         frequency=op.frequency_hz if frequency is None else float(frequency),
         voltage=op.voltage if voltage is None else float(voltage),
-        extra={"wing_mass_g": 1e3 * mass, "wing_inertia_kg_m2": 1e-3 * inertia},
+        extra={"wing_mass_g": 1e3 * mass, "wing_inertia_kg_m2": 1e-3 * inertia}, bearings=L.bearings,
+        **keeper_of(L.phase_keeper),
     )
+
+
+def keeper_of(pk) -> dict:
+    """LoadModel fields of loads.phase_keeper (None: a rigid keeper, no fields)."""
+    if pk is None:
+        return {}
+    return {"keeper": True, "k_keeper": pk.stiffness, "r_keeper": pk.radius, "s_keeper": 1e-3 * pk.pretension_um}

@@ -20,18 +20,18 @@ from ..solvers import Header, ParametricNLP
 from ..solvers.buffered import Buffered
 from ..solvers.collocation import hermite_simpson_periodic
 from .model import (
-    FIELDS,
     JET,
     LOSSES,
-    MOTOR_FIELDS,
     OUTPUTS,
-    STATE_NAMES,
     LoadModel,
     as_vector,
     jet_function,
     jets,
     loads_node_function,
+    node_function,
     numeric_jet,
+    parameter_count,
+    state_names,
 )
 
 
@@ -67,6 +67,8 @@ def warm_start(roller, m: LoadModel, alpha) -> np.ndarray:
     rows = [beta, omega * spectral_derivative(beta)]
     if m.drive == "voltage":
         rows.append(np.full(alpha.size, omega))
+    if m.keeper:  # the right wing starts where the left one is
+        rows += rows[:2]
     return np.vstack(rows)
 
 
@@ -90,21 +92,21 @@ SOLVE = {"max_iter": 200, "tol": 1e-10, "expand": False, "hessian_approximation"
 
 
 @lru_cache(maxsize=8)
-def _transcription(drive: str, N: int) -> ParametricNLP:
+def _transcription(drive: str, N: int, bearings: str = "shared", keeper: bool = False) -> ParametricNLP:
     """The NLP for one drive and node count, built once (0.1 s): jets, state
     scales and the model's numbers are parameters, so sweeps and other designs
     only set values. Unknowns: the scaled states at the nodes. It is a
     ``solvers.ParametricNLP`` rather than an Opti: Opti's scales are fixed
     numbers, here they are parameters, and a sweep re-solves it hundreds of
     times with only new values."""
-    n = len(STATE_NAMES[drive])
+    n = len(state_names(drive, keeper))
     h = 2 * np.pi / N
     xs = ca.MX.sym("x", n, N)
     scale = ca.MX.sym("scale", n)
     jet_k, jet_m = ca.MX.sym("jet_k", JET, N), ca.MX.sym("jet_m", JET, N)
-    P = ca.MX.sym("P", len(FIELDS) + len(MOTOR_FIELDS))
+    P = ca.MX.sym("P", parameter_count(keeper))
     X = xs * ca.repmat(scale, 1, N)
-    gap, _ = hermite_simpson_periodic(loads_node_function(drive).map(N), X, (jet_k, P), (jet_m, P), h)
+    gap, _ = hermite_simpson_periodic(loads_node_function(drive, bearings, keeper).map(N), X, (jet_k, P), (jet_m, P), h)
     p = ca.vertcat(scale, ca.vec(jet_k), ca.vec(jet_m), P)
     return ParametricNLP("loads_periodic", ca.vec(xs), p, ca.vec(gap / ca.repmat(scale * h, 1, N)), **SOLVE)
 
@@ -123,11 +125,11 @@ def collocation(roller, m: LoadModel, nodes: int = 360, x0=None) -> PeriodicStat
     lbx = np.full((n, N), -np.inf)
     if m.drive == "voltage":
         lbx[2] = 0.05 * X0[2].min() / sc[2]
-    sol = _transcription(m.drive, N).solve(
+    sol = _transcription(m.drive, N, m.bearings, m.keeper).solve(
         x0=(X0 / sc[:, None]).ravel(order="F"), p=np.concatenate([sc, jk.ravel(order="F"), jm.ravel(order="F"), Pv]),
         lbx=lbx.ravel(order="F"))
     Xv = sol.x.reshape(n, N, order="F") * sc[:, None]
-    out = np.asarray(loads_node_function(m.drive).map(N)(Xv, jk, Pv)[1], float)
+    out = np.asarray(node_function(m).map(N)(Xv, jk, Pv)[1], float)
     return PeriodicState(success=sol.success, exit_status=sol.exit_status, iterations=sol.iterations,
                          time_s=sol.time_s, alpha=alpha, x=Xv, out=out, drive=m.drive)
 
@@ -169,7 +171,7 @@ class Outputs:
 
     def __init__(self, roller, m: LoadModel, jet=None):
         self.jet = numeric_jet(roller) if jet is None else jet  # jet: numeric_jet(roller), if made already
-        self.f = loads_node_function(m.drive)
+        self.f = node_function(m)
         self.P = np.asarray(as_vector(m), float)
 
     def __call__(self, alpha, x) -> np.ndarray:
@@ -188,7 +190,7 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     Radau with the exact Jacobian there."""
     from scipy.integrate import solve_ivp  # heavy (1-2 s): imported where used, so the CLI starts fast
     n = len(x0)
-    f = loads_node_function(m.drive)
+    f = node_function(m)
     jetf = numeric_jet(roller)
     split = [OUTPUTS.index(f"loss_{name}") for name in LOSSES] + [OUTPUTS.index("gear_loss")]
     y = ca.SX.sym("y", n + 3 + len(split))
@@ -244,9 +246,10 @@ def judge(roller, m: LoadModel, p: PeriodicState, turns: int = 4) -> LoadsJudgem
     e = lambda y: float(f(2 * np.pi * turns, y[:n])[OUTPUTS.index("energy"), 0])  # noqa: E731
     T_nlp = p.out[:2]
     peak = float(np.max(T_nlp))
+    wings = [0, n - 2] if m.keeper else [0]  # each wing's angle (a compliant keeper: the right's is x[n - 2])
     return LoadsJudgement(
         alpha=p.alpha, x=x, out=out, time=res.y[n + 2] - start[n + 2],
-        beta_error_deg=float(np.degrees(np.max(np.abs(x[0] - p.x[0])))),
+        beta_error_deg=float(np.degrees(np.max(np.abs(x[wings] - p.x[wings])))),
         tension_error=float(np.max(np.abs(out[:2] - T_nlp)) / peak) if peak > 0 else 0.0,
         work=float(end[n] - start[n]), dissipated=float(end[n + 1] - start[n + 1]),
         energy_change=e(end) - e(start), turns=turns,
@@ -260,7 +263,7 @@ def quasi_static(roller, m: LoadModel, alpha, iters: int = 30):
     from .model import mechanics
 
     a, b = ca.SX.sym("a"), ca.SX.sym("b")
-    mech = mechanics(roller, m.lossless(), a, b, 0.0, 0.0)
+    mech = mechanics(roller, m.lossless().with_(keeper=False), a, b, 0.0, 0.0)  # a rigid keeper: a stall check
     g = -mech["accel"] * 2 * m.I_wing  # dU/dbeta
     f = ca.Function("qs", [a, b], [g, ca.jacobian(g, b), mech["T"], mech["tau_crank"]]).map(len(alpha))
     beta = kinematic_beta(roller, alpha)

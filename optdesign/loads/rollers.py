@@ -23,7 +23,8 @@ The strands are microns from taut, so their lines are the taut ones.
 
 Assembly (the model notes' conventions): the phase keeper holds both wings at
 one flapping angle beta, theta_left = theta_left0 - beta and theta_right =
-theta_right0 + beta, with the offsets of the kinematic best assembly.
+theta_right0 + beta, with the offsets of the kinematic best assembly; a
+compliant keeper gives each wing its own beta.
 """
 
 from dataclasses import dataclass
@@ -113,7 +114,9 @@ class Roller:
         return self.theta0["left"] - beta if side == "left" else self.theta0["right"] + beta
 
     def stretches(self, alpha, beta, s0):
-        return tuple(self.stretch(alpha, self.roller_angle(beta, side), side, s0) for side in ("left", "right"))
+        """Both loops' stretches; beta one angle (a rigid keeper) or the pair (left, right) (a compliant one)."""
+        betas = beta if isinstance(beta, tuple) else (beta, beta)
+        return tuple(self.stretch(alpha, self.roller_angle(b, side), side, s0) for b, side in zip(betas, ("left", "right")))
 
 
 class CircleRoller(Roller):

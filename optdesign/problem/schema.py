@@ -449,9 +449,28 @@ class Point(Strict):
         return self
 
 
+class PhaseKeeper(Strict):
+    """The phase-keeper strings as springs (absent: a rigid keeper that pulls nothing):
+    two strings wound at ``radius`` on both rollers; each wing its own angle."""
+
+    stiffness: float = Field(**STRING_STIFFNESS.bounds(), description=(
+        "each phase-keeper string's stiffness EA / length, frame compliance in series [N/mm]"))
+    radius: float = Field(gt=0, le=10.0, description="the strings' winding radius on each roller [mm]")
+    pretension_um: float = Field(20.0, **PRETENSION.bounds(), description=(
+        "each string's stretch with the wings in phase [um]; > 0: both taut, the keeper's torsional "
+        "stiffness 2 k r^2, else k r^2"))
+
+
 class Loads(Strict):
     """The loads model's numbers (one section: the design search never reads them
     unless its objective is a loads one)."""
+
+    bearings: Literal["shared", "per_string"] = Field("shared", description=(
+        "shared: one bearing on the crank pin under both loops' resultant; per_string: the article's "
+        "double-layer bearing, one bearing per drive string, each under its own loop's pull and at its "
+        "own races' speed (no string slides on a race: loads.losses.race_friction unused)"))
+    phase_keeper: PhaseKeeper | None = Field(None, description=(
+        "the phase-keeper strings' compliance and pull on the roller axles; absent: rigid, no pull"))
 
     string: StringLoad = StringLoad()
     wing_load: WingLoad = WingLoad()
