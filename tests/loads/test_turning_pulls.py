@@ -91,3 +91,22 @@ def test_voltage_drive_current_torque_and_gear_loss():
     assert float(gear) == pytest.approx(omega * MOTOR.N * tau_m * (1 - MOTOR.eta), rel=1e-6)
     drive = MOTOR.N * MOTOR.eta * tau_m
     assert float(wdot) == pytest.approx((drive - tau) / (MOTOR.N**2 * MOTOR.eta * MOTOR.Jm), rel=1e-6)
+
+
+@pytest.mark.parametrize("omega", [2 * math.pi * 10, 2 * math.pi * 2])
+def test_one_bearing_per_string_carries_its_own_loop_at_its_own_races_speed(omega):
+    """bearings: per_string (the article's double-layer bearing). Bearing i carries |T g_i| alone (1.5 T and
+    1.0 T here, against the shared one's |T (g_L + g_R)| = 1.31 T), and its outer race turns with its own
+    loop's pull: rho_L = 1 - 0.4 = 0.6, rho_R = 1 + 0.2 = 1.2 of the crank's speed. Each race follows its
+    own string, so nothing slides on it: no capstan loss although mu_s = 0.1."""
+    m = model(bearings="per_string")
+    T = K * 0.5 * (S0 + math.hypot(S0, W))
+    M_b = sum(m.mu_b * m.r_bore * T * g * rho * math.tanh(omega * rho / m.omega0)
+              for g, rho in ((G_LEFT, 1 - P_LEFT), (G_RIGHT, 1 - P_RIGHT)))
+    got = evaluate(m, omega)
+    loss = dict(zip(LOSSES, got["losses"]))
+    assert loss["bearing"] == pytest.approx(M_b * omega, rel=1e-9)
+    assert loss["capstan"] == 0.0
+    assert got["tau_crank"] == pytest.approx([M_b], rel=1e-9)
+    shared = dict(zip(LOSSES, evaluate(model(), omega)["losses"]))["bearing"]
+    assert abs(loss["bearing"] / shared - 1) > 0.3  # the check tells the two bearings from the shared one
