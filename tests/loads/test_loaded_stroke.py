@@ -38,7 +38,7 @@ def test_collocation_stroke_against_the_judge(flight):
             nlp = np.degrees(np.ptp(trig_values(p.x[0], fine)))
             judged = solve_loads(flight, roller, m)
             ivp = np.degrees(np.ptp(judged.judged.x[0]))
-            assert judged.judged.beta_error_deg < 0.01
+            assert judged.judged.beta_error_deg < 0.02  # the compliant keeper's wings: 0.011 at Table 2 (rigid: < 0.01)
             assert abs(nlp - ivp) < LOADED_INSET_DEG, (dims, name, nlp, ivp)
             assert ivp - np.degrees(roller.kinematic_stroke) > 3.0  # the loaded stroke is not the kinematic one
 
@@ -51,7 +51,7 @@ def test_mode_with_both_loops_taut_by_hand(flight):
     I_w = m l^2 / 3 = 200 mg (65 mm)^2 / 3 = 2.8167e-4 N mm s^2:
     omega = sqrt(85.5 * 5.76 / 2.8167e-4) = 1322.3 rad/s, 210.45 Hz; one
     loop taut, 1 / sqrt 2 of it, 148.81 Hz."""
-    m = load_model(flight).lossless().with_(s0=0.5)
+    m = load_model(flight).lossless().with_(s0=0.5, keeper=False)  # a rigid keeper (test_phase_keeper.py: a compliant one)
     assert m.I_wing == pytest.approx(0.2e-3 * 65.0**2 / 3 * 1e-3, rel=1e-12)
     one, both = modes(m.k, m.I_wing, 1.2)
     assert both == pytest.approx(210.45, abs=0.01)
@@ -110,7 +110,7 @@ def test_loaded_rows(flight):
 
 def test_the_judge_names_the_point(flight):
     """Table 2 in flight: the loads stage (360 nodes, solve_ivp) puts its loaded
-    stroke 6 deg above the band at every point; the row says by how much, and
+    stroke 6 deg above the band at every point (the keeper's compliance adds a degree); the row says by how much, and
     where it is worst. Its modes are far from the crank's harmonics."""
     from optdesign.design.constraints import evaluate
     from optdesign.design.loaded import judged_points
@@ -123,8 +123,8 @@ def test_the_judge_names_the_point(flight):
     assert r["violated"] and r["point"] == worst["name"]
     assert r["value"] == worst["stroke"] and r["bound"] == 161.0
     assert r["margin"] == pytest.approx(161.0 - worst["stroke"], abs=1e-12)
-    assert 165.0 < worst["stroke"] < 166.0  # kinematic 159.3
-    assert all(p["judge_beta_deg"] < 0.01 and not p["near_resonance"] for p in pts)
+    assert 166.5 < worst["stroke"] < 167.5  # kinematic 159.3; 165-166 with a rigid keeper and one bearing
+    assert all(p["judge_beta_deg"] < 0.02 and not p["near_resonance"] for p in pts)  # two wings: 0.011 (rigid < 0.01)
     assert not rows["mode_separation"]["violated"] and not rows["wingtip_clearance"]["violated"]
     assert "stroke_min" not in rows
 
