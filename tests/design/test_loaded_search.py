@@ -35,5 +35,6 @@ def test_a_band_no_design_holds_fails_naming_the_point():
     r = search(problem)
     assert not r.success
     assert "loaded_stroke" in r.message and " at 10 Hz" in r.message, r.message
-    # the band it can hold: the points' spread at the kinematic optimum (163.80-164.43 deg, docs/validation.md)
-    assert "a band narrower than 0.625 deg (stroke.tolerance_deg below 0.313) is not held there" in r.message
+    # the band it can hold: the points' spread at the kinematic optimum (164.02-164.80 deg with the file's two
+    # bearings and keeper strings; 163.80-164.43 without, docs/validation.md)
+    assert "a band narrower than 0.786 deg (stroke.tolerance_deg below 0.393) is not held there" in r.message
