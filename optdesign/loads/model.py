@@ -472,7 +472,9 @@ def loads_node_function(drive: str, bearings: str = "shared", keeper: bool = Fal
     and the judge's right-hand side (fed the exact jet at each angle).
 
     x = [beta, v (= dbeta/dt)] at a set frequency, plus omega (= dalpha/dt)
-    at a set voltage; outputs OUTPUTS: both tensions [N], the crank's torque
+    at a set voltage, plus the right wing's (beta, v) with a compliant keeper
+    (then x[0], x[1] are the left wing's); P gains KEEPER_FIELDS with it;
+    ``bearings``: "shared" or "per_string"; outputs OUTPUTS: both tensions [N], the crank's torque
     [N mm], the motor current [A], the dissipated power [mW], the mechanism's
     energy (strings and wings; not the motor's rotor) [mJ], dt/dalpha [s],
     both stretches [mm], the bearing's and both axles' loads [N], the gear's
