@@ -24,9 +24,15 @@ def at_pitch(problem: Problem, source: str = "<problem>") -> Problem:
     if t == 0:
         return problem
     check_line_fits(problem, source)
-    h = 0.5 * t
+    moved = _shifted(problem, 0.5 * t)
+    moved._as_read = problem
+    return moved
+
+
+def _shifted(problem: Problem, h: float) -> Problem:
+    """``problem`` with every radius a line wraps moved out by h (in by -h)."""
     d, b, m, c = problem.design, problem.bounds, problem.manufacturing, problem.cam
-    moved = problem.model_copy(update={
+    return problem.model_copy(update={
         "design": d.model_copy(update={n: getattr(d, n) + h for n in PITCH}),
         "bounds": b.model_copy(update={n: _moved(getattr(b, n), h) for n in PITCH}),
         "manufacturing": m.model_copy(update={
@@ -35,8 +41,6 @@ def at_pitch(problem: Problem, source: str = "<problem>") -> Problem:
         "cam": c.model_copy(update={n: getattr(c, n) + h for n in ("min_radius", "max_radius")
                                     if getattr(c, n) is not None}),
     })
-    moved._as_read = problem
-    return moved
 
 
 def _moved(bound, h):
@@ -48,8 +52,18 @@ def _moved(bound, h):
 
 
 def as_read(problem: Problem) -> Problem:
-    """The problem as its file states it (part radii), before at_pitch."""
-    return problem._as_read or problem
+    """The problem as its file states it (part radii), before at_pitch. The
+    file's own copy where the problem is still the one at_pitch made; where
+    it was changed since (pydantic's model_copy keeps the private copy), its
+    radii moved back in by t/2, so the change is not lost."""
+    read = problem._as_read
+    if read is None:
+        return problem
+    if at_pitch(read).model_dump() == problem.model_dump():
+        return read
+    back = _shifted(problem, -0.5 * read.string.diameter)
+    back._as_read = None
+    return back
 
 
 def check_line_fits(problem: Problem, source: str) -> None:

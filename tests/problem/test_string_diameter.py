@@ -99,3 +99,12 @@ def test_a_sweeps_values_are_part_radii_like_the_files():
     s = sweep(p, "r1", [1.2, 1.0], points=720)
     assert s.runs[0].stroke_left == pytest.approx(simulate(design_of(p), 720).stroke_left, abs=1e-12)
     assert list(s.values) == pytest.approx([1.3, 1.1])  # written at pitch, as every result's radii
+
+
+def test_a_changed_copy_of_a_pitched_problem_keeps_its_change_as_read(tmp_path):
+    # pydantic's model_copy keeps the private file copy: as_read must not bring back the old radii
+    p = parse_problem({"name": "t", "design": {"r0": 1.7, "r1": 1.2, "r3": 1.9, "d": 10.15, "L": 34.7},
+                       "string": {"diameter": 0.2}}, "t.yaml")
+    changed = p.model_copy(update={"design": p.design.model_copy(update={"r1": 1.5})})
+    assert as_read(changed).design.r1 == pytest.approx(1.4)
+    assert as_read(p).design.r1 == 1.2
