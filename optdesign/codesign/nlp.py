@@ -36,6 +36,7 @@ from ..model import PARAMS, Design, assembly
 from ..model.kinematics import crank_grid
 from ..problem.schema import Problem
 from ..solvers import Opti
+from .loaded import hold_loaded_band
 
 CLEARANCE = 0.1  # mm between the cam's envelope and the bearing (as cam.run)
 SHARED = ("r0", "r3")  # the bearing: one part for both loops
@@ -101,14 +102,18 @@ class CodesignNLP:
     sigma_stroke: object  # [rad]
     K: int
     N: int
+    loaded: tuple = ()  # stroke.judged: loaded: the cam's loaded stroke at each point (codesign.loaded)
+    offset: object = None  # the pair-sum centre: the best assembly (theta_R0 + theta_L0 - pi)
 
 
 def build(problem: Problem, warm: Design, profile: FourierSupport, objective: str | None = None,
-          nodes: int | None = None, samples: int | None = None) -> CodesignNLP:
+          nodes: int | None = None, samples: int | None = None, loaded: Problem | None = None) -> CodesignNLP:
     """The co-design NLP, warm-started at the sequential route (``warm``: its
     geometry, L its cam's best assembly; ``profile``: its cam). ``samples``:
     normal angles at which the profile's shape is held (default
-    PROFILE_SAMPLES; ``profile_holds`` checks the answer on a fine grid)."""
+    PROFILE_SAMPLES; ``profile_holds`` checks the answer on a fine grid).
+    ``loaded``: the problem judged loaded (``problem`` its kinematic twin): its
+    loaded band at every point held at the nominal parts (codesign.loaded)."""
     objective = objective or problem.robust.objective
     N, K = nodes or problem.robust.nodes, profile.order
     alpha = crank_grid(N)
@@ -209,6 +214,7 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
                       scale=100.0, lower=0.0)
     rows.epigraph(z, err)
     rows.by_pairs(offset, z)
+    pts = () if loaded is None else hold_loaded_band(loaded, opti, c, p, K, warm, profile, offset)
     smooth = rows.smoothness()
     how = problem.tolerances.assembly
     swing = 1e3 * w_mid * np.radians(how.precision_deg) if how.precision_deg > 0 else 0  # phase error's lever
@@ -218,7 +224,7 @@ def build(problem: Problem, warm: Design, profile: FourierSupport, objective: st
     reg = L_REGULARISATION * ((L - warm.L) / warm.r1) ** 2
     opti.minimize(peak95 / 100.0 + problem.cam.smoothing * smooth / (r1**2) + reg)
     geometry = {"r0": r0, "r1": r1, "r3": r3, "d": d, "L": L}
-    return CodesignNLP(opti, geometry, c, X, z, sigma_peak, stroke, sigma_stroke, K, N)
+    return CodesignNLP(opti, geometry, c, X, z, sigma_peak, stroke, sigma_stroke, K, N, pts, offset)
 
 
 def profile_holds(problem: Problem, profile: FourierSupport, design: Design) -> bool:

@@ -107,7 +107,7 @@ def codesign(problem: Problem, cam: Callable[[str], tuple], samples: int | None 
     refuse_unmodelled(problem)
     t0 = time.perf_counter()
     flight = problem if judged_loaded(problem) else None
-    if flight is not None:  # the band on the cam's kinematic stroke: the loaded one is judged, not held, here
+    if flight is not None:  # the Monte Carlo judges the kinematic twin; the NLP holds the loaded band too
         problem = kinematic_twin(problem)
     n = samples or problem.robust.samples
     # the sequential route is the cam stage's own cam (at cam.nodes): the reference the co-design is judged against
@@ -116,10 +116,14 @@ def codesign(problem: Problem, cam: Callable[[str], tuple], samples: int | None 
     sequential = _judged_route(problem, "sequential", seq_design, seq_profile, n)
     t2 = time.perf_counter()
 
-    nl, sol, prof = _solve_nlp(problem, seq_design, seq_profile)
+    nl, sol, prof = _solve_nlp(problem, seq_design, seq_profile, loaded=flight)
     t3 = time.perf_counter()
     info = {"success": sol.success, "exit_status": sol.exit_status, "iterations": sol.iterations,
             "time_s": sol.time_s, "nodes": nl.N, "harmonics": nl.K, "objective": problem.robust.objective}
+    if nl.loaded:  # the NLP's own figures (40 nodes); what is reported is the judge's (``loaded``)
+        info["loaded_stroke_nlp_deg"] = {pt["name"]: float(sol.value(pt["stroke"])) for pt in nl.loaded}
+    if not sol.success:
+        info["what_broke"] = sol.what_broke().removeprefix("; worst: ")
     route = sequential
     fell_back = True
     if sol.success:
@@ -167,11 +171,12 @@ def refuse_unmodelled(problem: Problem) -> None:
                         "(its p95 holds no form error); set 0 for codesign")
 
 
-def _solve_nlp(problem: Problem, warm: Design, profile: FourierSupport, samples=None):
+def _solve_nlp(problem: Problem, warm: Design, profile: FourierSupport, samples=None, loaded=None):
     """The co-design NLP from the sequential route: (nlp, solution, its profile).
     The profile's shape is held on the coarse grid; an answer whose shape
-    fails the fine check is solved again on the cam transcription's grid."""
-    nl = codesign_nlp.build(problem, warm, profile, samples=samples)
+    fails the fine check is solved again on the cam transcription's grid.
+    ``loaded``: the problem judged loaded, whose band the NLP holds (build)."""
+    nl = codesign_nlp.build(problem, warm, profile, samples=samples, loaded=loaded)
     # expanded (SX) graph: 2.4x faster iterations at 72 nodes; adaptive barrier: 143 instead of 569 iterations on ye2023
     sol = nl.opti.run(max_iter=min(problem.solver.max_iter * 5, NLP_MAX_ITER), tol=1e-5,
                       expand=True, mu_strategy="adaptive")
@@ -180,5 +185,5 @@ def _solve_nlp(problem: Problem, warm: Design, profile: FourierSupport, samples=
     if samples is None and sol.success:
         g = Design(**{k: float(sol.value(v)) for k, v in nl.geometry.items()})
         if not codesign_nlp.profile_holds(problem, prof, g):
-            return _solve_nlp(problem, warm, profile, codesign_nlp.FINE_SAMPLES)
+            return _solve_nlp(problem, warm, profile, codesign_nlp.FINE_SAMPLES, loaded)
     return nl, sol, prof

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 import casadi as ca
 import numpy as np
 
-from ..loads.loaded_term import LOADED_INSET_DEG, loaded_quantities
+from ..loads.loaded_term import inset_deg, loaded_quantities
 from ..model.symbolic import theta_function, turning_guesses
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import Opti
@@ -144,8 +144,7 @@ def build(problem: Problem, objective: str, L: float, elastic: bool = False, rob
     for c in constraints_for(problem, objective, view):
         g = c.margin(q)  # >= 0 when met
         if c.loaded and c.unit == "deg":  # held inside by the 40 nodes' error, so that the judge's figure is in
-            band = problem.stroke.tolerance_deg if c.sense == "in" else None
-            g = g - (LOADED_INSET_DEG if band is None else min(LOADED_INSET_DEG, 0.5 * band))
+            g = g - inset_deg(problem, c.sense)
         if c.name in sigma:
             g = g - backoff[names.index(c.name)] * sigma[c.name]
         if elastic:

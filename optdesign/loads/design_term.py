@@ -23,7 +23,7 @@ from ..model.symbolic import pair_sum_function
 from ..solvers.collocation import hermite_simpson_periodic, stationary_extremes
 from .model import FIELDS, JET, MOTOR_FIELDS, OUTPUTS, as_vector, jet_function, jets, loads_node_function
 from .params import load_model
-from .periodic import collocation, warm_start
+from .periodic import collocation, no_load_speed, robust_collocation, warm_start
 from .rollers import CircleRoller
 
 DESIGN_NODES = 40  # the loads stage's 360 judge each optimum; ye2023's optimum within 0.005 mm of 120 nodes'
@@ -48,7 +48,8 @@ def _start(start, L, m, alpha):
     S = np.asarray(pair_sum_function().map(fine.size)(fine.reshape(1, -1), p)[0]).ravel()
     a_hi, a_lo = fine[int(np.argmax(S))], fine[int(np.argmin(S))]
     roller = _Symbolic(p, 0.5 * (S.max() + S.min()) + np.pi)
-    state = collocation(roller, m, alpha.size, x0=warm_start(roller, m, alpha))
+    solve = robust_collocation if m.drive == "voltage" else collocation  # a voltage drive's start: the ODE's orbit
+    state = solve(roller, m, alpha.size, x0=warm_start(roller, m, alpha))
     if state.success:
         return (a_hi, a_lo), state.x, state.out
     X0 = warm_start(roller, m, alpha)
@@ -92,33 +93,47 @@ def design_jets(t, N: int):
     return made[N]
 
 
-def periodic_on_design(t, m, nodes=DESIGN_NODES, name="loads_collocation"):
-    """The periodic state of loads model ``m`` (a set frequency) on the design's
+def circle_start(t, m, alpha):
+    """start -> the start's (X, OUTPUTS) as numbers: the circle's periodic state at a start design (_start)."""
+    return lambda s: _start(s, t.L, m, alpha)[1:]
+
+
+def periodic_on_design(t, m, nodes=DESIGN_NODES, name="loads_collocation", jets=design_jets, start=circle_start):
+    """The periodic state of loads model ``m`` (a set frequency, or a set voltage:
+    the crank speed omega a third state, the period an unknown) on the design's
     variables: (X [states x nodes], OUTPUTS at the nodes as CasADi, start -> the
-    start's (X, OUTPUTS) as numbers)."""
+    start's (X, OUTPUTS) as numbers). ``jets(t, N)``: the roller's jets at the
+    N nodes and midpoints on the NLP's variables (default the circle's,
+    design_jets; the co-design's cam: loads.cam_term.cam_jets); ``start(t, m,
+    alpha)``: start -> (X, OUTPUTS) of a periodic state there."""
     N = nodes
     alpha = crank_grid(N)
     h = 2 * np.pi / N
     cache = {}
+    made = start(t, m, alpha)
 
     def start_of(s):
         key = tuple(sorted(s.items()))
         if key not in cache:
-            cache[key] = _start(s, t.L, m, alpha)
+            cache[key] = made(s)
         return cache[key]
 
     t.opti.prefer(**IPOPT)
     t.start_near = t.feasible_near  # begin at a design that meets the design constraints
-    assembly_offset(t)
-    scales = [1.0, 2 * np.pi * m.frequency * 1.5]
-    rows = [t.variable(lambda s, i=i: start_of(s)[1][i], scales[i], n=N) for i in range(2)]
+    jk, jm = jets(t, N)  # before the states: the unknowns it makes come first, as they always have
+    if m.drive == "frequency":
+        scales = [1.0, 2 * np.pi * m.frequency * 1.5]
+    else:
+        omega = no_load_speed(m)
+        scales = [1.0, omega * 1.5, omega]
+    lower = [None, None, 0.05 * 0.8 * scales[-1]]  # a voltage drive's crank speed above 5 % of its start (collocation's)
+    rows = [t.variable(lambda s, i=i: start_of(s)[0][i], scales[i], lower=lower[i], n=N) for i in range(len(scales))]
     X = ca.horzcat(*rows).T
-    jk, jm = design_jets(t, N)
     P = np.asarray(as_vector(m), float)
     assert P.size == len(FIELDS) + len(MOTOR_FIELDS)
-    gap, (_, out) = hermite_simpson_periodic(loads_node_function("frequency").map(N), X, (jk, P), (jm, P), h)
+    gap, (_, out) = hermite_simpson_periodic(loads_node_function(m.drive).map(N), X, (jk, P), (jm, P), h)
     t.constrain(name, ca.vec(gap / ca.repmat(ca.DM(scales) * h, 1, N)), lower=0.0, upper=0.0)
-    return X, out, lambda s: start_of(s)[1:]
+    return X, out, start_of
 
 
 def _periodic_outputs(t):

@@ -16,7 +16,6 @@ by solve_ivp (design/loaded.py)."""
 import casadi as ca
 import numpy as np
 
-from ..errors import UserError
 from ..model.kinematics import crank_grid
 from ..solvers.collocation import stationary_extremes
 from .design_term import periodic_on_design
@@ -26,6 +25,13 @@ from .params import operating_points
 LOADED_NODES = 40  # the audit: 40 nodes within 0.1 deg of 720 for the loaded stroke
 LOADED_INSET_DEG = 0.15  # NLP bands held this far inside: 40 nodes vs the judge (0.11 at Table 2, 0.013 at the optimum)
 DEG = 180.0 / np.pi
+
+
+def inset_deg(problem, sense: str) -> float:
+    """How far inside its bound an NLP holds a loaded row in degrees: LOADED_INSET_DEG,
+    at most half the band (``sense`` "in") so a narrow band keeps room."""
+    band = problem.stroke.tolerance_deg if sense == "in" else None
+    return LOADED_INSET_DEG if band is None else min(LOADED_INSET_DEG, 0.5 * band)
 
 
 def trig_weights(N: int) -> np.ndarray:
@@ -63,19 +69,17 @@ def trig_values(y, a) -> np.ndarray:
     return g + c[N - 1] * np.cos(N // 2 * a)
 
 
-def loaded_quantities(t, centre, nodes: int = LOADED_NODES) -> tuple:
+def loaded_quantities(t, centre, nodes: int = LOADED_NODES, **roller) -> tuple:
     """One dict per operating point, CasADi on the design's variables: name,
     stroke [deg], upper and lower half-stroke about ``centre`` (beta's kinematic
     mid-stroke [rad]) [deg], crank frequency [Hz], stiffness k [N/mm] and wing
-    inertia I_w (for the modes)."""
+    inertia I_w (for the modes). ``roller``: periodic_on_design's jets and
+    start (default the design's circle; the co-design's cam, codesign/loaded.py)."""
     out, starts = [], []
     fine = np.linspace(0.0, 2 * np.pi, 720, endpoint=False)
     fn = trig_function(nodes)
     for i, (name, m) in enumerate(operating_points(t.problem)):
-        if m.drive != "frequency":
-            raise UserError(f"loads.points[{i}] ({name}): stroke.judged: loaded holds the band at set "
-                            "frequencies only; give frequency_hz")
-        X, o, start = periodic_on_design(t, m, nodes, name=f"loaded_collocation_{i}")
+        X, o, start = periodic_on_design(t, m, nodes, name=f"loaded_collocation_{i}", **roller)
         starts.append(start)
 
         def turning(s, start=start, which=0):

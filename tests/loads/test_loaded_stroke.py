@@ -149,15 +149,11 @@ def test_sensitivity_to_k_against_the_files_own_points(flight):
 
 
 def test_bad_loaded_input_is_one_line(flight):
-    """A plate wing without its mass, a point with both drives, and a voltage
-    point under stroke.judged: loaded (the NLP holds set frequencies only):
-    each one UserError line naming the field."""
+    """A plate wing without its mass, and a point with both drives: each one
+    UserError line naming the field."""
     import yaml
 
-    from optdesign.design.candidates import nlp_string_length
-    from optdesign.design.nlp import build
     from optdesign.errors import UserError
-    from optdesign.pipeline.stages import with_settings
     from optdesign.problem import parse_problem
 
     data = yaml.safe_load(FLIGHT.read_text())
@@ -168,9 +164,41 @@ def test_bad_loaded_input_is_one_line(flight):
     data["loads"]["points"] = [{"frequency_hz": 10.0, "voltage": 2.0}]
     with pytest.raises(UserError, match="points.*frequency_hz or voltage, not both"):
         parse_problem(data, "f.yaml")
+
+
+def test_a_voltage_point_in_the_design_nlp(flight):
+    """A loads.points entry with a voltage under stroke.judged: loaded: the crank
+    speed is a third state of the NLP's periodic collocation and the period an
+    unknown. At Table 2 (its start: the loads stage's own 40-node state there)
+    the collocation closes, and the NLP's loaded stroke and crank frequency are
+    the loads stage's at 2 V (360 nodes, solve_ivp: 165.4 deg at 8.94 Hz), within
+    the NLP's inset and 0.5 %."""
+    from optdesign.design.candidates import nlp_string_length
+    from optdesign.design.loaded import judged_points
+    from optdesign.design.nlp import build
+    from optdesign.loads.loaded_term import inset_deg
+    from optdesign.pipeline.stages import with_settings
+
     volt = with_settings(flight, loads={"points": [{"frequency_hz": 10.0}, {"voltage": 2.0}]})
-    with pytest.raises(UserError, match=r"loads.points\[1\] \(2 V\).*set frequencies only"):
-        build(volt, volt.objective, nlp_string_length(volt))
+    nlp = build(volt, volt.objective, nlp_string_length(volt))
+    start = {n: TABLE2[n] for n in ("r0", "r1", "r3", "d")}
+    for var, guess in nlp.starters:
+        nlp.opti.start_at(var, np.asarray(guess(start), float))
+    at = nlp.opti.initial()
+
+    def value(name):
+        return np.asarray(nlp.opti.debug.value(next(c for c in nlp.opti.named if c.name == name).expr, at)).ravel()
+
+    assert np.max(np.abs(value("loaded_collocation_1"))) < 1e-6
+    st = volt.stroke
+    stroke = value("loaded_stroke")[1] + st.target_deg - st.tolerance_deg + inset_deg(volt, "in")
+    judged = judged_points(volt, Design(**TABLE2))[1]
+    assert judged["name"] == "2 V" and judged["judge_beta_deg"] < 0.01
+    assert abs(stroke - judged["stroke"]) < LOADED_INSET_DEG, (stroke, judged["stroke"])
+    # |n f / f_mode - 1| - separation, by point, mode and harmonic: the 2 V point's first harmonic, one loop taut
+    sep = value("mode_separation")[2 * st.harmonics] + st.separation
+    f_mode = modes(judged["k"], judged["I_wing"], TABLE2["r1"])[0]
+    assert (1.0 - sep) * f_mode == pytest.approx(judged["frequency"], rel=5e-3)
 
 
 @pytest.mark.slow
