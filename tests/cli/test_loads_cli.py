@@ -148,3 +148,32 @@ def test_every_caller_of_the_cam_gets_the_cam_stages_verdict(ye2023, monkeypatch
         with pytest.raises(SolveFailed, match="judged stroke misses"):
             call()
     assert len(made) == 3  # a refusal is not kept: each caller asks the cam stage itself
+
+
+def test_a_loaded_cam_sweep_runs_on_the_cam_stages_cam(tmp_path, monkeypatch):
+    """`loads --roller cam --sweep-frequency` under stroke.judged: loaded sweeps
+    the Study's cam: the cam stage's, re-targeted to centre the loaded stroke
+    (design.loaded.cam_in_band), not a transcription at the circle's stroke."""
+    from types import SimpleNamespace
+
+    import optdesign.cam.run as cam_run
+    import optdesign.design.loaded as loaded
+    from optdesign.errors import SolveFailed
+    from optdesign.loads import run
+
+    flight = ROOT / "problems" / "ye2023-flight.yaml"
+    cam = SimpleNamespace(solution=SimpleNamespace(profile="in-band profile"), design="its design",
+                          transcription=SimpleNamespace(L=35.0))
+    made, swept = [], []
+    monkeypatch.setattr(loaded, "cam_in_band", lambda *a, **k: made.append(a) or cam)
+    monkeypatch.setattr(cam_run, "transcribe", lambda *a, **k: pytest.fail("a cam at the circle's stroke"))
+    monkeypatch.setattr(run, "CamRoller", lambda *a: ("roller", *a))
+
+    def sweep(problem, rol, freqs, which="baseline"):
+        swept.append((rol, list(freqs)))
+        raise SolveFailed("stubbed sweep")
+
+    monkeypatch.setattr(run, "sweep_frequency", sweep)
+    assert main(["loads", str(flight), "--design", "baseline", "--roller", "cam", "--sweep-frequency", "8:12:3",
+                 "-o", str(tmp_path / "l")]) == 3
+    assert len(made) == 1 and swept == [(("roller", "in-band profile", "its design", 35.0), [8.0, 10.0, 12.0])]
