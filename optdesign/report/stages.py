@@ -119,7 +119,9 @@ def codesign_notes(rec: dict) -> str:
     if rec["fell_back_to_sequential"] and rec["nlp"]["success"]:
         notes = "; the NLP lost to the sequential route, which is kept"
     elif rec["fell_back_to_sequential"]:
-        notes = f"; the NLP did not converge (IPOPT {rec['nlp']['exit_status']}): the sequential route is kept"
+        broke = rec["nlp"].get("what_broke")
+        notes = (f"; the NLP did not converge (IPOPT {rec['nlp']['exit_status']}{f'; worst: {broke}' if broke else ''}): "
+                 "the sequential route is kept")
     if not rec["meets_target"]:
         notes += f"; below the target yield of {100 * rec['target_yield']:g} %"
     return notes
