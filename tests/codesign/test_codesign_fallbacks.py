@@ -49,3 +49,14 @@ def test_the_nlp_holds_the_problems_bounds(small):
     r = codesign(bounded, lambda which: (ROBUST, CIRCLE), samples=200, article=False)
     assert r.nlp["success"] and not r.fell_back
     assert r.codesign.design.r0 == pytest.approx(1.45, abs=1e-6)
+
+
+def test_an_nlp_that_fails_says_which_rows_broke(small):
+    """Five iterations (solver.max_iter 1) from the circle start: the NLP fails, the
+    sequential route is kept, and the record names the worst rows with amounts
+    (what a loaded band the NLP cannot hold reads as: 'loaded_stroke at <point> by ...')."""
+    few = small.model_copy(update={"solver": small.solver.model_copy(update={"max_iter": 1})})
+    r = codesign(few, lambda which: (ROBUST, CIRCLE), samples=200, article=False)
+    assert not r.nlp["success"] and r.fell_back
+    worst = r.nlp["what_broke"].split(", ")
+    assert worst and all(" by " in w for w in worst), r.nlp["what_broke"]
