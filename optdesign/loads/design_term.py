@@ -15,12 +15,14 @@ in the first iterations; 40 nodes instead of 120 (the Hessian of the
 expanded graph is most of the cost per iteration); every optimum is judged at
 the loads stage's 360 nodes and by solve_ivp (design/objectives.py)."""
 
+from functools import cache
+
 import casadi as ca
 import numpy as np
 
 from ..model.kinematics import crank_grid
 from ..model.symbolic import pair_sum_function
-from ..solvers.collocation import hermite_simpson_periodic, stationary_extremes
+from ..solvers.collocation import hermite_simpson_gap, hermite_simpson_periodic, stationary_extremes
 from .model import FIELDS, JET, MOTOR_FIELDS, OUTPUTS, as_vector, jet_function, jets, loads_node_function
 from .params import load_model
 from .periodic import collocation, warm_start
@@ -75,6 +77,7 @@ def assembly_offset(t):
         ext = [t.variable(lambda s, i=i: extremes(s)[i], 1.0) for i in range(2)]
         hi, lo = stationary_extremes(t, "assembly", pair_sum_function(), ext[0], ext[1], t.p)
         t._assembly = 0.5 * (hi + lo) + np.pi
+        t._assembly_angles = ca.vertcat(*ext)  # the intervals' blocks (by_intervals) take the offset from them
     return t._assembly
 
 
@@ -117,8 +120,47 @@ def periodic_on_design(t, m, nodes=DESIGN_NODES, name="loads_collocation"):
     P = np.asarray(as_vector(m), float)
     assert P.size == len(FIELDS) + len(MOTOR_FIELDS)
     gap, (_, out) = hermite_simpson_periodic(loads_node_function("frequency").map(N), X, (jk, P), (jm, P), h)
+    first_row = t.opti.rows
     t.constrain(name, ca.vec(gap / ca.repmat(ca.DM(scales) * h, 1, N)), lower=0.0, upper=0.0)
+    by_intervals(t, X, P, scales, first_row, gap)
     return X, out, lambda s: start_of(s)[1:]
+
+
+@cache
+def interval_rows(N: int) -> ca.Function:
+    """One collocation interval's two rows as the NLP's (its scaled gap), on its
+    own unknowns: (u = [x_k, x_{k+1}, r0, r1, r3, d, the crank angles of S's
+    extremes], q = [alpha_k, alpha_{k+1}, the midpoint's alpha, L, the two
+    states' scales, P]) -> gap / (scale h). The offset, the jets and the node
+    function are periodic_on_design's own (assembly_offset, design_jets)."""
+    h = 2 * np.pi / N
+    u, q = ca.SX.sym("u", 10), ca.SX.sym("q", 6 + len(FIELDS) + len(MOTOR_FIELDS))
+    p = ca.vertcat(u[4:8], q[3])
+    S = pair_sum_function()
+    offset = 0.5 * (S(u[8], p)[0] + S(u[9], p)[0]) + np.pi
+    ps, off = ca.SX.sym("p", 5), ca.SX.sym("off")
+    jf = jet_function(_Symbolic(ps, off), (ps, off), kind=ca.SX)
+    jk, jn, jm = (jf(q[i], p, offset) for i in range(3))
+    node, P = loads_node_function("frequency"), q[6:]
+    xk, xn = u[0:2], u[2:4]
+    Fk, Fn = node(xk, jk, P)[0], node(xn, jn, P)[0]
+    gap = hermite_simpson_gap(node, xk, xn, Fk, Fn, (jm, P), h)
+    return ca.Function("interval_rows", [u, q], [gap / (q[4:6] * h)])
+
+
+def by_intervals(t, X, P, scales, first_row: int, gap) -> None:
+    """Derivatives by collocation interval (Opti.block): each interval's gap
+    rows on its own ten unknowns, instead of the SX Hessian of every point's
+    whole collocation (5.4 of ye2023-flight's 6 CPU-s per loaded solve)."""
+    N = X.shape[1]
+    alpha, nxt = crank_grid(N), [(k + 1) % N for k in range(N)]
+    shared = ca.vertcat(t.p[:4], t._assembly_angles)
+    U = ca.vertcat(X, X[:, nxt], ca.repmat(shared, 1, N))
+    Q = np.vstack([alpha, alpha[nxt], alpha + 0.5 * (2 * np.pi / N), np.full(N, float(t.L)),
+                   np.repeat(np.reshape(scales, (2, 1)), N, axis=1), np.repeat(np.reshape(P, (-1, 1)), N, axis=1)])
+    at = first_row + 2 * np.arange(N) + np.arange(2)[:, None]
+    t.opti.block(interval_rows(N), U, ca.DM(Q), at, [gap])
+    t.opti.rest_sx = True  # the rest reads the node Function only for dt/dalpha, a constant: SX folds it
 
 
 def _periodic_outputs(t):

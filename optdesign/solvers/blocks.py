@@ -7,7 +7,9 @@ into the NLP's by u's Jacobian Ju (constant: u is affine in the unknowns):
 J = D Ju, H = Ju' B Ju, D and B block diagonal. The other rows are
 differentiated on their own expressions, the blocks' cut out of the graph.
 On a 360-node cam this replaces one 1.1 M-instruction Hessian of the whole
-Lagrangian (3-4 s to build per shape) by the block's.
+Lagrangian (3-4 s to build per shape) by the block's. The rest is
+differentiated as MX and made SX, or (Opti.rest_sx) made SX first and
+differentiated there.
 """
 
 import casadi as ca
@@ -56,12 +58,15 @@ def blocked_derivatives(opti) -> dict:
     g_rest, f_rest = ca.graph_substitute([g[rest.tolist()], f], cut, stand_ins)
     if any(ca.depends_on(ca.vertcat(g_rest, f_rest), s) for s in stand_ins):
         raise ValueError("a cut expression is used by rows outside the blocks")
-    lam_rest = ca.MX.sym("lam_rest", rest.size)
     zeros = [ca.DM.zeros(e.sparsity()) for e in cut]  # the stand-ins are still in the graph, with no effect
-    jac_rest = ca.Function("rest_jac", [x, p, *stand_ins], [ca.jacobian(g_rest, x)]).expand()
-    hess_rest = ca.Function("rest_hess", [x, p, sigma, lam_rest, *stand_ins],
-                            [ca.hessian(sigma * f_rest + ca.dot(lam_rest, g_rest), x)[0]]).expand()
-    grad_f = ca.Function("grad_f", [x, p, *stand_ins], [f_rest, ca.gradient(f_rest, x)]).expand()
+    if opti.rest_sx:
+        jac_rest, hess_rest, grad_f = _sx_rest(x, p, stand_ins, g_rest, f_rest)
+    else:
+        lam_rest = ca.MX.sym("lam_rest", rest.size)
+        jac_rest = ca.Function("rest_jac", [x, p, *stand_ins], [ca.jacobian(g_rest, x)]).expand()
+        hess_rest = ca.Function("rest_hess", [x, p, sigma, lam_rest, *stand_ins],
+                                [ca.hessian(sigma * f_rest + ca.dot(lam_rest, g_rest), x)[0]]).expand()
+        grad_f = ca.Function("grad_f", [x, p, *stand_ins], [f_rest, ca.gradient(f_rest, x)]).expand()
     g_fun = ca.Function("nlp_g", [x, p], [g]).expand()
     J += ca.mtimes(selection(n_g, rest), jac_rest(x, p, *zeros))
     H += hess_rest(x, p, sigma, lam[rest.tolist()], *zeros)
@@ -70,3 +75,17 @@ def blocked_derivatives(opti) -> dict:
         "jac_g": ca.Function("nlp_jac_g", [x, p], [g_fun(x, p), J]),
         "hess_lag": ca.Function("nlp_hess_l", [x, p, sigma, lam], [ca.triu(H)]),
     }
+
+
+def _sx_rest(x, p, stand_ins, g_rest, f_rest):
+    """The rest's Jacobian, Hessian and gradient taken on its expanded (SX)
+    graph, where what it reads of the blocks' Functions but does not depend on
+    folds away (Opti.rest_sx)."""
+    rest = ca.Function("rest", [x, p, *stand_ins], [g_rest, f_rest]).expand()
+    xs, ps = ca.SX.sym("x", x.sparsity()), ca.SX.sym("p", p.sparsity())
+    ss = [ca.SX.sym("cut", e.sparsity()) for e in stand_ins]
+    gs, fs = rest(xs, ps, *ss)
+    sig, lam = ca.SX.sym("lam_f"), ca.SX.sym("lam_rest", gs.numel())
+    return (ca.Function("rest_jac", [xs, ps, *ss], [ca.jacobian(gs, xs)]),
+            ca.Function("rest_hess", [xs, ps, sig, lam, *ss], [ca.hessian(sig * fs + ca.dot(lam, gs), xs)[0]]),
+            ca.Function("grad_f", [xs, ps, *ss], [fs, ca.gradient(fs, xs)]))

@@ -15,12 +15,21 @@ def hermite_simpson_periodic(f, X, args_k, args_m, h):
     X_k - h/6 (F_k + 4 F_m + F_{k+1}), unscaled; all gaps zero means the nodes
     lie on a periodic solution of dX/dt = f."""
     out_k = f(X, *args_k)
-    Fk = out_k[0] if isinstance(out_k, (list, tuple)) else out_k
+    Fk = _first(out_k)
     Xn, Fn = ca.horzcat(X[:, 1:], X[:, :1]), ca.horzcat(Fk[:, 1:], Fk[:, :1])
-    Xm = 0.5 * (X + Xn) + h / 8 * (Fk - Fn)
-    out_m = f(Xm, *args_m)
-    Fm = out_m[0] if isinstance(out_m, (list, tuple)) else out_m
-    return Xn - X - h / 6 * (Fk + 4 * Fm + Fn), out_k
+    return hermite_simpson_gap(f, X, Xn, Fk, Fn, args_m, h), out_k
+
+
+def hermite_simpson_gap(f, Xk, Xn, Fk, Fn, args_m, h):
+    """The gap of one interval (or of columns of them) from its end states and
+    their slopes: Xn - Xk - h/6 (Fk + 4 F(Xm) + Fn), Xm the Hermite midpoint."""
+    Xm = 0.5 * (Xk + Xn) + h / 8 * (Fk - Fn)
+    Fm = _first(f(Xm, *args_m))
+    return Xn - Xk - h / 6 * (Fk + 4 * Fm + Fn)
+
+
+def _first(out):
+    return out[0] if isinstance(out, (list, tuple)) else out
 
 
 def angle_jet(rows_of, plain=(), inputs=(), name="jet", kind=ca.MX) -> ca.Function:

@@ -71,6 +71,10 @@ class Opti(ca.Opti):
         self.preferred: dict = {}  # this problem's own IPOPT options (see prefer)
         self.rows = 0  # rows of g so far
         self.blocks: list[Block] = []  # rows whose derivatives come from one block's (see block)
+        # the other rows differentiated on their SX graph (True) or as MX, then made SX: the cam's
+        # rest builds faster as MX (0.8 against 1.6 CPU-s); the loaded design search's reads the
+        # blocks' node Functions for numbers that are constant there, which SX folds (0.5 against 3.8)
+        self.rest_sx = False
 
     def variable(self, init, scale=None, lower=None, upper=None, n=1):
         """Variable x = scale * x_s; IPOPT sees x_s, of order one."""

@@ -46,3 +46,21 @@ def test_the_codesign_nlps_block_derivatives_are_the_whole_graphs(ye2023):
     rng = np.random.default_rng(2)
     start = np.asarray(opti.debug.value(opti.x, opti.initial()), float).ravel()
     assert_blocked_is_whole(opti, start * (1 + 1e-3 * rng.normal(size=start.size)), [], rng)
+
+
+def test_the_loaded_design_nlps_interval_derivatives_are_the_whole_graphs():
+    """stroke.judged: loaded: each operating point's collocation by interval
+    (loads.design_term.by_intervals), the rest on its SX graph (Opti.rest_sx)."""
+    from optdesign.design.candidates import nlp_string_length
+    from optdesign.design.nlp import build as build_design
+    from optdesign.problem import load_problem
+    from tests.conftest import PROBLEMS
+
+    problem = load_problem(PROBLEMS / "ye2023-flight.yaml")
+    nlp = build_design(problem, problem.objective, nlp_string_length(problem))
+    opti = nlp.opti
+    assert len(opti.blocks) == 5 and opti.rest_sx
+    nlp.start_from({"r0": 1.2, "r1": 1.0, "r3": 2.5, "d": 11.0})
+    rng = np.random.default_rng(3)
+    start = np.asarray(opti.debug.value(opti.x, opti.initial()), float).ravel()
+    assert_blocked_is_whole(opti, start * (1 + 1e-3 * rng.normal(size=start.size)), [], rng)
