@@ -17,8 +17,10 @@ import numpy as np
 from .. import limits
 from ..model.kinematics import crank_grid
 from ..solvers import Header, ParametricNLP
+from ..solvers.blocks import block_jacobian
 from ..solvers.buffered import Buffered
-from ..solvers.collocation import hermite_simpson_periodic
+from ..solvers.collocation import hermite_simpson_gap, hermite_simpson_periodic
+from ..solvers.opti import Block
 from .model import (
     FIELDS,
     JET,
@@ -106,7 +108,26 @@ def _transcription(drive: str, N: int) -> ParametricNLP:
     X = xs * ca.repmat(scale, 1, N)
     gap, _ = hermite_simpson_periodic(loads_node_function(drive).map(N), X, (jet_k, P), (jet_m, P), h)
     p = ca.vertcat(scale, ca.vec(jet_k), ca.vec(jet_m), P)
-    return ParametricNLP("loads_periodic", ca.vec(xs), p, ca.vec(gap / ca.repmat(scale * h, 1, N)), **SOLVE)
+    # the Jacobian by interval: each gap sees its two nodes (21 ms an evaluation through the MX map)
+    nxt = [(k + 1) % N for k in range(N)]
+    block = Block(_interval_rows(drive, N), ca.vertcat(xs, xs[:, nxt]),
+                  ca.vertcat(ca.repmat(scale, 1, N), jet_k, jet_k[:, nxt], jet_m, ca.repmat(P, 1, N)),
+                  n * np.arange(N) + np.arange(n)[:, None], [])
+    _, J, _ = block_jacobian(block, ca.vec(xs))
+    return ParametricNLP("loads_periodic", ca.vec(xs), p, ca.vec(gap / ca.repmat(scale * h, 1, N)), jacobian=J,
+                         **SOLVE)
+
+
+def _interval_rows(drive: str, N: int) -> ca.Function:
+    """One interval's rows of _transcription: (u = [x_k, x_k+1] scaled, q = [scale,
+    jet_k, jet_k+1, jet at the midpoint, P]) -> its gap / (scale h)."""
+    n, h = len(STATE_NAMES[drive]), 2 * np.pi / N
+    u, q = ca.SX.sym("u", 2 * n), ca.SX.sym("q", n + 3 * JET + len(FIELDS) + len(MOTOR_FIELDS))
+    scale, jk, jn, jm, P = ca.vertsplit(q, [0, n, n + JET, n + 2 * JET, n + 3 * JET, q.numel()])
+    xk, xn = u[:n] * scale, u[n:] * scale
+    f = loads_node_function(drive)
+    gap = hermite_simpson_gap(f, xk, xn, f(xk, jk, P)[0], f(xn, jn, P)[0], (jm, P), h)
+    return ca.Function("loads_interval", [u, q], [gap / (scale * h)])
 
 
 def collocation(roller, m: LoadModel, nodes: int = 360, x0=None) -> PeriodicState:
@@ -202,7 +223,7 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     # solve_ivp calls these thousands of times: buffered, not converted to DM and back
     F = Buffered(ca.Function("aug", [y, arg], [dy]))  # the step's calls: no Jacobian made with each
     at = (lambda t: jetf(t)[:, 0]) if numeric else (lambda t: t)  # noqa: E731
-    rhs = _counted(lambda t, z: F(z, at(t)).ravel())
+    rhs = _counted(lambda t, z: F.vector(z, at(t)))
     if m.drive == "frequency" and not stiff(m):
         kw = {"method": "DOP853"}
     else:  # Radau, with the exact Jacobian (made only here)

@@ -22,21 +22,27 @@ def selection(n_rows: int, rows) -> ca.DM:
     return ca.DM(ca.Sparsity.triplet(n_rows, len(rows), rows, list(range(len(rows)))), 1.0)
 
 
-def block_parts(b, x, lam):
-    """One declaration's (rows of g, their Jacobian, its Hessian term)."""
+def block_jacobian(b, x):
+    """One declaration's (rows of g, block-major; their Jacobian in x; u's Jacobian Ju)."""
     m, n_blocks = b.U.shape
-    u, q, lb = ca.SX.sym("u", m), ca.SX.sym("q", b.Q.shape[0]), ca.SX.sym("lam", b.at.shape[0])
-    r = b.rows(u, q)
-    jac = ca.Function("block_jac", [u, q], [ca.jacobian(r, u)]).map(n_blocks)
-    hess = ca.Function("block_hess", [u, q, lb], [ca.hessian(ca.dot(lb, r), u)[0]]).map(n_blocks)
+    u, q = ca.SX.sym("u", m), ca.SX.sym("q", b.Q.shape[0])
+    jac = ca.Function("block_jac", [u, q], [ca.jacobian(b.rows(u, q), u)]).map(n_blocks)
     Ju = ca.jacobian(ca.vec(b.U), x)
     if ca.depends_on(Ju, x):
         raise ValueError("a block's unknowns must be affine in the NLP's")
-    at = b.at.T.ravel()  # block-major, as vec(U) and the mapped outputs
     D = ca.diagcat(*ca.horzsplit(jac(b.U, b.Q), m))
+    return b.at.T.ravel(), ca.mtimes(D, Ju), Ju  # block-major, as vec(U) and the mapped outputs
+
+
+def block_parts(b, x, lam):
+    """One declaration's (rows of g, their Jacobian, its Hessian term)."""
+    m, n_blocks = b.U.shape
+    at, J, Ju = block_jacobian(b, x)
+    u, q, lb = ca.SX.sym("u", m), ca.SX.sym("q", b.Q.shape[0]), ca.SX.sym("lam", b.at.shape[0])
+    hess = ca.Function("block_hess", [u, q, lb], [ca.hessian(ca.dot(lb, b.rows(u, q)), u)[0]]).map(n_blocks)
     lam_b = ca.reshape(lam[at.tolist()], b.at.shape[0], n_blocks)
     B = ca.diagcat(*ca.horzsplit(hess(b.U, b.Q, lam_b), m))
-    return at, ca.mtimes(D, Ju), ca.mtimes([Ju.T, B, Ju])
+    return at, J, ca.mtimes([Ju.T, B, Ju])
 
 
 def blocked_derivatives(opti) -> dict:

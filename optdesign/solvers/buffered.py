@@ -47,3 +47,16 @@ class Buffered:
                 dense[rows, cols] = r
                 outs.append(dense)
         return outs[0] if len(outs) == 1 else outs
+
+    def vector(self, *args) -> np.ndarray:
+        """The first output as a flat array (a copy), each input a number or a
+        flat array of its entries: the ODE's right-hand side, without
+        __call__'s shape handling (about 10 us a call less; solve_ivp makes
+        some 13 000 calls a judge)."""
+        if self._shapes[0][2] is not None:  # a sparse output: scattered as __call__ does
+            return self(*args).ravel(order="F")
+        for a, x in zip(self._in, args, strict=True):
+            a[:] = x
+        if self._eval():
+            raise RuntimeError(f"{self.f.name()}: evaluation failed")
+        return self._out[0].copy()

@@ -28,16 +28,19 @@ class ParametricNLP:
     (max_iter, tol, expand and IPOPT options); the solver is rebuilt only when
     the options differ (the run options' verbose or time limit changed between solves)."""
 
-    def __init__(self, name: str, x, p, g, f=0, **solve_keywords):
+    def __init__(self, name: str, x, p, g, f=0, jacobian=None, **solve_keywords):
+        """``jacobian``: g's Jacobian in x as an expression of (x, p), when it is
+        cheaper than CasADi's own (blocks.block_jacobian)."""
         self.name = name
         self.nlp = {"x": x, "p": p, "g": g, "f": f}
         self.keywords = solve_keywords
+        self.derivatives = {} if jacobian is None else {"jac_g": ca.Function("nlp_jac_g", [x, p], [g, jacobian])}
         self._solver, self._opts = None, None
 
     def solver(self):
         opts = ipopt_options(**self.keywords)
         if opts != self._opts:
-            self._solver, self._opts = ca.nlpsol(self.name, "ipopt", self.nlp, opts), opts
+            self._solver, self._opts = ca.nlpsol(self.name, "ipopt", self.nlp, {**opts, **self.derivatives}), opts
         return self._solver
 
     def solve(self, x0, p, lbg=0.0, ubg=0.0, lbx=-np.inf, ubx=np.inf) -> ParametricSolution:

@@ -32,3 +32,17 @@ def test_wrong_sizes_and_sparse_inputs_are_refused():
     s = ca.SX.sym("s", ca.Sparsity.diag(3))
     with pytest.raises(ValueError, match="sparse"):
         Buffered(ca.Function("h", [s], [s]))
+
+
+def test_vector_is_the_first_output_flat_and_a_copy():
+    x, a = ca.SX.sym("x", 3), ca.SX.sym("a")
+    dense = Buffered(ca.Function("f", [x, a], [ca.sin(x) * a]))
+    sparse = Buffered(ca.Function("s", [x, a], [ca.vertcat(x[0] * a, ca.SX(1, 1), x[2])]))
+    assert not sparse.f.sparsity_out(0).is_dense()
+    rng = np.random.default_rng(2)
+    for b in (dense, sparse):
+        xv, av = rng.standard_normal(3), float(rng.standard_normal())
+        got = b.vector(xv, av)
+        assert got.shape == (3,) and np.array_equal(got, np.asarray(b.f(xv, av)).ravel())
+        again = b.vector(2 * xv, av)
+        assert not np.array_equal(got, again)  # the first answer is not the buffer the second wrote
