@@ -129,7 +129,7 @@ def transcribe(problem: Problem, design: Design, spec: CamSpec,
         tol = problem.cam.waveform_tolerance_deg if waveform_tolerance_deg is None else waveform_tolerance_deg
         k = _judge(problem, "transcription", sol.profile, judged, False)  # at the L the NLP tracked at
         track = tracking(crank_grid(spec.nodes), spec.waveform, k.alpha, k.flap_left, tol)
-    circle_k = _judge(problem, "circle", FourierSupport.circle(judged.r1), judged, False)
+    circle_k = _circle(problem, judged)
     cam_k = _judge(problem, "transcription", sol.profile, judged, True)
     if spec.waveform is None:
         check_stroke(problem.name, cam_k.stroke_left, circle_k.stroke_left if spec.stroke is None else spec.stroke,
@@ -184,6 +184,20 @@ def march_cam(design: Design, steps: int, spec: CamSpec) -> tuple[FourierSupport
     rho = smooth_convex(marched, spec.min_radius_of_curvature)
     fit = fit_support_convex(*polar_to_xy(rho), max(spec.harmonics, MARCH_HARMONICS), spec.min_radius_of_curvature)
     return fit, m.misses
+
+
+_CIRCLES: dict = {}  # (design, max_wrap_turns) -> the circle's judged figures
+
+
+def _circle(problem, design) -> CamKinematics:
+    """The circle of ``design`` judged as its cam is, once per process: stroke.judged:
+    loaded transcribes a design's cam again up to design.loaded.CAM_ROUNDS times."""
+    key = (design, problem.cam.max_wrap_turns)
+    if key not in _CIRCLES:
+        if len(_CIRCLES) >= 16:
+            _CIRCLES.clear()
+        _CIRCLES[key] = _judge(problem, "circle", FourierSupport.circle(design.r1), design, False)
+    return _CIRCLES[key]
 
 
 def _judge(problem, name, profile, design, assemble) -> CamKinematics:

@@ -86,6 +86,11 @@ STEPS = [
     Step("codesign", codesign_step, ("codesign",)),
 ]
 STAGE_NAMES = tuple(s.name for s in STEPS)
+# What the steps import where they run (the CLI starts fast without them): run-all's forkserver
+# imports them once, and each worker forked from it has them (1.3 CPU-s of each worker's 1.8).
+STEP_IMPORTS = tuple(f"optdesign.{m}" for m in (
+    "design.optimize", "design.figures", "cam.run", "loads.run", "codesign", "report.stages",
+    "report.design_report", "report.cam_report", "report.loads_report", "report.codesign_report")) + ("scipy.integrate",)
 # run-all's row of the ownership table: whatever its steps write.
 WRITES["run-all"] = Writes("", tuple(dict.fromkeys(w for s in STEPS for w in s.writes)))
 
@@ -220,8 +225,8 @@ def _pool_run(files, results_root, steps, jobs, echo) -> list:
     names = [s.name for s in steps]
     context = multiprocessing.get_context("forkserver" if "forkserver" in multiprocessing.get_all_start_methods()
                                           else "spawn")
-    if context.get_start_method() == "forkserver":  # the workers' imports once, in the server: 0.5 CPU-s each
-        context.set_forkserver_preload([__name__])
+    if context.get_start_method() == "forkserver":  # the workers' imports once, in the server: 1.8 CPU-s each
+        context.set_forkserver_preload([__name__, *STEP_IMPORTS])
     pool = ProcessPoolExecutor(min(jobs, len(files)), mp_context=context, initializer=_worker_start)
     futures = [pool.submit(_worker_task, str(p), str(results_root), names, options.current()) for p in files]
     outcomes = []
