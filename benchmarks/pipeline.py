@@ -1,23 +1,23 @@
-"""run-all over problems/: this tree against a baseline commit, in one process tree.
+"""`make optimize`'s run-all: this tree against a baseline commit, in one process tree.
 
-Target (issue 15, item 4): `run-all --stages optimize,cam,loads` over problems/
-takes <= 0.55x the baseline's run-all (the main before issue 15, whose run-all
-ran exactly those stages, one problem after another). Both runs are child
-processes of this script, one after the other, timed by wall clock (the
-target's measure; a busy machine slows both). CPU time is shown for the
-baseline only: run-all's process-pool workers are not children this script
-can account for.
+Target (issue 25, item 6): `make optimize` (run-all over problems/, every
+stage, one worker per problem) under TARGET_WALL_S on this 2-core machine.
+Each tree runs its own problems/ in a child process of this script, one
+after the other, timed by wall clock (a busy machine slows both alike), and
+the ratio of the two is printed beside the target.
 
-    .venv/bin/python benchmarks/pipeline.py [--baseline REV] [--jobs N ...]
+``--cpu``: also each problem alone (run-all on a folder holding that one
+file, -j 1, so that its CPU time is this script's children's): CPU-s and wall
+per problem, for both trees, with their ratio; the total over the problems,
+and the two-core floor it sets (total / 2), beside the target.
 
-``--jobs``: this tree's run-all -j, one run each (default: run-all's own
-default, min(cores, problems)); the baseline has no -j (its run-all runs the
-problems one after another) and runs once.
+    .venv/bin/python benchmarks/pipeline.py [--baseline REV] [--jobs N] [--cpu] [--no-baseline]
 """
 
 import argparse
 import os
 import resource
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -25,13 +25,15 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-BASELINE = "9e5b5b4"  # main as issue 15 found it
-TARGET = 0.55
+BASELINE = "877e329"  # main as issue 25's speed pass found it
+TARGET_WALL_S = 90.0
 RUN = "import sys; from optdesign.cli import main; sys.exit(main(sys.argv[1:]))"
 
 
 def timed_run(code_root: Path, args: list[str]) -> tuple[float, float]:
-    """(wall s, CPU s) of one `optdesign ARGS` importing the package from ``code_root``."""
+    """(wall s, CPU s of the child and the children it waited for) of one `optdesign ARGS`
+    importing the package from ``code_root``. A process pool's workers are the
+    forkserver's children, not counted: CPU is meaningful at -j 1 only."""
     env = dict(os.environ, PYTHONPATH=str(code_root))
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
@@ -42,30 +44,66 @@ def timed_run(code_root: Path, args: list[str]) -> tuple[float, float]:
     return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
+def default_jobs(root: Path) -> int:
+    """The Makefile's JOBS: one worker per problem, up to twice the cores."""
+    return max(1, min(len(list((root / "problems").glob("*.yaml"))), 2 * (os.cpu_count() or 1)))
+
+
+def per_problem(root: Path, tmp: Path, tag: str) -> dict:
+    """{problem file stem: (wall, CPU)} of run-all on each file alone, -j 1."""
+    out = {}
+    for f in sorted((root / "problems").glob("*.yaml")):
+        one = tmp / f"{tag}-{f.stem}"
+        one.mkdir()
+        shutil.copy(f, one / f.name)
+        for extra in (root / "problems").iterdir():  # what a problem file names beside it (catalogue/)
+            if extra.is_dir():
+                os.symlink(extra, one / extra.name)
+        out[f.stem] = timed_run(root, ["run-all", str(one), "--results", str(tmp / f"{tag}-out-{f.stem}"), "-j", "1"])
+    return out
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", default=BASELINE)
-    ap.add_argument("--jobs", type=int, nargs="+", default=[None], help="this tree's -j, each (default: run-all's)")
+    ap.add_argument("--no-baseline", action="store_true", help="this tree only")
+    ap.add_argument("--jobs", type=int, default=None, help="run-all -j (default: the Makefile's JOBS)")
+    ap.add_argument("--cpu", action="store_true", help="also each problem alone at -j 1: CPU-s per problem")
     a = ap.parse_args()
-    stages = ["--stages", "optimize,cam,loads"]
+    jobs = a.jobs or default_jobs(ROOT)
     with tempfile.TemporaryDirectory(prefix="optdesign-bench-") as tmp:
-        old = Path(tmp) / "baseline"
-        old.mkdir()
-        archive = subprocess.run(["git", "-C", str(ROOT), "archive", a.baseline], check=True, capture_output=True).stdout
-        subprocess.run(["tar", "-x", "-C", str(old)], input=archive, check=True)
-        # each tree runs its own problems/ (the problem file's loads section changed in between)
-        base = timed_run(old, ["run-all", str(old / "problems"), "--results", str(Path(tmp) / "old")])
-        new = {}
-        for jobs in a.jobs:
-            j = [] if jobs is None else ["-j", str(jobs)]
-            new[jobs] = timed_run(ROOT, ["run-all", str(ROOT / "problems"), "--results", str(Path(tmp) / f"new{jobs}"),
-                                         *stages, *j])
-    print(f"baseline {a.baseline}: run-all {base[0]:.1f} s wall, {base[1]:.1f} s CPU")
-    for jobs, (wall, _) in new.items():
-        ratio = wall / base[0]
-        how = "default -j" if jobs is None else f"-j {jobs}"
-        print(f"this tree: run-all --stages optimize,cam,loads ({how}) {wall:.1f} s wall; "
-              f"ratio (wall) {ratio:.2f}, target <= {TARGET}: {'met' if ratio <= TARGET else 'NOT MET'}")
+        tmp = Path(tmp)
+        trees = {"this tree": ROOT}
+        if not a.no_baseline:
+            old = tmp / "baseline"
+            old.mkdir()
+            archive = subprocess.run(["git", "-C", str(ROOT), "archive", a.baseline], check=True,
+                                     capture_output=True).stdout
+            subprocess.run(["tar", "-x", "-C", str(old)], input=archive, check=True)
+            trees[f"baseline {a.baseline}"] = old
+        walls, cpus = {}, {}
+        for i, (name, root) in enumerate(trees.items()):
+            walls[name] = timed_run(root, ["run-all", str(root / "problems"), "--results", str(tmp / f"all{i}"),
+                                           "-j", str(jobs)])[0]
+            if a.cpu:
+                cpus[name] = per_problem(root, tmp, f"t{i}")
+    base = None if a.no_baseline else f"baseline {a.baseline}"
+    mine = walls["this tree"]
+    print(f"run-all problems -j {jobs} (make optimize): this tree {mine:.1f} s wall, target < {TARGET_WALL_S:g} s: "
+          f"{'met' if mine < TARGET_WALL_S else 'NOT MET'}"
+          + ("" if base is None else f"; {base} {walls[base]:.1f} s wall, ratio {mine / walls[base]:.2f}"))
+    if a.cpu:
+        total = {name: sum(c for _, c in rows.values()) for name, rows in cpus.items()}
+        for stem, (wall, cpu) in cpus["this tree"].items():
+            line = f"  {stem} alone (-j 1): {cpu:.1f} CPU-s, {wall:.1f} s wall"
+            if base is not None and stem in cpus[base]:
+                line += f"; baseline {cpus[base][stem][1]:.1f} CPU-s, ratio {cpu / cpus[base][stem][1]:.2f}"
+            print(line)
+        line = (f"  total {total['this tree']:.1f} CPU-s: two cores cannot go below {total['this tree'] / 2:.1f} s "
+                f"(target < {TARGET_WALL_S:g} s: {'met' if total['this tree'] / 2 < TARGET_WALL_S else 'NOT MET'})")
+        if base is not None:
+            line += f"; baseline {total[base]:.1f} CPU-s, ratio {total['this tree'] / total[base]:.2f}"
+        print(line)
     return 0
 
 
