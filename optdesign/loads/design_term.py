@@ -15,13 +15,15 @@ in the first iterations; 40 nodes instead of 120 (the Hessian of the
 expanded graph is most of the cost per iteration); every optimum is judged at
 the loads stage's 360 nodes and by solve_ivp (design/objectives.py)."""
 
+from functools import cache
+
 import casadi as ca
 import numpy as np
 
 from ..model.kinematics import crank_grid
 from ..model.symbolic import pair_sum_function
-from ..solvers.collocation import hermite_simpson_periodic, stationary_extremes
-from .model import JET, OUTPUTS, as_vector, jet_function, jets, node_function, parameter_count, state_names
+from ..solvers.collocation import hermite_simpson_gap, hermite_simpson_periodic, stationary_extremes
+from .model import JET, OUTPUTS, as_vector, jet_function, jets, loads_node_function, node_function, parameter_count, state_names
 from .params import load_model
 from .periodic import collocation, no_load_speed, robust_collocation, warm_start
 from .rollers import CircleRoller
@@ -76,6 +78,7 @@ def assembly_offset(t):
         ext = [t.variable(lambda s, i=i: extremes(s)[i], 1.0) for i in range(2)]
         hi, lo = stationary_extremes(t, "assembly", pair_sum_function(), ext[0], ext[1], t.p)
         t._assembly = 0.5 * (hi + lo) + np.pi
+        t._assembly_angles = ca.vertcat(*ext)  # the intervals' blocks (by_intervals) take the offset from them
     return t._assembly
 
 
@@ -136,8 +139,49 @@ def periodic_on_design(t, m, nodes=DESIGN_NODES, name="loads_collocation", jets=
     P = np.asarray(as_vector(m), float)
     assert P.size == parameter_count(m.keeper)
     gap, (_, out) = hermite_simpson_periodic(node_function(m).map(N), X, (jk, P), (jm, P), h)
+    blocked = jets is design_jets  # the blocks rebuild the circle's jets; a cam's rows keep the whole graph's
+    first_row = t.opti.rows if blocked else None
     t.constrain(name, ca.vec(gap / ca.repmat(ca.DM(scales) * h, 1, N)), lower=0.0, upper=0.0)
+    if blocked:
+        by_intervals(t, m, X, P, scales, first_row, gap)
     return X, out, start_of
+
+
+@cache
+def interval_rows(N: int, drive: str, bearings: str, keeper: bool) -> ca.Function:
+    """One collocation interval's rows as the NLP's (its scaled gap), on its
+    own unknowns: (u = [x_k, x_{k+1}, r0, r1, r3, d, the crank angles of S's
+    extremes], q = [alpha_k, alpha_{k+1}, the midpoint's alpha, L, the
+    states' scales, P]) -> gap / (scale h). The offset, the jets and the node
+    function are periodic_on_design's own (assembly_offset, design_jets)."""
+    h, n = 2 * np.pi / N, len(state_names(drive, keeper))
+    u, q = ca.SX.sym("u", 2 * n + 6), ca.SX.sym("q", 4 + n + parameter_count(keeper))
+    p = ca.vertcat(u[2 * n:2 * n + 4], q[3])
+    S = pair_sum_function()
+    offset = 0.5 * (S(u[2 * n + 4], p)[0] + S(u[2 * n + 5], p)[0]) + np.pi
+    ps, off = ca.SX.sym("p", 5), ca.SX.sym("off")
+    jf = jet_function(_Symbolic(ps, off), (ps, off), kind=ca.SX)
+    jk, jn, jm = (jf(q[i], p, offset) for i in range(3))
+    node, P = loads_node_function(drive, bearings, keeper), q[4 + n:]
+    xk, xn = u[0:n], u[n:2 * n]
+    Fk, Fn = node(xk, jk, P)[0], node(xn, jn, P)[0]
+    gap = hermite_simpson_gap(node, xk, xn, Fk, Fn, (jm, P), h)
+    return ca.Function("interval_rows", [u, q], [gap / (q[4:4 + n] * h)])
+
+
+def by_intervals(t, m, X, P, scales, first_row: int, gap) -> None:
+    """Derivatives by collocation interval (Opti.block): each interval's gap
+    rows on its own unknowns, instead of the SX Hessian of every point's
+    whole collocation (5.4 of ye2023-flight's 6 CPU-s per loaded solve)."""
+    n, N = X.shape
+    alpha, nxt = crank_grid(N), [(k + 1) % N for k in range(N)]
+    shared = ca.vertcat(t.p[:4], t._assembly_angles)
+    U = ca.vertcat(X, X[:, nxt], ca.repmat(shared, 1, N))
+    Q = np.vstack([alpha, alpha[nxt], alpha + 0.5 * (2 * np.pi / N), np.full(N, float(t.L)),
+                   np.repeat(np.reshape(scales, (n, 1)), N, axis=1), np.repeat(np.reshape(P, (-1, 1)), N, axis=1)])
+    at = first_row + n * np.arange(N) + np.arange(n)[:, None]
+    t.opti.block(interval_rows(N, m.drive, m.bearings, m.keeper), U, ca.DM(Q), at, [gap])
+    t.opti.rest_sx = True  # the rest reads the node Function only for dt/dalpha: SX folds it
 
 
 def _periodic_outputs(t):

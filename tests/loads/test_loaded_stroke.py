@@ -196,8 +196,9 @@ def test_a_voltage_point_in_the_design_nlp(flight):
     assert judged["name"] == "2 V" and judged["judge_beta_deg"] < 0.01
     assert abs(stroke - judged["stroke"]) < LOADED_INSET_DEG, (stroke, judged["stroke"])
     # |n f / f_mode - 1| - separation, by point, mode and harmonic: the 2 V point's first harmonic, one loop taut
-    sep = value("mode_separation")[2 * st.harmonics] + st.separation
-    f_mode = modes(judged["k"], judged["I_wing"], TABLE2["r1"])[0]
+    per_point = len(modes(judged["k"], judged["I_wing"], TABLE2["r1"], judged.get("K_keeper")))  # 4 with a keeper
+    sep = value("mode_separation")[per_point * st.harmonics] + st.separation
+    f_mode = modes(judged["k"], judged["I_wing"], TABLE2["r1"], judged.get("K_keeper"))[0]
     assert (1.0 - sep) * f_mode == pytest.approx(judged["frequency"], rel=5e-3)
 
 
