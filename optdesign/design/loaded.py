@@ -11,6 +11,7 @@ own variables (loads/loaded_term.py); only these are reported."""
 
 import numpy as np
 
+from ..loads.model import string_wing_modes
 from ..loads.params import operating_points
 from ..loads.rollers import CircleRoller
 from ..loads.run import solve_loads
@@ -28,9 +29,18 @@ def _point(name, r) -> dict:
     return {"name": name, "stroke": DEG * float(np.ptp(beta)), "upper": DEG * float(beta.max() - centre),
             "lower": DEG * float(centre - beta.min()), "frequency": s["frequency_hz"], "k": r.model.k,
             "I_wing": r.model.I_wing, "K_keeper": r.model.keeper_stiffness, "mode_hz": s["mode_frequency_hz"],
+            "mode_both_hz": _both_loops_mode(r),
             "near_resonance": s["near_resonance"],
             "stroke_kinematic": s["stroke_kinematic_deg"], "judge_beta_deg": r.judged.beta_error_deg,
             "nodes": int(r.periodic.alpha.size)}
+
+
+def _both_loops_mode(r) -> float:
+    """The lowest mode with both loops taut [Hz]: sqrt 2 above the one-loop mode
+    on a rigid keeper; with a compliant one, the wings in phase, sqrt(K_s / I_w)."""
+    arm = r.roller.lever_arm()
+    K_p = r.model.keeper_stiffness if r.model.keeper else None
+    return float(string_wing_modes(r.model.k * arm * arm, r.model.I_wing, K_p)[1])
 
 
 def judged_points(problem: Problem, design: Design) -> tuple:
@@ -61,7 +71,7 @@ def record_of(points) -> list:
     """loaded_record's rows of points already judged (judged_points' or roller_points')."""
     return [{"point": p["name"], "stroke_loaded_deg": p["stroke"], "stroke_kinematic_deg": p["stroke_kinematic"],
              "half_strokes_deg": [p["upper"], p["lower"]], "crank_hz": p["frequency"],
-             "mode_one_loop_hz": p["mode_hz"], "mode_both_loops_hz": float(np.sqrt(2.0)) * p["mode_hz"],
+             "mode_one_loop_hz": p["mode_hz"], "mode_both_loops_hz": p["mode_both_hz"],
              "near_resonance": p["near_resonance"], "judge": "solve_ivp", "judge_beta_max_diff_deg":
              p["judge_beta_deg"], "nodes": p["nodes"]}
             for p in points]
