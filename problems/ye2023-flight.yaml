@@ -143,3 +143,5 @@ loads:                     # optdesign loads (model notes section 7)
     - {frequency_hz: 10.5}
     - {frequency_hz: 10.0, stiffness: 68.4, name: "10 Hz, 0.8 k"}      # 0.8 x the calibrated k
     - {frequency_hz: 10.0, stiffness: 106.875, name: "10 Hz, 1.25 k"}  # 1.25 x the calibrated k
+robust:
+  loaded_band: judged      # the co-design NLP holds the cam's kinematic band; the loads stage judges the loaded stroke at every point and keeps no route outside it (held: the NLP carries the five loaded rows, 9 of make optimize's 10.6 min here)

@@ -12,7 +12,7 @@ from .. import precision
 from ..cam.run import axle_min, least_axis_distance
 from ..cam.simulate import max_wrap_of, simulate_cam
 from ..design.constraints import judged_loaded, kinematic_twin
-from ..design.loaded import loaded_record
+from ..design.loaded import band_miss, loaded_record
 from ..design.yield_ import CamYield, cam_monte_carlo
 from ..errors import SolveFailed, UserError
 from ..geometry.support import FourierSupport
@@ -107,7 +107,7 @@ def codesign(problem: Problem, cam: Callable[[str], tuple], samples: int | None 
     refuse_unmodelled(problem)
     t0 = time.perf_counter()
     flight = problem if judged_loaded(problem) else None
-    if flight is not None:  # the Monte Carlo judges the kinematic twin; the NLP holds the loaded band too
+    if flight is not None:  # the Monte Carlo judges the kinematic twin; the NLP holds the loaded band if robust.loaded_band says
         problem = kinematic_twin(problem)
     n = samples or problem.robust.samples
     # the sequential route is the cam stage's own cam (at cam.nodes): the reference the co-design is judged against
@@ -116,7 +116,8 @@ def codesign(problem: Problem, cam: Callable[[str], tuple], samples: int | None 
     sequential = _judged_route(problem, "sequential", seq_design, seq_profile, n)
     t2 = time.perf_counter()
 
-    nl, sol, prof = _solve_nlp(problem, seq_design, seq_profile, loaded=flight)
+    held = flight if flight is not None and flight.robust.loaded_band == "held" else None
+    nl, sol, prof = _solve_nlp(problem, seq_design, seq_profile, loaded=held)
     t3 = time.perf_counter()
     info = {"success": sol.success, "exit_status": sol.exit_status, "iterations": sol.iterations,
             "time_s": sol.time_s, "nodes": nl.N, "harmonics": nl.K, "objective": problem.robust.objective}
@@ -135,7 +136,7 @@ def codesign(problem: Problem, cam: Callable[[str], tuple], samples: int | None 
             design = Design(**g)
             # judged at the NLP's own string length: it chose L with the profile (and the stroke with both)
             cand = _judged_route(problem, "codesign", design, prof, n)
-            if better(cand, sequential):
+            if better(cand, sequential) and _in_band(flight, cand, info):
                 route, fell_back = cand, False
         except ValueError as exc:  # the forward simulator cannot run it: keep the sequential route
             info["judge_failed"] = str(exc)
@@ -156,6 +157,19 @@ def codesign(problem: Problem, cam: Callable[[str], tuple], samples: int | None 
                                                         CamRoller(route.profile, route.design, route.design.L))
     return CodesignResult(problem, route, sequential, art, info, fell_back, two_bodies=False, timings=timings,
                           article_failed=art_failed, loaded=loaded)
+
+
+def _in_band(flight, route: Route, info: dict) -> bool:
+    """Under stroke.judged: loaded, a route is kept only if the loads stage puts
+    its cam's loaded stroke in the band at every point (info says by how much
+    it missed)."""
+    if flight is None:
+        return True
+    worst, miss = band_miss(flight, loaded_record(flight, route.design, CamRoller(route.profile, route.design,
+                                                                                  route.design.L)))
+    if miss > 0:
+        info["loaded_band_missed"] = {"point": worst["point"], "by_deg": miss}
+    return miss <= 0
 
 
 def refuse_unmodelled(problem: Problem) -> None:

@@ -122,6 +122,15 @@ def stroke_against_frequency(problem: Problem, designs: dict) -> dict:
 CAM_ROUNDS = 3  # re-targets of the cam's kinematic stroke (the loaded one is its kinematic one plus a near-constant part)
 
 
+def band_miss(problem: Problem, record: list) -> tuple:
+    """(the worst point of a loaded record, by how much [deg] its loaded stroke
+    misses the stroke band; <= 0 inside it)."""
+    st = problem.stroke
+    lo, hi = st.target_deg - (st.tolerance_deg or 0.0), st.target_deg + (st.tolerance_deg or np.inf)
+    worst = max(record, key=lambda p: max(lo - p["stroke_loaded_deg"], p["stroke_loaded_deg"] - hi))
+    return worst, max(lo - worst["stroke_loaded_deg"], worst["stroke_loaded_deg"] - hi)
+
+
 def cam_in_band(problem: Problem, design: Design, spec, waveform_tolerance=None):
     """The cam stage's transcription under stroke.judged: loaded
     (cam.run.transcribe), its loaded stroke judged at every point with the
@@ -147,8 +156,7 @@ def cam_in_band(problem: Problem, design: Design, spec, waveform_tolerance=None)
         o = transcribe(problem, design, replace(spec, stroke=o.transcription.stroke_left
                                              + np.radians(st.target_deg - centre)))
     o.loaded = record_of(pts)  # the last round's judgement is of this cam
-    worst = max(o.loaded, key=lambda p: max(lo - p["stroke_loaded_deg"], p["stroke_loaded_deg"] - hi))
-    miss = max(lo - worst["stroke_loaded_deg"], worst["stroke_loaded_deg"] - hi)
+    worst, miss = band_miss(problem, o.loaded)
     if miss > 0:
         raise SolveFailed(f"{problem.name}: the cam's loaded stroke {worst['stroke_loaded_deg']:.3f} deg misses the band "
                           f"[{lo:g}, {hi:g}] deg by {miss:.3g} deg at {worst['point']} (loaded_stroke; relax with "

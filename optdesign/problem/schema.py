@@ -601,6 +601,13 @@ class RobustSettings(Strict):
                        description="crank nodes of the co-design NLP over a turn (even); the forward simulator judges at 360")
     samples: int = Field(2000, **limits.CODESIGN_SAMPLES.bounds(),
                          description="Monte Carlo builds that judge each co-design route (forward simulator)")
+    loaded_band: Literal["judged", "held"] = Field(
+        "judged",
+        description=("stroke.judged: loaded: judged = the co-design NLP holds the cam's kinematic band and the loads "
+                     "stage judges its loaded stroke at every loads.points entry (a route outside the band is not "
+                     "kept); held = the NLP also carries the loaded stroke of each point as rows (loaded_stroke at "
+                     "<point>: 40-node collocations on the cam; minutes of IPOPT: 9 of ye2023-flight's 10.6)"),
+    )
 
 
 class Problem(Strict):

@@ -79,3 +79,45 @@ def test_codesign_nlp_carries_the_loaded_stroke(flight_10hz):
     gap = worst("loaded_collocation_0", onto)
     assert gap < 1e-4, gap
     assert worst("loaded_collocation_0", onto + 0.01) > 1e3 * gap
+
+
+@pytest.mark.parametrize("band, rows", [("judged", False), ("held", True)])
+def test_robust_loaded_band_says_whether_the_nlp_carries_the_loaded_rows(monkeypatch, band, rows):
+    """robust.loaded_band: judged (the default: minutes of IPOPT saved) builds the
+    co-design NLP on the kinematic twin alone; held gives it the loaded problem."""
+    from optdesign.codesign import run
+
+    flight = with_settings(load_problem(PROBLEMS / "ye2023-flight.yaml"), robust={"loaded_band": band})
+    seen = {}
+
+    class Stop(Exception):
+        pass
+
+    def solve(problem, warm, profile, samples=None, loaded=None):
+        seen["loaded"] = loaded
+        raise Stop
+
+    monkeypatch.setattr(run, "_solve_nlp", solve)
+    monkeypatch.setattr(run, "_judged_route", lambda *a, **k: None)
+    with pytest.raises(Stop):
+        run.codesign(flight, lambda which: (ROBUST, CAM), samples=10, article=False)
+    assert (seen["loaded"] is not None) is rows
+
+
+def test_a_route_whose_cam_misses_the_loaded_band_is_not_kept(monkeypatch):
+    """Under stroke.judged: loaded a co-design route the Monte Carlo prefers is kept
+    only if the loads stage puts its loaded stroke in the band at every point."""
+    from types import SimpleNamespace
+
+    from optdesign.codesign import run
+
+    flight = load_problem(PROBLEMS / "ye2023-flight.yaml")  # 160 +- 1 deg
+    record = [{"point": "9.5 Hz", "stroke_loaded_deg": 160.4}, {"point": "10 Hz", "stroke_loaded_deg": 161.3}]
+    monkeypatch.setattr(run, "loaded_record", lambda *a, **k: record)
+    route = SimpleNamespace(design=ROBUST, profile=CAM)
+    info = {}
+    assert not run._in_band(flight, route, info)
+    assert info["loaded_band_missed"]["point"] == "10 Hz"
+    assert info["loaded_band_missed"]["by_deg"] == pytest.approx(0.3)
+    record[1]["stroke_loaded_deg"] = 160.9
+    assert run._in_band(flight, route, {}) and run._in_band(None, route, {})
