@@ -42,10 +42,10 @@ def cam_spec(problem: Problem, design: Design, nodes=None, point_bearing=False, 
     if rmax < roc:
         raise UserError("cam.max_radius: envelope too small for any profile: "
                         f"{rmax:g} mm < the minimum radius of curvature {roc:g} mm")
-    check_axle_room(problem, rmax)
-    if not rmin <= design.r1 <= rmax:
+    if not rmin <= design.r1 <= rmax:  # the file's own envelope against its roller first: the nearer cause
         raise UserError(f"cam: envelope [{rmin:g}, {rmax:g}] mm does not hold "
                         f"the roller (r1 = {design.r1:g} mm), the cam's warm start")
+    check_axle_room(problem, rmax)
     N = nodes or c.nodes
     CAM_NODES.check(N, "--nodes" if nodes else "cam.nodes")
     check_cam_memory(N, c.harmonics, "--nodes" if nodes else "cam.nodes")
