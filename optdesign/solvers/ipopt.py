@@ -78,9 +78,10 @@ def interrupts_raised():
             previous(signum, frame)  # the default raises KeyboardInterrupt, which stops IPOPT
         raise KeyboardInterrupt
 
-    signal.signal(signal.SIGINT, note)
-    stderr, sys.stderr = sys.stderr, _QuietOnInterrupt(sys.stderr, noted)
-    try:
+    stderr = sys.stderr
+    try:  # both swaps inside: a Ctrl-C between them must not leave the quiet stderr behind
+        signal.signal(signal.SIGINT, note)
+        sys.stderr = _QuietOnInterrupt(stderr, noted)
         yield
     except KeyboardInterrupt:
         raise

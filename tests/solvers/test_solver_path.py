@@ -172,3 +172,26 @@ def test_the_expanded_derivatives_follow_a_changed_nlp():
     assert first.success and again.success
     assert float(first.value(x[0])) > 0.6
     assert float(again.value(x[0])) == pytest.approx(0.5, abs=1e-8)
+
+
+def test_a_ctrl_c_while_the_solve_guard_is_entered_leaves_stderr_and_the_handler_as_they_were(monkeypatch):
+    """A SIGINT that lands between the guard's two swaps (its SIGINT handler,
+    its quiet stderr) must not leave either behind: with the quiet stderr left
+    in place the CLI's one interrupt line was swallowed (exit 130, nothing on
+    stderr, seen once in CI)."""
+    import signal
+    import sys
+
+    from optdesign.solvers import ipopt
+
+    class Landed(ipopt._QuietOnInterrupt):
+        def __init__(self, *args):
+            super().__init__(*args)
+            raise KeyboardInterrupt  # the Ctrl-C, right after the handler went in
+
+    monkeypatch.setattr(ipopt, "_QuietOnInterrupt", Landed)
+    handler, stderr = signal.getsignal(signal.SIGINT), sys.stderr
+    with pytest.raises(KeyboardInterrupt):
+        with ipopt.interrupts_raised():
+            pass
+    assert signal.getsignal(signal.SIGINT) is handler and sys.stderr is stderr
