@@ -125,8 +125,7 @@ def codesign(problem: Problem, cam: Callable[[str], tuple], samples: int | None 
         info["loaded_stroke_nlp_deg"] = {pt["name"]: float(sol.value(pt["stroke"])) for pt in nl.loaded}
     if not sol.success:
         info["what_broke"] = sol.what_broke().removeprefix("; worst: ")
-    route = sequential
-    fell_back = True
+    route, fell_back, loaded = sequential, True, None
     if sol.success:
         g = {k: float(sol.value(v)) for k, v in nl.geometry.items()}
         info.update(nominal_peak_nlp_um=float(sol.value(nl.z)), sigma_peak_um=float(sol.value(nl.sigma_peak)),
@@ -136,8 +135,10 @@ def codesign(problem: Problem, cam: Callable[[str], tuple], samples: int | None 
             design = Design(**g)
             # judged at the NLP's own string length: it chose L with the profile (and the stroke with both)
             cand = _judged_route(problem, "codesign", design, prof, n)
-            if better(cand, sequential) and _in_band(flight, cand, info):
-                route, fell_back = cand, False
+            if better(cand, sequential):
+                record = None if flight is None else _loaded_of(flight, cand)
+                if _in_band(flight, record, info):
+                    route, fell_back, loaded = cand, False, record
         except ValueError as exc:  # the forward simulator cannot run it: keep the sequential route
             info["judge_failed"] = str(exc)
     if fell_back:
@@ -153,20 +154,24 @@ def codesign(problem: Problem, cam: Callable[[str], tuple], samples: int | None 
     t5 = time.perf_counter()
     timings = {"robust_cam_s": t1 - t0, "sequential_s": t2 - t1, "nlp_s": t3 - t2, "judge_s": t4 - t3,
                "article_s": t5 - t4, "total_s": t5 - t0}
-    loaded = None if flight is None else loaded_record(flight, route.design,
-                                                        CamRoller(route.profile, route.design, route.design.L))
+    if flight is not None and loaded is None:  # a kept co-design's record is the one _in_band judged
+        loaded = _loaded_of(flight, route)
     return CodesignResult(problem, route, sequential, art, info, fell_back, two_bodies=False, timings=timings,
                           article_failed=art_failed, loaded=loaded)
 
 
-def _in_band(flight, route: Route, info: dict) -> bool:
+def _loaded_of(flight, route: Route) -> list:
+    """The loads stage's loaded record of a route's cam at every point."""
+    return loaded_record(flight, route.design, CamRoller(route.profile, route.design, route.design.L))
+
+
+def _in_band(flight, record, info: dict) -> bool:
     """Under stroke.judged: loaded, a route is kept only if the loads stage puts
-    its cam's loaded stroke in the band at every point (info says by how much
-    it missed)."""
+    its cam's loaded stroke (``record``, _loaded_of) in the band at every point
+    (info says by how much it missed)."""
     if flight is None:
         return True
-    worst, miss = band_miss(flight, loaded_record(flight, route.design, CamRoller(route.profile, route.design,
-                                                                                  route.design.L)))
+    worst, miss = band_miss(flight, record)
     if miss > 0:
         info["loaded_band_missed"] = {"point": worst["point"], "by_deg": miss}
     return miss <= 0

@@ -116,8 +116,8 @@ def test_a_route_whose_cam_misses_the_loaded_band_is_not_kept(monkeypatch):
     monkeypatch.setattr(run, "loaded_record", lambda *a, **k: record)
     route = SimpleNamespace(design=ROBUST, profile=CAM)
     info = {}
-    assert not run._in_band(flight, route, info)
+    assert not run._in_band(flight, run._loaded_of(flight, route), info)
     assert info["loaded_band_missed"]["point"] == "10 Hz"
     assert info["loaded_band_missed"]["by_deg"] == pytest.approx(0.3)
     record[1]["stroke_loaded_deg"] = 160.9
-    assert run._in_band(flight, route, {}) and run._in_band(None, route, {})
+    assert run._in_band(flight, run._loaded_of(flight, route), {}) and run._in_band(None, None, {})
