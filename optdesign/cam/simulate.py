@@ -52,15 +52,15 @@ WARM_ITERS = 10
 def solve_taut(profile: FourierSupport, alpha, side, r0, r3, d, L, x0=None, iters=30, tol=1e-12, warm=None):
     """Taut (theta, psi_e, psi_c) at every alpha; raises if any fails to close.
     ``x0``: the homotopy's start (default: the circle's state); ``warm``: the
-    state of a nearby solve (another L), where Newton starts first."""
+    state of a nearby solve (another L), where Newton starts first. Newton runs
+    on the closure in numpy (_closure_and_jacobian: 14-20x faster than the
+    mapped CasADi node function, the same residuals to 1e-14)."""
     alpha = np.asarray(alpha, float)
-    n = alpha.size
-    fn = newton_function(side, profile.order, n)
-    p = [r0, r3, d, L]
+    p = (r0, r3, d, L)
     target = coefficients(profile)
     if warm is not None:  # kept only near its start: far off, Newton can close on another root
         try:
-            y, ok = _newton(fn, np.array(warm, float), alpha, target, p, min(iters, WARM_ITERS), tol)
+            y, ok = _newton(side, profile.order, np.array(warm, float), alpha, target, p, min(iters, WARM_ITERS), tol)
         except np.linalg.LinAlgError:  # a singular Jacobian on the way: start from the circle
             ok = False
         if ok and np.max(np.abs(y - warm)) < WARM_REACH:
@@ -71,7 +71,7 @@ def solve_taut(profile: FourierSupport, alpha, side, r0, r3, d, L, x0=None, iter
         y = x.copy()
         ok = True
         for s in np.linspace(0, 1, steps + 1)[1:]:
-            y, ok = _newton(fn, y, alpha, base + s * (target - base), p, iters, tol)
+            y, ok = _newton(side, profile.order, y, alpha, base + s * (target - base), p, iters, tol)
             if not ok:
                 break
         if ok:
@@ -79,25 +79,39 @@ def solve_taut(profile: FourierSupport, alpha, side, r0, r3, d, L, x0=None, iter
     raise NumericalError("the cam's string loop does not close at every crank angle (profile too far from the circle?)")
 
 
-def _newton(fn, x, alpha, coeffs, p, iters, tol):
-    row = alpha.reshape(1, -1)
+def _columns(order: int, coeffs):
+    """[a0..aK, b1..bK] as the (K + 1, 1) columns A, B that _closure_and_jacobian takes."""
+    c = np.asarray(coeffs, float)
+    return c[: order + 1, None], np.concatenate([[0.0], c[order + 1 :]])[:, None]
+
+
+def _jacobian(J) -> np.ndarray:
+    """_closure_and_jacobian's J entries as (m, 3, 3) matrices (its two zeros filled in)."""
+    j00, j01, j10, j12, j20, j21, j22 = J
+    zero = np.zeros_like(j00)
+    return np.stack([np.stack([j00, j01, zero]), np.stack([j10, zero, j12]),
+                     np.stack([j20, j21, j22])]).transpose(2, 0, 1)
+
+
+def _newton(side, order, x, alpha, coeffs, p, iters, tol):
+    A, Bc = _columns(order, coeffs)
     for _ in range(iters):
-        F, J, _ = fn(x, row, coeffs, p)
-        F = np.asarray(F)
-        J = np.asarray(J).T.reshape(-1, 3, 3).transpose(0, 2, 1)  # column-major per point
+        F, J, _ = _closure_and_jacobian(x, alpha, side, A, Bc, *p)
         if not np.all(np.isfinite(F)):
             return x, False
-        step = np.linalg.solve(J, F.T[:, :, None])[:, :, 0].T
+        step = np.linalg.solve(_jacobian(J), F.T[:, :, None])[:, :, 0].T
         x = x - step
         if np.max(np.abs(step)) < tol:
             return x, True
-    F = np.asarray(fn(x, row, coeffs, p)[0])
+    F = _closure_and_jacobian(x, alpha, side, A, Bc, *p)[0]
     return x, bool(np.all(np.abs(F) < 1e-9))
 
 
 def arms(profile, x, side, alpha, r0, r3, d, L):
-    fn = newton_function(side, profile.order, alpha.size)
-    return np.asarray(fn(x, alpha.reshape(1, -1), coefficients(profile), [r0, r3, d, L])[2]).ravel()
+    """The lever arm h(psi_e - theta) + h(psi_c - theta) at every column of ``x``."""
+    A, Bc = _columns(profile.order, coefficients(profile))
+    return np.asarray(_closure_and_jacobian(np.asarray(x, float), np.asarray(alpha, float), side, A, Bc,
+                                            r0, r3, d, L)[2], float).ravel()
 
 
 def parabolic_extremes(values, pick):

@@ -24,9 +24,9 @@ def test_right_roller_is_the_point_symmetric_copy(table2):
     b = np.zeros(7)
     a[0], a[2], b[3] = 1.2, 0.05, 0.02
     ck = simulate_cam(FourierSupport(a, b), table2, 720)
-    # Measured today: 5.3e-15 rad and 8.9e-16 rad.
+    # Measured with the numpy Newton: 5.3e-15 rad and 4.4e-15 rad (8.9e-16 with CasADi's).
     np.testing.assert_allclose(ck.theta_right, np.roll(ck.theta_left, 360) + np.pi, rtol=0, atol=2e-14)
-    assert ck.stroke_right == pytest.approx(ck.stroke_left, abs=3e-15)
+    assert ck.stroke_right == pytest.approx(ck.stroke_left, abs=1e-14)
 
 
 def test_best_lengths_mirrored_shortcut_is_the_two_sided_solve(table2):
