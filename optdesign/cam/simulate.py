@@ -163,9 +163,43 @@ class CamKinematics:
 
 def best_offsets(m, w, iters: int = 64):
     """c minimising max |w (m - c)| along the last axis (a convex function of
-    c, for every row at once): bisection on where the largest w (m - c) meets
-    the largest w (c - m). m, w: (..., points); returns (...)."""
+    c, for every row at once): where the largest w (m - c) meets the largest
+    w (c - m). m, w: (..., points); returns (...). Each is the meeting point of
+    two lines (_crossing); rows whose lines have not settled after a few
+    steps are bisected (``iters`` halvings)."""
     m, w = np.asarray(m, float), np.broadcast_to(np.asarray(w, float), np.shape(m))
+    c, settled = _crossing(m, w)
+    if not settled.all():
+        rows = ~settled
+        c[rows] = _bisected(m[rows], w[rows], iters)
+    return c
+
+
+CROSSING_STEPS = 8
+
+
+def _crossing(m, w):
+    """Newton on the two upper envelopes, which are piecewise linear: from the
+    mid-range, the meeting point of the lines that are largest at c, until those
+    lines stay the same (then c is where the envelopes meet: the optimum).
+    Returns (c, settled); 3 steps as a rule, against bisection's 64."""
+    c = 0.5 * (m.max(axis=-1) + m.min(axis=-1))
+    settled = np.zeros(c.shape, bool)
+    for _ in range(CROSSING_STEPS):
+        up = w * (m - c[..., None])
+        i, j = np.argmax(up, axis=-1)[..., None], np.argmin(up, axis=-1)[..., None]
+        wi, wj = np.take_along_axis(w, i, -1)[..., 0], np.take_along_axis(w, j, -1)[..., 0]
+        mi, mj = np.take_along_axis(m, i, -1)[..., 0], np.take_along_axis(m, j, -1)[..., 0]
+        new = (wi * mi + wj * mj) / (wi + wj)
+        settled = np.abs(new - c) <= 1e-15 * (1.0 + np.abs(c))
+        c = new
+        if settled.all():
+            break
+    return c, settled
+
+
+def _bisected(m, w, iters):
+    """The same c by bisection on the sign of the envelopes' difference."""
     lo, hi = m.min(axis=-1), m.max(axis=-1)
     for _ in range(iters):
         c = 0.5 * (lo + hi)
