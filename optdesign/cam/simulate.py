@@ -382,12 +382,23 @@ def _support(A, Bc, phi):
 def _closure_and_jacobian(x, alpha, side, A, Bc, r0, r3, d, L):
     """cam.closure.residuals in numpy over columns, with its exact Jacobian
     in (theta, psi_e, psi_c) written out: (F (3, m), J (m, 3, 3), lever arm)."""
-    theta, psi_e, psi_c = x
+    return _closure_at(x, _fixed_terms(alpha, side, A, Bc, r0, d), A, Bc, r3, L)
+
+
+def _fixed_terms(alpha, side, A, Bc, r0, d):
+    """What the closure of a column keeps through Newton: the bearing's offset
+    (px, py) and E's arc antiderivative H(0) (no trig)."""
     px, py = bearing_offset(alpha, side, r0, d)
+    k = np.arange(2, A.shape[0])[:, None]
+    return px, py, -np.sum((1.0 / k - k) * Bc[2:], axis=0)
+
+
+def _closure_at(x, fixed, A, Bc, r3, L):
+    """_closure_and_jacobian from the columns' _fixed_terms."""
+    theta, psi_e, psi_c = x
+    px, py, h0 = fixed
     he, dhe, He = _support(A, Bc, psi_e - theta)
     hc, dhc, Hc = _support(A, Bc, psi_c - theta)
-    k = np.arange(2, A.shape[0])[:, None]
-    h0 = -np.sum((1.0 / k - k) * Bc[2:], axis=0)  # H(0), E's arc antiderivative: no trig
     ce, se, cc, sc = np.cos(psi_e), np.sin(psi_e), np.cos(psi_c), np.sin(psi_c)
     across_e, across_c = px * ce + py * se, px * cc + py * sc
     along_e, along_c = -px * se + py * ce, -px * sc + py * cc
@@ -412,16 +423,21 @@ def solve_taut_batch(side, A, Bc, alpha, r0, r3, d, L, x0, iters: int = 30, tol:
     dimensions (m,) or scalars, x0 (3, m). Returns (x, converged mask, lever arm)."""
     x = np.array(x0, float)
     m = x.shape[1]
-    cols = [np.broadcast_to(np.asarray(v, float), (m,)) for v in (alpha, r0, r3, d, L)]
+    alpha, r0, d = (np.broadcast_to(np.asarray(v, float), (m,)) for v in (alpha, r0, d))
+    cols = [*_fixed_terms(alpha, side, A, Bc, r0, d), *(np.broadcast_to(np.asarray(v, float), (m,)) for v in (r3, L))]
     active = np.arange(m)
     done = np.zeros(m, bool)
     arm = np.full(m, np.nan)
     for _ in range(iters):
         if active.size == 0:
             break
-        a, q0, q3, qd, qL = (c[active] for c in cols)
-        xa = x[:, active]
-        F, J, w = _closure_and_jacobian(xa, a, side, A[:, active], Bc[:, active], q0, q3, qd, qL)
+        if active.size == m:  # every column: no copies
+            px, py, h0, q3, qL = cols
+            xa, Aa, Ba = x, A, Bc
+        else:
+            px, py, h0, q3, qL = (c[active] for c in cols)
+            xa, Aa, Ba = x[:, active], A[:, active], Bc[:, active]
+        F, J, w = _closure_at(xa, (px, py, h0), Aa, Ba, q3, qL)
         with np.errstate(invalid="ignore", divide="ignore"):
             step = _newton_step(F, J)
         ok = np.all(np.isfinite(step), axis=0)
