@@ -137,7 +137,8 @@ def judge_builds(problem: Problem, P: np.ndarray, objective=None, points=MC_POIN
     chunks = range(0, idx.size, step)
     for i in chunks if bar is None else options.progress(chunks, bar):
         j = idx[i : i + step]
-        f = pair_figures(P[:, j], PR[:, j], points)
+        PL_j = P[:, j]
+        f = pair_figures(PL_j, PL_j if PR is P else PR[:, j], points)
         c = centre
         if phase_error is not None or centre is not None:  # the one assembly model (model.assembly)
             err = 0.0 if phase_error is None else phase_error[j]

@@ -100,14 +100,16 @@ def pair_figures(PL, PR, points: int = 720) -> PairFigures:
     """Both wings of every build from ONE theta grid per side: the left roller
     from the columns of PL, the right from PR's (theta_R(a; pR) = theta_L(a - pi; pR)).
     S(a) = theta_L(a; pL) + theta_L(a - pi; pR) over the whole turn (with
-    different parts it is not pi-periodic); extremes by _vertex, values exact."""
+    different parts it is not pi-periodic); extremes by _vertex, values exact.
+    ``PR is PL`` (twin builds): the right grid is the left's."""
     if points % 2:
         raise ValueError(f"points must be even, got {points}")
     PL, PR = np.asarray(PL, dtype=float), np.asarray(PR, dtype=float)
     alpha = crank_grid(points)
     half = points // 2
     grid = lambda P: drive_loop(alpha[None, :], "left", *[x[:, None] for x in P]).theta  # noqa: E731
-    th_l, th_r = grid(PL), grid(PR)
+    th_l = grid(PL)
+    th_r = th_l if PR is PL else grid(PR)  # twins (parts: shared): one grid
     pair = th_l + np.roll(th_r, half, axis=1)  # theta_R grid at a - pi
     th = lambda a, P: drive_loop(a, "left", *P).theta  # noqa: E731
     S = lambda a: th(a, PL) + th(a - np.pi, PR)  # noqa: E731
