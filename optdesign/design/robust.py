@@ -144,7 +144,9 @@ class RobustSearch:
         z = lambda q: probit(q.mc.value, q.mc.samples) - probit(target, self.quick)  # noqa: E731
         k, last, scale = max(0.0, probit(target, self.quick)), None, {"lo": 1.0, "hi": 1.0}
         for _ in range(MAX_ROUNDS):
-            if self.at(k) is None and not self._passing(target):
+            # a point solved already at or below k that meets the target keeps the bracket whatever at(k) gives
+            # (the trade-off's targets, after a lower one met them): no solve there
+            if not self._met_by(target, k) and self.at(k) is None and not self._passing(target):
                 return None, k
             lo, hi = self._bracket(target)
             if hi is None:
@@ -166,6 +168,11 @@ class RobustSearch:
             k = min(max(k, lo.k + 0.25 * w), hi.k - 0.25 * w)
         lo, hi = self._bracket(target)
         return hi, (hi.k if hi else k)
+
+    def _met_by(self, target, k) -> bool:
+        """A point solved at back-off k or below meets ``target``: at(k) would change neither end of _bracket
+        (the smallest passing k is at or below k, the failing ones below it stay)."""
+        return any(q.k <= k for q in self._passing(target))
 
     def _passing(self, target):
         return [q for q in self.points.values() if q is not None and q.mc.value >= target]
