@@ -173,9 +173,25 @@ class LoadsJudgement:
         return self.out[OUTPUTS.index(name)]
 
 
-def relaxation_turns(m: LoadModel) -> float:
-    """The wing's relaxation time on its damped string, 2 I_w / (c a^2) with a ~ 2.4 mm, in crank turns."""
-    return 2.0 * m.I_wing / max(m.damping * 2.4**2, 1e-300) * m.frequency
+def relaxation_turns(m: LoadModel, arm: float = 2.4) -> float:
+    """The wing's relaxation time on its damped string, 2 I_w / (c a^2) with a the loop's lever arm
+    (default ~ 2.4 mm), in crank turns."""
+    return 2.0 * m.I_wing / max(m.damping * arm**2, 1e-300) * m.frequency
+
+
+JUDGE_DECAY = 7.0  # warm-up relaxation times before the judged turn: the start's transient down by e^-7 (~1e-3)
+
+
+def judge_turns(roller, m: LoadModel, most: int) -> int:
+    """The judge's turns: one judged turn after the warm-up turns in which the
+    transient from the NLP's start decays by e^-JUDGE_DECAY on the wing's
+    relaxation time at the roller's lever arm; at least one warm-up turn, at
+    most ``most`` turns in all. A voltage drive's crank speed is an output, so
+    its relaxation in turns is not known before: ``most``."""
+    if m.drive != "frequency":
+        return most
+    warm = int(np.ceil(JUDGE_DECAY * relaxation_turns(m, roller.lever_arm())))
+    return 1 + max(1, min(most - 1, warm))
 
 
 def stiff(m: LoadModel) -> bool:
@@ -234,9 +250,9 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     start = 2 * np.pi * (turns - 1)
     t_eval = None if alpha is None else start + alpha
     y0 = np.concatenate([np.asarray(x0, float), np.zeros(3 + len(split))])
-    try:
+    try:  # the interpolant of every step only without sampling angles (it cost a fifth of a judge)
         res = solve_ivp(rhs, (0.0, 2 * np.pi * turns), y0, rtol=rtol, atol=atol, t_eval=t_eval,
-                        dense_output=True, **kw)
+                        dense_output=alpha is None, **kw)
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:  # Radau's LU of a non-finite Jacobian
         raise RuntimeError(f"solve_ivp failed: {exc}") from None
     if not res.success:
@@ -260,19 +276,23 @@ def _counted(rhs):
 
 
 def judge(roller, m: LoadModel, p: PeriodicState, turns: int = 4) -> LoadsJudgement:
-    """Integrate from the NLP's state at alpha = 0 and compare the last turn."""
-    res, f = integrate(roller, m, p.x[:, 0], turns, p.alpha, rtol=1e-8)
+    """Integrate the ODE (solve_ivp, not the NLP's transcription) from the NLP's
+    state at alpha = 0 for ``turns`` turns and compare the last turn with the
+    NLP's orbit node by node: the warm-up turns let the ODE leave the NLP's
+    start and settle on the orbit it reaches by itself, so the judged turn
+    checks that the NLP's turn is the ODE's periodic orbit there (beta and the
+    tensions), and its energy balance over that turn."""
+    res, f = integrate(roller, m, p.x[:, 0], turns, np.append(p.alpha, 2 * np.pi), rtol=1e-8)
     n = p.x.shape[0]
-    x = res.y[:n]
+    x = res.y[:n, :-1]
     out = f(p.alpha, x)
-    start = res.sol(2 * np.pi * (turns - 1))
-    end = res.sol(2 * np.pi * turns)
+    start, end = res.y[:, 0], res.y[:, -1]  # the last turn begins at alpha = 0 (p.alpha[0]) and ends at 2 pi
     e = lambda y: float(f(2 * np.pi * turns, y[:n])[OUTPUTS.index("energy"), 0])  # noqa: E731
     T_nlp = p.out[:2]
     peak = float(np.max(T_nlp))
     wings = [0, n - 2] if m.keeper else [0]  # each wing's angle (a compliant keeper: the right's is x[n - 2])
     return LoadsJudgement(
-        alpha=p.alpha, x=x, out=out, time=res.y[n + 2] - start[n + 2],
+        alpha=p.alpha, x=x, out=out, time=res.y[n + 2, :-1] - start[n + 2],
         beta_error_deg=float(np.degrees(np.max(np.abs(x[wings] - p.x[wings])))),
         tension_error=float(np.max(np.abs(out[:2] - T_nlp)) / peak) if peak > 0 else 0.0,
         work=float(end[n] - start[n]), dissipated=float(end[n + 1] - start[n + 1]),

@@ -23,6 +23,7 @@ from .periodic import (
     PeriodicState,
     integrate,
     judge,
+    judge_turns,
     kinematic_beta,
     quasi_static,
     relaxation_turns,
@@ -32,7 +33,7 @@ from .periodic import (
 from .rollers import CamRoller, CircleRoller
 
 ROLLERS = ("circle", "cam")
-JUDGE_TURNS = 3
+JUDGE_TURNS = 3  # at most (periodic.judge_turns: 2 where the wing relaxes within a seventh of a turn)
 JUDGE_BETA_DEG = 0.1  # largest |beta_ivp - beta_nlp| [deg]
 JUDGE_TENSION = 0.01  # largest |T_ivp - T_nlp| / peak T_nlp
 ATTRACTING = 0.02  # the wing's relaxation time 2 I_w / (c a^2) below this part of a turn: start from the ODE
@@ -300,7 +301,7 @@ def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", no
             check_stall(problem, roller, model, failed=True)
             raise SolveFailed(f"{problem.name}: the periodic loads NLP did not converge (IPOPT {finer.exit_status})")
         try:
-            p, j = finer, judge(roller, model, finer, JUDGE_TURNS)
+            p, j = finer, judge(roller, model, finer, judge_turns(roller, model, JUDGE_TURNS))
         except RuntimeError as exc:
             raise SolveFailed(f"{problem.name}: the judge's integration failed: {exc}") from None
         if not judge_failure(j) or level == JUDGE_REFINE or 2 * nodes > limits.LOADS_NODES.upper:

@@ -43,6 +43,7 @@ def fake_stage(monkeypatch, beta_error_at):
         series=lambda name: np.full(p.alpha.size, 1 / (2 * np.pi * 10.0))))  # dt/dalpha at 10 Hz
     monkeypatch.setattr(run, "check_stall", lambda *a, **k: None)
     monkeypatch.setattr(run, "attracted_start", lambda *a: None)
+    monkeypatch.setattr(run, "judge_turns", lambda roller, m, most: most)  # no model here to relax on
     return calls
 
 
