@@ -104,6 +104,10 @@ class Roller:
         """The mean string paid out per radian of roller turn [mm] (2 r1 for a circle)."""
         raise NotImplementedError
 
+    def key(self) -> tuple | None:
+        """What fixes this roller's loads, as numbers (None: not numbers, e.g. a design NLP's symbols)."""
+        return None
+
     def stretch(self, alpha, theta, side, s0):
         """The loop's stretch [mm]: > 0 stretched (tension), < 0 slack."""
         th, a, b = self.taut(alpha, side)
@@ -151,6 +155,9 @@ class CircleRoller(Roller):
     def lever_arm(self) -> float:
         return 2.0 * float(self.design.r1)
 
+    def key(self) -> tuple | None:
+        return None if self.p is not None else (self.kind, *map(float, self.design.as_dict().values()))
+
 
 class CamRoller(Roller):
     kind = "cam"
@@ -184,6 +191,9 @@ class CamRoller(Roller):
 
     def lever_arm(self) -> float:
         return self._arm
+
+    def key(self) -> tuple:
+        return (self.kind, coefficients(self.profile).tobytes(), *map(float, self.design.as_dict().values()), self.L)
 
     def jet_values(self, alpha) -> np.ndarray:
         """The loads model's jet (model.JET rows) at numeric crank angles, from the

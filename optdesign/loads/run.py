@@ -278,6 +278,18 @@ def attracted_start(roller, m: LoadModel, nodes: int):
     return res.y[: start.size]
 
 
+SOLVED_KEPT = 256  # judged solves kept per process (one is ~0.1-0.5 MB)
+_SOLVED: dict = {}  # _solved_key -> (PeriodicState, LoadsJudgement)
+
+
+def _solved_key(roller, model: LoadModel, nodes: int):
+    """(roller's numbers, load model, starting nodes, the stage's functions), or None when the
+    roller has no numbers; a test's stand-in judge, collocation or verdict keys entries of its own."""
+    key = getattr(roller, "key", None)
+    numbers = key() if key is not None and model is not None else None
+    return None if numbers is None else (numbers, model, nodes, judge, robust_collocation, judge_turns, judge_failure)
+
+
 def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", nodes=None, x0=None,
                 enforce=True) -> LoadsResult:
     """Collocation, then its judge; a failed solve is SolveFailed. Where the judge
@@ -286,9 +298,27 @@ def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", no
     up to JUDGE_REFINE times (each within limits.LOADS_NODES), warm-started from
     the coarser solution; a judge that still disagrees is SolveFailed, or, with
     ``enforce=False`` (a sweep that reports every point), the result with
-    ``judged_ok`` false."""
+    ``judged_ok`` false. Each (roller, load model, nodes) is solved and judged
+    once per process: the cam, loads, design and co-design stages ask for the
+    same points (a warm start ``x0`` only speeds a solve that is not kept yet)."""
     nodes = nodes or problem.loads.operating.nodes
     limits.LOADS_NODES.check(nodes, "loads.operating.nodes")
+    key = _solved_key(roller, model, nodes)
+    solved = None if key is None else _SOLVED.get(key)
+    if solved is None:
+        solved = _solve(problem, roller, model, nodes, x0)
+        if key is not None:
+            while len(_SOLVED) >= SOLVED_KEPT:
+                _SOLVED.pop(next(iter(_SOLVED)))  # the oldest
+            _SOLVED[key] = solved
+    p, j = solved
+    if enforce:
+        check_judge(problem, j, p.alpha.size)
+    return LoadsResult(problem, which, roller, model, p, j)
+
+
+def _solve(problem: Problem, roller, model: LoadModel, nodes: int, x0=None) -> tuple:
+    """solve_loads' (PeriodicState, LoadsJudgement), its judge not yet enforced."""
     check_stall(problem, roller, model)
     if x0 is None:
         x0 = attracted_start(roller, model, nodes)
@@ -307,9 +337,7 @@ def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", no
         if not judge_failure(j) or level == JUDGE_REFINE or 2 * nodes > limits.LOADS_NODES.upper:
             break
         x0, nodes = p.x, 2 * nodes
-    if enforce:
-        check_judge(problem, j, p.alpha.size)
-    return LoadsResult(problem, which, roller, model, p, j)
+    return p, j
 
 
 def loads(problem: Problem, roller, which="baseline", frequency=None, voltage=None) -> LoadsResult:

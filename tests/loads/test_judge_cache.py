@@ -1,0 +1,80 @@
+"""Each (roller, load model, nodes) is solved and judged once per process
+(loads.run.solve_loads): the same point again is the kept solve, under the
+caller's problem and label; any other point, design or cam is solved anew and
+is that point's own answer."""
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from optdesign.errors import SolveFailed
+from optdesign.geometry.support import FourierSupport
+from optdesign.loads import run
+from optdesign.loads.rollers import CamRoller, CircleRoller
+from optdesign.model import Design
+
+PROBLEM = SimpleNamespace(name="cache", loads=SimpleNamespace(operating=SimpleNamespace(nodes=360)))
+TABLE2 = Design(1.7, 1.2, 1.9, 10.15, 34.7)
+
+
+@pytest.fixture()
+def counted(monkeypatch):
+    """solve_loads with an empty store and its judge counted."""
+    monkeypatch.setattr(run, "_SOLVED", {})
+    calls, judge = [], run.judge
+
+    def counting(roller, m, p, turns):
+        calls.append((roller.key(), m.frequency, m.k))
+        return judge(roller, m, p, turns)
+
+    monkeypatch.setattr(run, "judge", counting)
+    return calls
+
+
+def stroke(r) -> float:
+    return float(np.degrees(np.ptp(r.judged.x[0])))
+
+
+def test_the_same_point_is_solved_once(counted, circle, model):
+    first = run.solve_loads(PROBLEM, circle, model, "first")
+    again = run.solve_loads(PROBLEM, CircleRoller(TABLE2), model.with_(extra={"label": 1}), "again")
+    assert len(counted) == 1
+    assert again.judged is first.judged and again.periodic is first.periodic
+    assert again.which == "again" and again.model.extra == {"label": 1}  # the caller's own, not the kept one's
+
+
+def test_another_point_or_design_is_its_own_solve(counted, circle, model):
+    base = run.solve_loads(PROBLEM, circle, model)
+    faster = run.solve_loads(PROBLEM, circle, model.with_(frequency=12.0))
+    stiffer = run.solve_loads(PROBLEM, circle, model.with_(k=1.25 * model.k))
+    other = run.solve_loads(PROBLEM, CircleRoller(TABLE2.with_(r1=1.1)), model)
+    assert len(counted) == 4
+    strokes = [stroke(r) for r in (base, faster, stiffer, other)]
+    assert min(abs(a - b) for i, a in enumerate(strokes) for b in strokes[i + 1:]) > 1e-3
+    run._SOLVED.clear()  # each kept answer is the one a fresh process computes for its point
+    for kept, m, rol in ((faster, model.with_(frequency=12.0), circle), (other, model, CircleRoller(TABLE2.with_(r1=1.1)))):
+        assert stroke(run.solve_loads(PROBLEM, rol, m)) == pytest.approx(stroke(kept), abs=1e-9)
+
+
+def test_a_kept_unjudged_point_is_still_refused(monkeypatch, counted, circle, model):
+    """A point kept from a sweep (enforce=False) whose judge disagrees is SolveFailed for an enforcing caller."""
+    monkeypatch.setattr(run, "JUDGE_BETA_DEG", 1e-9)
+    monkeypatch.setattr(run, "JUDGE_REFINE", 0)
+    r = run.solve_loads(PROBLEM, circle, model, enforce=False)
+    assert not r.judged_ok
+    with pytest.raises(SolveFailed, match="the loads judge"):
+        run.solve_loads(PROBLEM, circle, model)
+    assert len(counted) == 1  # judged once, then kept
+
+
+def test_rollers_are_keyed_by_their_numbers():
+    circle = CircleRoller(TABLE2)
+    assert circle.key() == CircleRoller(Design(1.7, 1.2, 1.9, 10.15, 34.7)).key()
+    assert circle.key() != CircleRoller(TABLE2.with_(d=10.15 + 1e-9)).key()
+    assert CircleRoller(TABLE2, p=list(TABLE2.as_dict().values())).key() is None  # symbols: never kept
+    cam = CamRoller(FourierSupport.circle(1.2, 6), TABLE2, 34.7)
+    assert cam.key() == CamRoller(FourierSupport.circle(1.2, 6), TABLE2, 34.7).key()
+    assert cam.key() != CamRoller(FourierSupport.circle(1.2, 6, dx=1e-4), TABLE2, 34.7).key()
+    assert cam.key() != CamRoller(FourierSupport.circle(1.2, 6), TABLE2, 34.8).key()
+    assert cam.key() != circle.key()
