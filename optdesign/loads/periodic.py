@@ -240,7 +240,7 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     arg = jet if numeric else a
     # solve_ivp calls these thousands of times: buffered, not converted to DM and back
     F = Buffered(ca.Function("aug", [y, arg], [dy]))  # the step's calls: no Jacobian made with each
-    at = (lambda t: jetf(t)[:, 0]) if numeric else (lambda t: t)  # noqa: E731
+    at = roller.jet_at if numeric else (lambda t: t)  # noqa: E731
     rhs = _counted(lambda t, z: F.vector(z, at(t)))
     if m.drive == "frequency" and not stiff(m):
         kw = {"method": "DOP853"}

@@ -198,14 +198,25 @@ class CamRoller(Roller):
     def jet_values(self, alpha) -> np.ndarray:
         """The loads model's jet (model.JET rows) at numeric crank angles, from the
         series and their exact derivatives (one cos and sin table for all rows)."""
-        if not hasattr(self, "_jet_cs"):
-            fs = [g for side in ("left", "right") for f in self.series[side] for g in (f, f.derivative())]
-            self._jet_cs = (np.vstack([f.c for f in fs]), np.vstack([f.s for f in fs]))
-        C, S = self._jet_cs
+        C, S, _, const = self._jet_tables()
         a = np.atleast_1d(np.asarray(alpha, float))
         k = np.arange(C.shape[1])[:, None] * a[None, :]
-        const = np.array([[self.theta0["left"]], [self.theta0["right"]], [self.r3]]) * np.ones((1, a.size))
-        return np.vstack([C @ np.cos(k) + S @ np.sin(k), const])
+        return np.vstack([C @ np.cos(k) + S @ np.sin(k), const[:, None] * np.ones((1, a.size))])
+
+    def jet_at(self, alpha: float) -> np.ndarray:
+        """jet_values at one crank angle as a flat array, the judge's right-hand side's call
+        at every step (a sixth of jet_values' time there: one product with the stacked tables)."""
+        _, _, CS, const = self._jet_tables()
+        k = np.arange(CS.shape[1] // 2) * float(alpha)
+        return np.concatenate((CS.dot(np.concatenate((np.cos(k), np.sin(k)))), const))
+
+    def _jet_tables(self):
+        """(cosine table, sine table, both side by side, the constant rows) of the jet's series and their derivatives."""
+        if not hasattr(self, "_jet_cs"):
+            fs = [g for side in ("left", "right") for f in self.series[side] for g in (f, f.derivative())]
+            C, S = np.vstack([f.c for f in fs]), np.vstack([f.s for f in fs])
+            self._jet_cs = (C, S, np.hstack([C, S]), np.array([self.theta0["left"], self.theta0["right"], self.r3]))
+        return self._jet_cs
 
     def exact_stretch(self, alpha, theta, side, x0, s0=0.0, iters=30):
         """The forward simulator's string-length residual at (alpha, theta):
