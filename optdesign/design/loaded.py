@@ -12,7 +12,7 @@ own variables (loads/loaded_term.py); only these are reported."""
 import numpy as np
 
 from ..loads.model import string_wing_modes
-from ..loads.params import operating_points
+from ..loads.params import load_model, operating_points
 from ..loads.rollers import CircleRoller
 from ..loads.run import solve_loads
 from ..model import Design
@@ -55,10 +55,11 @@ def judged_points(problem: Problem, design: Design) -> tuple:
     return hit[1]
 
 
-def roller_points(problem: Problem, roller) -> tuple:
-    """judged_points' figures for any roller (loads.rollers: a circle or a cam), not cached."""
+def roller_points(problem: Problem, roller, points=None) -> tuple:
+    """judged_points' figures for any roller (loads.rollers: a circle or a cam) at ``points``
+    ((name, LoadModel) pairs, default every operating point); each solve is the loads stage's, kept there."""
     return tuple(_point(name, solve_loads(problem, roller, m, f"loaded at {name}"))
-                 for name, m in operating_points(problem))
+                 for name, m in (operating_points(problem) if points is None else points))
 
 
 def loaded_record(problem: Problem, design: Design, roller=None) -> list:
@@ -122,6 +123,14 @@ def stroke_against_frequency(problem: Problem, designs: dict) -> dict:
 CAM_ROUNDS = 3  # re-targets of the cam's kinematic stroke (the loaded one is its kinematic one plus a near-constant part)
 
 
+def probe_point(problem: Problem) -> tuple:
+    """The (name, LoadModel) a cam's re-target reads first: the file's operating point
+    (loads.operating) when it is one of the points, else the first point."""
+    points = operating_points(problem)
+    own = load_model(problem)
+    return next((pt for pt in points if pt[1] == own), points[0])
+
+
 def band_miss(problem: Problem, record: list) -> tuple:
     """(the worst point of a loaded record, by how much [deg] its loaded stroke
     misses the stroke band; <= 0 inside it)."""
@@ -135,9 +144,15 @@ def cam_in_band(problem: Problem, design: Design, spec, waveform_tolerance=None)
     """The cam stage's transcription under stroke.judged: loaded
     (cam.run.transcribe), its loaded stroke judged at every point with the
     cam roller (the loads stage, solve_ivp), and its kinematic stroke target moved
-    by what centres the loaded strokes in the band, up to CAM_ROUNDS times.
-    The outcome's ``loaded`` holds the last judgement; SolveFailed names the
-    point when the band is still missed."""
+    by what centres the loaded strokes in the band, up to CAM_ROUNDS times. A
+    round first judges one point (probe_point): if it misses the band's centre
+    by more than a tenth of the band (after the offset of the points' centre
+    from it, once a round has judged them), the target moves by that miss
+    without the other points (their strokes lie within a fraction of a degree
+    of it); otherwise every point is judged and the target moves by their
+    centre's miss.
+    The outcome's ``loaded`` holds the last round's judgement at every point;
+    SolveFailed names the point when the band is still missed."""
     from dataclasses import replace
 
     from ..cam.run import transcribe
@@ -146,13 +161,21 @@ def cam_in_band(problem: Problem, design: Design, spec, waveform_tolerance=None)
 
     st = problem.stroke
     lo, hi = st.target_deg - (st.tolerance_deg or 0.0), st.target_deg + (st.tolerance_deg or np.inf)
+    near = 0.1 * (hi - lo)
+    probe, bias = probe_point(problem), 0.0  # bias: the points' centre less the probe's stroke, when judged
     o = transcribe(problem, design, spec, waveform_tolerance)
     for round_ in range(CAM_ROUNDS + 1):
-        pts = roller_points(problem, CamRoller(o.solution.profile, o.design, o.transcription.L))
-        s = [p["stroke"] for p in pts]
-        centre = 0.5 * (max(s) + min(s))
-        if round_ == CAM_ROUNDS or abs(centre - st.target_deg) <= 0.1 * (hi - lo):
-            break
+        roller = CamRoller(o.solution.profile, o.design, o.transcription.L)
+        last = round_ == CAM_ROUNDS
+        at_probe = roller_points(problem, roller, [probe])[0]["stroke"]
+        centre = at_probe + bias
+        if last or abs(centre - st.target_deg) <= near:
+            pts = roller_points(problem, roller)  # the probe's solve is kept: four more here
+            s = [p["stroke"] for p in pts]
+            centre = 0.5 * (max(s) + min(s))
+            bias = centre - at_probe
+            if last or abs(centre - st.target_deg) <= near:
+                break
         o = transcribe(problem, design, replace(spec, stroke=o.transcription.stroke_left
                                              + np.radians(st.target_deg - centre)))
     o.loaded = record_of(pts)  # the last round's judgement is of this cam
