@@ -74,6 +74,24 @@ def warm_start(roller, m: LoadModel, alpha) -> np.ndarray:
     return np.vstack(rows)
 
 
+JETS_KEPT = 96  # a roller's jets on a grid (23 x N numbers) and its numeric jet function, kept per process
+_KEPT: dict = {}
+
+
+def kept(roller, what, make):
+    """``make()`` for this roller, made once per process for a roller with numbers
+    (Roller.key: a sweep's 24 points and a design's five share one roller's jets)."""
+    numbers = roller.key() if hasattr(roller, "key") else None
+    if numbers is None:
+        return make()
+    key = (numbers, what)
+    if key not in _KEPT:
+        while len(_KEPT) >= JETS_KEPT:
+            _KEPT.pop(next(iter(_KEPT)))  # the oldest
+        _KEPT[key] = make()
+    return _KEPT[key]
+
+
 @dataclass
 class PeriodicState(Header):
     """The collocation's periodic state, under its solve's header."""
@@ -140,8 +158,8 @@ def collocation(roller, m: LoadModel, nodes: int = 360, x0=None) -> PeriodicStat
     X0 = warm_start(roller, m, alpha) if x0 is None else np.asarray(x0, float)
     n = X0.shape[0]
     sc = np.array([max(float(np.max(np.abs(X0[i]))), 1e-3) for i in range(n)])
-    jk = np.asarray(jets(roller, alpha))
-    jm = np.asarray(jets(roller, alpha + np.pi / N))
+    jk = kept(roller, ("nodes", N), lambda: np.asarray(jets(roller, alpha)))
+    jm = kept(roller, ("midpoints", N), lambda: np.asarray(jets(roller, alpha + np.pi / N)))
     Pv = np.asarray(as_vector(m), float)
     lbx = np.full((n, N), -np.inf)
     if m.drive == "voltage":
@@ -228,7 +246,7 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     from scipy.integrate import solve_ivp  # heavy (1-2 s): imported where used, so the CLI starts fast
     n = len(x0)
     f = node_function(m)
-    jetf = numeric_jet(roller)
+    jetf = kept(roller, "numeric jet", lambda: numeric_jet(roller))
     split = [OUTPUTS.index(f"loss_{name}") for name in LOSSES] + [OUTPUTS.index("gear_loss")]
     y = ca.SX.sym("y", n + 3 + len(split))
     a = ca.SX.sym("a")

@@ -78,3 +78,30 @@ def test_rollers_are_keyed_by_their_numbers():
     assert cam.key() != CamRoller(FourierSupport.circle(1.2, 6, dx=1e-4), TABLE2, 34.7).key()
     assert cam.key() != CamRoller(FourierSupport.circle(1.2, 6), TABLE2, 34.8).key()
     assert cam.key() != circle.key()
+
+
+def test_a_rollers_jets_are_made_once_and_are_its_own(monkeypatch):
+    """periodic.kept: one roller's jets on a grid are made once; another design's are its own
+    (the collocation's jets of a kept entry equal a fresh jets() of that roller)."""
+    from optdesign.loads import periodic
+    from optdesign.loads.model import jets
+    from optdesign.model.kinematics import crank_grid
+
+    monkeypatch.setattr(periodic, "_KEPT", {})
+    made = []
+
+    def make(roller):
+        made.append(roller.key())
+        return np.asarray(jets(roller, crank_grid(40)))
+
+    a, b = CircleRoller(TABLE2), CircleRoller(TABLE2.with_(r1=1.1))
+    first = periodic.kept(a, ("nodes", 40), lambda: make(a))
+    assert periodic.kept(CircleRoller(TABLE2), ("nodes", 40), lambda: make(a)) is first
+    other = periodic.kept(b, ("nodes", 40), lambda: make(b))
+    assert made == [a.key(), b.key()]
+    assert np.array_equal(first, np.asarray(jets(a, crank_grid(40))))
+    assert np.array_equal(other, np.asarray(jets(b, crank_grid(40)))) and not np.allclose(first, other)
+    symbols = CircleRoller(TABLE2, p=list(TABLE2.as_dict().values()))
+    periodic.kept(symbols, ("nodes", 40), lambda: made.append("each time"))
+    periodic.kept(symbols, ("nodes", 40), lambda: made.append("each time"))
+    assert made[2:] == ["each time", "each time"]
