@@ -102,24 +102,51 @@ def loaded_sensitivity(problem: Problem, design: Design, point: int = 0) -> dict
 
 
 FLIGHT_SWEEP_HZ = tuple(float(f) for f in np.arange(2.0, 25.5, 1.0))  # the report's page: 2-25 Hz
+FLIGHT_BEND_DEG = 0.5  # a coarse point the line through its neighbours misses by more: the gaps between filled
 
 
 def stroke_against_frequency(problem: Problem, designs: dict) -> dict:
     """The report's page: the judged loaded stroke of each named design over
-    FLIGHT_SWEEP_HZ at the file's loads model (loads.run.sweep_frequency: the
-    loads stage's own solves, each judged; a point whose judge disagrees is
-    kept and marked), with its kinematic stroke and one-loop mode."""
+    FLIGHT_SWEEP_HZ at the file's loads model (flight_sweep: the loads stage's
+    own solves, each judged; a point whose judge disagrees is kept and marked),
+    with its kinematic stroke and one-loop mode."""
     from ..loads.rollers import CircleRoller
-    from ..loads.run import sweep_frequency
 
     out = {}
     for label, design in designs.items():
-        rs = sweep_frequency(problem, CircleRoller(design), FLIGHT_SWEEP_HZ, label)
+        rs = flight_sweep(problem, CircleRoller(design), label)
         s = [r.summary() for r in rs]
         out[label] = {"frequency_hz": [x["frequency_hz"] for x in s], "stroke_loaded_deg": [x["stroke_loaded_deg"] for x in s],
                       "judged_ok": [r.judged_ok for r in rs], "stroke_kinematic_deg": s[0]["stroke_kinematic_deg"],
                       "mode_hz": s[0]["mode_frequency_hz"]}
     return out
+
+
+def flight_sweep(problem: Problem, roller, label: str, grid=FLIGHT_SWEEP_HZ) -> list:
+    """The sweep's points, in frequency order: every other frequency of ``grid``
+    (and its last) first; then, between two of them, the grid's frequencies
+    wherever the stroke bends (the line through a point's two neighbours misses
+    it by more than FLIGHT_BEND_DEG: a step near a resonance) or the judge's
+    verdict changes. Where the stroke is straight to that, the skipped points
+    would lie on the drawn line, so the page's curve is the full grid's."""
+    from ..loads.run import sweep_frequency, sweep_point
+
+    grid = sorted(float(f) for f in grid)
+    coarse = sorted(set(grid[::2]) | {grid[-1]})
+    done = dict(zip(coarse, sweep_frequency(problem, roller, coarse, label)))
+    stroke = {f: float(np.degrees(np.ptp(r.judged.x[0]))) for f, r in done.items()}
+    fill = set()
+    for a, b, c in zip(coarse, coarse[1:], coarse[2:]):
+        line = stroke[a] + (stroke[c] - stroke[a]) * (b - a) / (c - a)
+        if abs(stroke[b] - line) > FLIGHT_BEND_DEG:
+            fill |= {f for f in grid if a < f < c}
+    for a, b in zip(coarse, coarse[1:]):
+        if done[a].judged_ok != done[b].judged_ok:
+            fill |= {f for f in grid if a < f < b}
+    for f in sorted(fill - done.keys()):
+        near = max((g for g in done if g < f), default=min(done))  # the solved point below, warm-starting it
+        done[f] = sweep_point(problem, roller, f, label, done[near])
+    return [done[f] for f in sorted(done)]
 
 
 CAM_ROUNDS = 3  # re-targets of the cam's kinematic stroke (the loaded one is its kinematic one plus a near-constant part)

@@ -353,16 +353,21 @@ def sweep_frequency(problem: Problem, rol, freqs, which="baseline") -> list[Load
     """One periodic solution per frequency, each warm-started from the last.
     Every point is kept: one whose judge still disagrees after refinement has
     ``judged_ok`` false (the writer marks it; the command then exits 3)."""
-    out, x0, prev = [], None, None
+    out, last = [], None
     for f in options.progress(list(freqs), f"{problem.name}: loads"):
-        m = load_model(problem, "frequency", float(f))
-        if x0 is not None:
-            x0 = x0.copy()
-            x0[1] *= f / prev
-        r = solve_loads(problem, rol, m, which, x0=x0, enforce=False)
-        x0, prev = r.periodic.x, f
-        out.append(r)
+        last = sweep_point(problem, rol, float(f), which, last)
+        out.append(last)
     return out
+
+
+def sweep_point(problem: Problem, rol, f: float, which="baseline", near: LoadsResult | None = None) -> LoadsResult:
+    """One sweep point at f [Hz], kept whatever its judge says (enforce=False), warm-started
+    from ``near`` (a solved point of the same roller: its states, the speeds scaled by the frequency)."""
+    x0 = None
+    if near is not None:
+        x0 = near.periodic.x.copy()
+        x0[1] *= f / near.model.frequency
+    return solve_loads(problem, rol, load_model(problem, "frequency", f), which, x0=x0, enforce=False)
 
 
 def unjudged(results: list[LoadsResult]) -> str:
