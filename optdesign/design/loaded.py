@@ -12,7 +12,7 @@ own variables (loads/loaded_term.py); only these are reported."""
 import numpy as np
 
 from ..loads.model import string_wing_modes
-from ..loads.params import operating_points
+from ..loads.params import load_model, operating_points
 from ..loads.rollers import CircleRoller
 from ..loads.run import solve_loads
 from ..model import Design
@@ -55,10 +55,11 @@ def judged_points(problem: Problem, design: Design) -> tuple:
     return hit[1]
 
 
-def roller_points(problem: Problem, roller) -> tuple:
-    """judged_points' figures for any roller (loads.rollers: a circle or a cam), not cached."""
+def roller_points(problem: Problem, roller, points=None) -> tuple:
+    """judged_points' figures for any roller (loads.rollers: a circle or a cam) at ``points``
+    ((name, LoadModel) pairs, default every operating point); each solve is the loads stage's, kept there."""
     return tuple(_point(name, solve_loads(problem, roller, m, f"loaded at {name}"))
-                 for name, m in operating_points(problem))
+                 for name, m in (operating_points(problem) if points is None else points))
 
 
 def loaded_record(problem: Problem, design: Design, roller=None) -> list:
@@ -85,33 +86,35 @@ def loaded_sensitivity(problem: Problem, design: Design, point: int = 0) -> dict
     """d(loaded stroke) / d(ln x) [deg] at operating point ``point`` for the
     string stiffness, the wing's inertia, its drag coefficient (C_air is
     proportional to it) and the pretension: central differences of
-    +-SENSITIVITY_STEP, each stroke the loads stage's own, judged by solve_ivp."""
+    +-SENSITIVITY_STEP, each stroke the loads stage's own, judged by solve_ivp,
+    its collocation warm-started from the point's own periodic state."""
     name, m = operating_points(problem)[point]
     roller, h = CircleRoller(design), SENSITIVITY_STEP
+    x0 = solve_loads(problem, roller, m, f"loaded at {name}").periodic.x  # the record's solve, kept
     out = {"point": name, "unit": "deg per unit relative change (d stroke / d ln x)", "relative_step": h,
            "judge": "solve_ivp"}
     for key, field in SENSITIVE:
         v = getattr(m, field)
-        s = [DEG * float(np.ptp(solve_loads(problem, roller, m.with_(**{field: v * (1 + e)})).judged.x[0]))
+        s = [DEG * float(np.ptp(solve_loads(problem, roller, m.with_(**{field: v * (1 + e)}), x0=x0).judged.x[0]))
              for e in (h, -h)]
         out[key] = (s[0] - s[1]) / (2 * h)
     return out
 
 
 FLIGHT_SWEEP_HZ = tuple(float(f) for f in np.arange(2.0, 25.5, 1.0))  # the report's page: 2-25 Hz
+FLIGHT_BEND_DEG = 0.5  # a coarse point the line through its neighbours misses by more: the gaps between filled
 
 
 def stroke_against_frequency(problem: Problem, designs: dict) -> dict:
     """The report's page: the judged loaded stroke of each named design over
-    FLIGHT_SWEEP_HZ at the file's loads model (loads.run.sweep_frequency: the
-    loads stage's own solves, each judged; a point whose judge disagrees is
-    kept and marked), with its kinematic stroke and one-loop mode."""
+    FLIGHT_SWEEP_HZ at the file's loads model (flight_sweep: the loads stage's
+    own solves, each judged; a point whose judge disagrees is kept and marked),
+    with its kinematic stroke and one-loop mode."""
     from ..loads.rollers import CircleRoller
-    from ..loads.run import sweep_frequency
 
     out = {}
     for label, design in designs.items():
-        rs = sweep_frequency(problem, CircleRoller(design), FLIGHT_SWEEP_HZ, label)
+        rs = flight_sweep(problem, CircleRoller(design), label)
         s = [r.summary() for r in rs]
         out[label] = {"frequency_hz": [x["frequency_hz"] for x in s], "stroke_loaded_deg": [x["stroke_loaded_deg"] for x in s],
                       "judged_ok": [r.judged_ok for r in rs], "stroke_kinematic_deg": s[0]["stroke_kinematic_deg"],
@@ -119,7 +122,42 @@ def stroke_against_frequency(problem: Problem, designs: dict) -> dict:
     return out
 
 
+def flight_sweep(problem: Problem, roller, label: str, grid=FLIGHT_SWEEP_HZ) -> list:
+    """The sweep's points, in frequency order: every other frequency of ``grid``
+    (and its last) first; then, between two of them, the grid's frequencies
+    wherever the stroke bends (the line through a point's two neighbours misses
+    it by more than FLIGHT_BEND_DEG: a step near a resonance) or the judge's
+    verdict changes. Where the stroke is straight to that, the skipped points
+    would lie on the drawn line, so the page's curve is the full grid's."""
+    from ..loads.run import sweep_frequency, sweep_point
+
+    grid = sorted(float(f) for f in grid)
+    coarse = sorted(set(grid[::2]) | {grid[-1]})
+    done = dict(zip(coarse, sweep_frequency(problem, roller, coarse, label)))
+    stroke = {f: float(np.degrees(np.ptp(r.judged.x[0]))) for f, r in done.items()}
+    fill = set()
+    for a, b, c in zip(coarse, coarse[1:], coarse[2:]):
+        line = stroke[a] + (stroke[c] - stroke[a]) * (b - a) / (c - a)
+        if abs(stroke[b] - line) > FLIGHT_BEND_DEG:
+            fill |= {f for f in grid if a < f < c}
+    for a, b in zip(coarse, coarse[1:]):
+        if done[a].judged_ok != done[b].judged_ok:
+            fill |= {f for f in grid if a < f < b}
+    for f in sorted(fill - done.keys()):
+        near = max((g for g in done if g < f), default=min(done))  # the solved point below, warm-starting it
+        done[f] = sweep_point(problem, roller, f, label, done[near])
+    return [done[f] for f in sorted(done)]
+
+
 CAM_ROUNDS = 3  # re-targets of the cam's kinematic stroke (the loaded one is its kinematic one plus a near-constant part)
+
+
+def probe_point(problem: Problem) -> tuple:
+    """The (name, LoadModel) a cam's re-target reads first: the file's operating point
+    (loads.operating) when it is one of the points, else the first point."""
+    points = operating_points(problem)
+    own = load_model(problem)
+    return next((pt for pt in points if pt[1] == own), points[0])
 
 
 def band_miss(problem: Problem, record: list) -> tuple:
@@ -135,9 +173,15 @@ def cam_in_band(problem: Problem, design: Design, spec, waveform_tolerance=None)
     """The cam stage's transcription under stroke.judged: loaded
     (cam.run.transcribe), its loaded stroke judged at every point with the
     cam roller (the loads stage, solve_ivp), and its kinematic stroke target moved
-    by what centres the loaded strokes in the band, up to CAM_ROUNDS times.
-    The outcome's ``loaded`` holds the last judgement; SolveFailed names the
-    point when the band is still missed."""
+    by what centres the loaded strokes in the band, up to CAM_ROUNDS times. A
+    round first judges one point (probe_point): if it misses the band's centre
+    by more than a tenth of the band (after the offset of the points' centre
+    from it, once a round has judged them), the target moves by that miss
+    without the other points (their strokes lie within a fraction of a degree
+    of it); otherwise every point is judged and the target moves by their
+    centre's miss.
+    The outcome's ``loaded`` holds the last round's judgement at every point;
+    SolveFailed names the point when the band is still missed."""
     from dataclasses import replace
 
     from ..cam.run import transcribe
@@ -146,13 +190,21 @@ def cam_in_band(problem: Problem, design: Design, spec, waveform_tolerance=None)
 
     st = problem.stroke
     lo, hi = st.target_deg - (st.tolerance_deg or 0.0), st.target_deg + (st.tolerance_deg or np.inf)
+    near = 0.1 * (hi - lo)
+    probe, bias = probe_point(problem), 0.0  # bias: the points' centre less the probe's stroke, when judged
     o = transcribe(problem, design, spec, waveform_tolerance)
     for round_ in range(CAM_ROUNDS + 1):
-        pts = roller_points(problem, CamRoller(o.solution.profile, o.design, o.transcription.L))
-        s = [p["stroke"] for p in pts]
-        centre = 0.5 * (max(s) + min(s))
-        if round_ == CAM_ROUNDS or abs(centre - st.target_deg) <= 0.1 * (hi - lo):
-            break
+        roller = CamRoller(o.solution.profile, o.design, o.transcription.L)
+        last = round_ == CAM_ROUNDS
+        at_probe = roller_points(problem, roller, [probe])[0]["stroke"]
+        centre = at_probe + bias
+        if last or abs(centre - st.target_deg) <= near:
+            pts = roller_points(problem, roller)  # the probe's solve is kept: four more here
+            s = [p["stroke"] for p in pts]
+            centre = 0.5 * (max(s) + min(s))
+            bias = centre - at_probe
+            if last or abs(centre - st.target_deg) <= near:
+                break
         o = transcribe(problem, design, replace(spec, stroke=o.transcription.stroke_left
                                              + np.radians(st.target_deg - centre)))
     o.loaded = record_of(pts)  # the last round's judgement is of this cam

@@ -23,6 +23,7 @@ from .periodic import (
     PeriodicState,
     integrate,
     judge,
+    judge_turns,
     kinematic_beta,
     quasi_static,
     relaxation_turns,
@@ -32,7 +33,7 @@ from .periodic import (
 from .rollers import CamRoller, CircleRoller
 
 ROLLERS = ("circle", "cam")
-JUDGE_TURNS = 3
+JUDGE_TURNS = 3  # at most (periodic.judge_turns: 2 where the wing relaxes within a seventh of a turn)
 JUDGE_BETA_DEG = 0.1  # largest |beta_ivp - beta_nlp| [deg]
 JUDGE_TENSION = 0.01  # largest |T_ivp - T_nlp| / peak T_nlp
 ATTRACTING = 0.02  # the wing's relaxation time 2 I_w / (c a^2) below this part of a turn: start from the ODE
@@ -277,6 +278,18 @@ def attracted_start(roller, m: LoadModel, nodes: int):
     return res.y[: start.size]
 
 
+SOLVED_KEPT = 256  # judged solves kept per process (one is ~0.1-0.5 MB)
+_SOLVED: dict = {}  # _solved_key -> (PeriodicState, LoadsJudgement)
+
+
+def _solved_key(roller, model: LoadModel, nodes: int):
+    """(roller's numbers, load model, starting nodes, the stage's functions), or None when the
+    roller has no numbers; a test's stand-in judge, collocation or verdict keys entries of its own."""
+    key = getattr(roller, "key", None)
+    numbers = key() if key is not None and model is not None else None
+    return None if numbers is None else (numbers, model, nodes, judge, robust_collocation, judge_turns, judge_failure)
+
+
 def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", nodes=None, x0=None,
                 enforce=True) -> LoadsResult:
     """Collocation, then its judge; a failed solve is SolveFailed. Where the judge
@@ -285,9 +298,27 @@ def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", no
     up to JUDGE_REFINE times (each within limits.LOADS_NODES), warm-started from
     the coarser solution; a judge that still disagrees is SolveFailed, or, with
     ``enforce=False`` (a sweep that reports every point), the result with
-    ``judged_ok`` false."""
+    ``judged_ok`` false. Each (roller, load model, nodes) is solved and judged
+    once per process: the cam, loads, design and co-design stages ask for the
+    same points (a warm start ``x0`` only speeds a solve that is not kept yet)."""
     nodes = nodes or problem.loads.operating.nodes
     limits.LOADS_NODES.check(nodes, "loads.operating.nodes")
+    key = _solved_key(roller, model, nodes)
+    solved = None if key is None else _SOLVED.get(key)
+    if solved is None:
+        solved = _solve(problem, roller, model, nodes, x0)
+        if key is not None:
+            while len(_SOLVED) >= SOLVED_KEPT:
+                _SOLVED.pop(next(iter(_SOLVED)))  # the oldest
+            _SOLVED[key] = solved
+    p, j = solved
+    if enforce:
+        check_judge(problem, j, p.alpha.size)
+    return LoadsResult(problem, which, roller, model, p, j)
+
+
+def _solve(problem: Problem, roller, model: LoadModel, nodes: int, x0=None) -> tuple:
+    """solve_loads' (PeriodicState, LoadsJudgement), its judge not yet enforced."""
     check_stall(problem, roller, model)
     if x0 is None:
         x0 = attracted_start(roller, model, nodes)
@@ -300,15 +331,13 @@ def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", no
             check_stall(problem, roller, model, failed=True)
             raise SolveFailed(f"{problem.name}: the periodic loads NLP did not converge (IPOPT {finer.exit_status})")
         try:
-            p, j = finer, judge(roller, model, finer, JUDGE_TURNS)
+            p, j = finer, judge(roller, model, finer, judge_turns(roller, model, JUDGE_TURNS))
         except RuntimeError as exc:
             raise SolveFailed(f"{problem.name}: the judge's integration failed: {exc}") from None
         if not judge_failure(j) or level == JUDGE_REFINE or 2 * nodes > limits.LOADS_NODES.upper:
             break
         x0, nodes = p.x, 2 * nodes
-    if enforce:
-        check_judge(problem, j, p.alpha.size)
-    return LoadsResult(problem, which, roller, model, p, j)
+    return p, j
 
 
 def loads(problem: Problem, roller, which="baseline", frequency=None, voltage=None) -> LoadsResult:
@@ -324,16 +353,21 @@ def sweep_frequency(problem: Problem, rol, freqs, which="baseline") -> list[Load
     """One periodic solution per frequency, each warm-started from the last.
     Every point is kept: one whose judge still disagrees after refinement has
     ``judged_ok`` false (the writer marks it; the command then exits 3)."""
-    out, x0, prev = [], None, None
+    out, last = [], None
     for f in options.progress(list(freqs), f"{problem.name}: loads"):
-        m = load_model(problem, "frequency", float(f))
-        if x0 is not None:
-            x0 = x0.copy()
-            x0[1] *= f / prev
-        r = solve_loads(problem, rol, m, which, x0=x0, enforce=False)
-        x0, prev = r.periodic.x, f
-        out.append(r)
+        last = sweep_point(problem, rol, float(f), which, last)
+        out.append(last)
     return out
+
+
+def sweep_point(problem: Problem, rol, f: float, which="baseline", near: LoadsResult | None = None) -> LoadsResult:
+    """One sweep point at f [Hz], kept whatever its judge says (enforce=False), warm-started
+    from ``near`` (a solved point of the same roller: its states, the speeds scaled by the frequency)."""
+    x0 = None
+    if near is not None:
+        x0 = near.periodic.x.copy()
+        x0[1] *= f / near.model.frequency
+    return solve_loads(problem, rol, load_model(problem, "frequency", f), which, x0=x0, enforce=False)
 
 
 def unjudged(results: list[LoadsResult]) -> str:
