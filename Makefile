@@ -27,10 +27,10 @@ lock:
 	$(BIN)/pip-compile --quiet --strip-extras --no-emit-index-url --no-emit-find-links --extra test \
 		$(UPGRADE) --output-file requirements.lock pyproject.toml
 
-# One worker per problem, up to twice the cores: with three problems on two
-# cores the default (min(cores, problems)) leaves a core idle while the last
-# problem runs alone (2 min 27 s against 2 min 00 s here; the same bytes).
-JOBS ?= $(shell $(BIN)/python -c "import glob, os; print(max(1, min(len(glob.glob('problems/*.yaml')), 2 * (os.cpu_count() or 1))))")
+# One worker per core: run-all starts the longest problem first (pipeline/runall.py
+# longest_first), so it has a core of its own while the others share the rest. With
+# twice the cores, ye2023-flight shared a core for its first minute and then ran alone.
+JOBS ?= $(shell $(BIN)/python -c "import glob, os; print(max(1, min(len(glob.glob('problems/*.yaml')), os.cpu_count() or 1)))")
 
 optimize: $(STAMP)
 	$(BIN)/optdesign run-all problems --results results -j $(JOBS)

@@ -221,6 +221,28 @@ def _one_folder_each(files, results_root) -> None:
         seen[name] = path
 
 
+def expected_work(path) -> float:
+    """A problem's rough relative cost, for the pool's order: each discrete choice
+    is a search of its own, and a loaded stroke judges each search and cam by the
+    loads stage at every point (about ten times the kinematic work, ye2023-flight
+    against ye2023). A file that does not load costs nothing (its turn reports it)."""
+    from ..design.choices import choices_of, has_choices
+
+    try:
+        problem = load_problem(path)
+    except (UserError, GeometryError):
+        return 0.0
+    searches = len(choices_of(problem)) if has_choices(problem) else 1
+    points = max(1, len(problem.loads.points or ())) if problem.stroke.judged == "loaded" else 0
+    return (1 + searches) * (1 + 2 * points)
+
+
+def longest_first(files) -> list:
+    """``files`` by expected_work, largest first (ties in file order): the pool starts
+    the long problem at once instead of leaving it to run alone at the end."""
+    return sorted(files, key=lambda p: -expected_work(p))
+
+
 def _pool_run(files, results_root, steps, jobs, echo) -> list:
     names = [s.name for s in steps]
     context = multiprocessing.get_context("forkserver" if "forkserver" in multiprocessing.get_all_start_methods()
@@ -228,7 +250,9 @@ def _pool_run(files, results_root, steps, jobs, echo) -> list:
     if context.get_start_method() == "forkserver":  # the workers' imports once, in the server: 1.8 CPU-s each
         context.set_forkserver_preload([__name__, *STEP_IMPORTS])
     pool = ProcessPoolExecutor(min(jobs, len(files)), mp_context=context, initializer=_worker_start)
-    futures = [pool.submit(_worker_task, str(p), str(results_root), names, options.current()) for p in files]
+    submitted = {p: pool.submit(_worker_task, str(p), str(results_root), names, options.current())
+                 for p in longest_first(files)}
+    futures = [submitted[p] for p in files]  # read (and printed) in file order
     outcomes = []
     try:
         for path, future in zip(files, futures, strict=True):

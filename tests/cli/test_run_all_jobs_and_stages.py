@@ -144,3 +144,38 @@ def test_run_all_skips_hidden_files_and_a_name_too_long_stops_only_its_problem(t
     err = capsys.readouterr().err
     assert ran == ["b"], ran
     assert "a.yaml: name: String should have at most 200 characters" in err and err.count("\n") == 1, err
+
+
+def test_the_pool_starts_the_longest_problem_first_and_prints_in_file_order(tmp_path, monkeypatch):
+    """LPT order: the loaded, catalogue-choosing ye2023-flight is submitted first (left last, it ran alone
+    on one core for minutes while the other idled); a file that does not load costs nothing."""
+    (tmp_path / "bad.yaml").write_text("name: [unclosed\n")
+    files = sorted(PROBLEMS.glob("*.yaml")) + [tmp_path / "bad.yaml"]
+    order = run_all_module.longest_first(files)
+    assert order[0].name == "ye2023-flight.yaml" and order[-1].name == "bad.yaml"
+    assert run_all_module.expected_work(PROBLEMS / "ye2023-flight.yaml") > 10 * run_all_module.expected_work(
+        PROBLEMS / "ye2023.yaml")
+    assert [p.name for p in order[1:-1]] == sorted(p.name for p in order[1:-1])  # ties keep file order
+
+    submitted = []
+
+    class Pool:
+        def __init__(self, *a, **k):
+            pass
+
+        def submit(self, fn, path, *a):
+            submitted.append(path)
+
+            class Done:
+                def result(self):
+                    return [path], None, []
+            return Done()
+
+        def shutdown(self, **k):
+            pass
+
+    monkeypatch.setattr(run_all_module, "ProcessPoolExecutor", Pool)
+    printed = []
+    run_all_module._pool_run(files[:4], tmp_path, STEPS, 2, printed.append)
+    assert submitted[0].endswith("ye2023-flight.yaml")
+    assert printed == [str(p) for p in files[:4]]
