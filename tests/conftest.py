@@ -30,10 +30,11 @@ TEST_TRADEOFF = [0.8, 0.99]
 FAST_CAM = {"cam.nodes": 72, "cam.harmonics": 3, "cam.march_steps": 90}
 
 
-# The session's expensive results: under pytest-xdist (make test, make quick:
-# -n 2 --dist loadgroup) every test that reads them runs on one worker, so
-# they are computed once, not once per worker.
-SHARED = {"ye_fast", "run_all_folder", "record"}
+# The session's expensive results, by the xdist group of their readers: under
+# pytest-xdist (make test, make quick: -n 2 --dist loadgroup) every test that
+# reads one runs on one worker, so each is computed once, not once per worker.
+SHARED = {"ye_fast": "ye-fast", "run_all_folder": "ye-fast", "record": "ye-fast",
+          "flight_choices": "flight-choices", "shipped_study": "shipped-studies"}
 
 
 def pytest_configure(config):
@@ -43,13 +44,18 @@ def pytest_configure(config):
 def pytest_collection_modifyitems(items):
     """The readers of SHARED go to one worker; so do the tests of a module
     with a module-scoped fixture (a cam synthesis, a robust search), which
-    each worker would otherwise compute again."""
+    each worker would otherwise compute again. The groups and the slow
+    tests run first: xdist hands out the groups (largest first), then single
+    tests in this order, so the two workers end on quick tests, together (a
+    group keeps its file order: its module fixture is made once)."""
     for item in items:
         defs = getattr(getattr(item, "_fixtureinfo", None), "name2fixturedefs", {})  # pytest's, not public API
-        if SHARED & set(item.fixturenames):
-            item.add_marker(pytest.mark.xdist_group("ye-fast"))
+        shared = sorted({SHARED[f] for f in item.fixturenames if f in SHARED})
+        if shared:
+            item.add_marker(pytest.mark.xdist_group(shared[0]))
         elif any(d[-1].scope == "module" for d in defs.values()):
             item.add_marker(pytest.mark.xdist_group(item.module.__name__))
+    items.sort(key=lambda item: not (item.get_closest_marker("slow") or item.get_closest_marker("xdist_group")))
 
 
 def problem_file(folder, name="ye-fast", base="ye2023.yaml", **changes) -> Path:
@@ -125,6 +131,34 @@ def run_all_folder(tmp_path_factory, ye_fast):
                                     stages="optimize,cam,loads")  # the co-design: tests/cli/test_codesign_*.py
     assert [exc for _, exc in outcomes] == [None]
     return folder, tmp / "results" / "ye-fast", searched
+
+
+@pytest.fixture(scope="session")
+def flight_choices():
+    """(problem, Choices): ye2023-flight, the shipped prototype, and its ranked catalogue
+    search (design.optimize.choose: one design search per bearing), what its optimize ships."""
+    from optdesign.design.optimize import choose
+    from optdesign.problem import load_problem
+
+    problem = load_problem(PROBLEMS / "ye2023-flight.yaml")
+    return problem, choose(problem)
+
+
+@pytest.fixture(scope="session")
+def shipped_study():
+    """name -> the session's od.Study of problems/NAME.yaml, made on first use: each result a
+    shipped problem's tests share (its baseline cam, its loads) is computed once."""
+    from optdesign.pipeline import Study
+    from optdesign.problem import load_problem
+
+    studies = {}
+
+    def study(name: str) -> Study:
+        if name not in studies:
+            studies[name] = Study(load_problem(PROBLEMS / f"{name}.yaml"))
+        return studies[name]
+
+    return study
 
 
 def tree(folder) -> dict:

@@ -4,13 +4,12 @@ pitch curve beside it; the certificate and the smallest radius judge the part.""
 
 import csv
 import json
-import subprocess
-import sys
 
 import ezdxf
 import numpy as np
 import pytest
 
+from optdesign.cli import main
 from optdesign.geometry.support import FourierSupport
 from optdesign.output import OutputDir
 from optdesign.report.cam_report import certify_part, part_and_pitch, write_profile
@@ -66,9 +65,7 @@ def exported(tmp_path_factory):  # a real cam: slow tier (the quick tests above 
     tmp = tmp_path_factory.mktemp("part")
     f = problem_file(tmp, "ye2023", **FAST_CAM, **{"string.diameter": T})
     out = tmp / "cam"
-    run = subprocess.run([sys.executable, "-m", "optdesign", "cam", str(f), "--design", "baseline", "-o", str(out)],
-                         capture_output=True, text=True)
-    assert run.returncode == 0, run.stderr
+    assert main(["cam", str(f), "--design", "baseline", "-o", str(out)]) == 0  # in this process: no fresh imports
     return out
 
 

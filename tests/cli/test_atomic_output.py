@@ -120,6 +120,8 @@ def test_an_interrupted_run_all_never_mixes_a_new_design_with_an_old_cam(tmp_pat
     data["stroke"]["target_deg"] += 1.0  # a new optimum, so a new cam
     data["plots"] = [["r1", "r3"]]
     data["tolerances"]["tradeoff_yields"] = [0.9]  # one trade-off point: the units matter here, not the curve
+    data["tolerances"]["samples"] = 1000  # and few builds, one start: what is committed together is checked, not figures
+    data["solver"]["starts"] = 1
     (folder / "ye-fast.yaml").write_text(yaml.safe_dump(data))
     kill_at(["run-all", str(folder), "--results", str(results), *STAGES], "new-in-place")
     recover(results)

@@ -58,11 +58,12 @@ def test_cam_assembly_equals_per_build_simulation(assembly):
     # simulate_cam, and the peak is taken from its two theta arrays, not from its offset.
     pr = problem(r0=0.01, r1=0.01, d=0.01, L=0.02, cam_form=0.005, assembly=assembly)
     prof, design = FourierSupport(A, B), Design(**TABLE2)
-    y = cam_monte_carlo(pr, prof, design, 50)
+    n = 20  # builds, each judged alone (the first test's number: a wrong assembly misses every build)
+    y = cam_monte_carlo(pr, prof, design, n)
     S0 = simulate_cam(prof, design, 360).phase
-    err = np.radians(assembly.get("precision_deg", 0.0)) * np.random.default_rng([0, 29]).uniform(-1, 1, 50)
+    err = np.radians(assembly.get("precision_deg", 0.0)) * np.random.default_rng([0, 29]).uniform(-1, 1, n)
     worst = 0.0
-    for i in range(50):
+    for i in range(n):
         pl, dl, prr, dr = _builds(y, i)
         k = simulate_cam(pl, dl, 360, right_profile=prr, right_design=dr)
         S = k.theta_left + k.theta_right

@@ -164,9 +164,8 @@ def test_the_shipped_prototype_states_its_line_and_keeps_table_2s_pitch_radii():
 
 
 @pytest.mark.slow
-def test_the_shipped_catalogue_search_lists_each_entry_and_its_best_is_the_search_with_r3_fixed(tmp_path):
-    problem = load_problem(FLIGHT)
-    table = choose(problem)
+def test_the_shipped_catalogue_search_lists_each_entry_and_its_best_is_the_search_with_r3_fixed(tmp_path, flight_choices):
+    problem, table = flight_choices  # choose(ye2023-flight), shared with tests/design/test_loaded_search.py
     recs = choice_records(table)
     assert sorted(r["choice"] for r in recs) == ["681", "681X", "691"]
     for rec in recs:  # each its figure, or its binding constraint and the amount

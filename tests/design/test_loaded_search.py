@@ -13,9 +13,11 @@ from tests.conftest import PROBLEMS
 
 
 @pytest.mark.slow
-def test_the_optimum_holds_the_loaded_band_at_every_point():
-    problem = load_problem(PROBLEMS / "ye2023-flight.yaml")
-    r = search(problem)
+def test_the_optimum_holds_the_loaded_band_at_every_point(flight_choices):
+    """The optimum optimize ships: the best bearing's loaded design search (the session's
+    choose(ye2023-flight), which tests/design/test_choices.py checks is that search alone)."""
+    _, table = flight_choices
+    problem, r = table.best.problem, table.best.result
     assert r.success, r.message
     pts = judged_points(problem, r.design)
     assert len(pts) == 5

@@ -1,11 +1,9 @@
-"""Loads on the transcription cam of the article's Table 2 design."""
+"""Loads on the cam stage's transcription cam of the article's Table 2 design."""
 
 import numpy as np
 import pytest
 
-from optdesign.cam.run import cam_spec
 from optdesign.cam.simulate import solve_taut
-from optdesign.cam.transcription import synthesise
 from optdesign.loads.params import load_model
 from optdesign.loads.rollers import CamRoller, CircleRoller
 from optdesign.loads.run import solve_loads
@@ -14,11 +12,11 @@ from optdesign.problem import design_of
 
 
 @pytest.fixture(scope="module")
-def cam(ye2023):
-    d = design_of(ye2023)
-    s = synthesise(d, cam_spec(ye2023, d))
-    assert s.success
-    return CamRoller(s.profile, s.design, d.L)
+def cam(shipped_study):
+    """The loads stage's cam of Table 2 (ye2023's baseline): the cam stage's
+    transcription at its judged best length, the session's (test_shipped_and_limits.py's too)."""
+    design, profile = shipped_study("ye2023").made_cam("baseline")
+    return CamRoller(profile, design, design.L)
 
 
 @pytest.mark.slow  # a full cam synthesis (transcription, march, judge), tens of seconds

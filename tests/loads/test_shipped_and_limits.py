@@ -14,7 +14,6 @@ from optdesign.loads.params import load_model
 from optdesign.loads.periodic import judge, robust_collocation
 from optdesign.loads.rollers import CamRoller, CircleRoller
 from optdesign.loads.run import check_judge, solve_loads
-from optdesign.pipeline import Study
 from optdesign.problem import design_of, load_problem, parse_problem
 
 PROBLEMS = sorted((Path(__file__).resolve().parents[2] / "problems").glob("*.yaml"))
@@ -42,9 +41,10 @@ def test_shipped_circles_only_pull(path, drive):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("path", PROBLEMS, ids=lambda p: p.stem)
-def test_shipped_cams_only_pull(path):
-    problem = load_problem(path)
-    design, profile = Study(problem).made_cam("baseline")  # the loads stage's cam: no march made
+def test_shipped_cams_only_pull(path, shipped_study):
+    study = shipped_study(path.stem)  # the session's: tests/loads/test_cam_loads.py reads ye2023's cam too
+    problem = study.problem
+    design, profile = study.made_cam("baseline")  # the loads stage's cam: no march made
     roller = CamRoller(profile, design, design.L)
     for drive in ("frequency", "voltage"):
         T, i = tensions_and_currents(roller, load_model(problem, drive), 360)
