@@ -34,7 +34,8 @@ FAST_CAM = {"cam.nodes": 72, "cam.harmonics": 3, "cam.march_steps": 90}
 # pytest-xdist (make test, make quick: -n 2 --dist loadgroup) every test that
 # reads one runs on one worker, so each is computed once, not once per worker.
 SHARED = {"ye_fast": "ye-fast", "run_all_folder": "ye-fast", "record": "ye-fast",
-          "flight_choices": "flight-choices", "shipped_study": "shipped-studies"}
+          "flight_choices": "flight-choices", "shipped_study": "shipped-studies",
+          "max_tolerance_study": "max-tolerance"}
 
 
 def pytest_configure(config):
@@ -159,6 +160,17 @@ def shipped_study():
         return studies[name]
 
     return study
+
+
+@pytest.fixture(scope="session")
+def max_tolerance_study(tmp_path_factory):
+    """The od.Study of a test variant of ye2023 (problem_file: two starts) under
+    objective max_tolerance: its optimize outcome and its optimum's cam, each made once."""
+    from optdesign.pipeline import Study
+    from optdesign.problem import load_problem
+
+    f = problem_file(tmp_path_factory.mktemp("max-tolerance"), objective="max_tolerance", **FAST_CAM)
+    return Study(load_problem(f))
 
 
 def tree(folder) -> dict:

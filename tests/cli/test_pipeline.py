@@ -6,10 +6,7 @@ import pytest
 
 from optdesign import pipeline
 from optdesign.design import objectives
-from optdesign.design.optimize import design_search
-from optdesign.problem import load_problem
 from optdesign.problem.schema import Problem
-from tests.conftest import FAST_CAM, problem_file
 
 
 def test_schema_and_readme_take_the_objectives_from_the_table():
@@ -28,16 +25,17 @@ def test_every_objective_is_reached_by_the_optimize_stage_or_names_its_stage():
 
 
 @pytest.mark.slow
-def test_cam_on_the_optimum_of_a_max_tolerance_problem(tmp_path):
+def test_cam_on_the_optimum_of_a_max_tolerance_problem(max_tolerance_study):
     """Was a traceback: the cam stage searched max_tolerance as an NLP objective.
     (In the library: the CLI's cam command is this stage and its writer.)"""
     from optdesign.report.cam_report import exported_certificate, summary
 
-    problem = load_problem(problem_file(tmp_path, objective="max_tolerance", **FAST_CAM))
-    r = pipeline.synthesise_cam(problem, "optimum")
+    problem = max_tolerance_study.problem
+    r = pipeline.synthesise_cam(problem, "optimum")  # a study of its own: the cam stage makes its search
     rec = summary(r.outcome, r.method, r.which, exported_certificate(r.outcome, r.method)[2])  # summary.json
-    # The cam is made for the Chebyshev centre that optimize reports.
-    assert rec["design"] == design_search(problem).design.as_dict()
+    # The cam is made for the Chebyshev centre that optimize reports (the session's outcome,
+    # which tests/design/test_max_tolerance.py checks).
+    assert rec["design"] == max_tolerance_study.outcome.result.design.as_dict()
 
 
 @pytest.mark.slow

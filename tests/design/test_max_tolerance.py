@@ -2,14 +2,14 @@ import numpy as np
 import pytest
 
 from optdesign.design.constraints import evaluate
-from optdesign.design.optimize import optimize
 from optdesign.design.tolerance import linearised, tolerance_at
 
 
 @pytest.mark.slow  # a multi-start search re-linearised to the centre, tens of seconds
-def test_max_tolerance_moves_to_a_feasible_centre_with_more_tolerance(ye2023):
-    problem = ye2023.model_copy(update={"objective": "max_tolerance"})
-    o = optimize(problem)
+def test_max_tolerance_moves_to_a_feasible_centre_with_more_tolerance(max_tolerance_study):
+    """ye2023 under max_tolerance (a test variant: two starts; the session's optimize
+    outcome, whose optimum's cam tests/cli/test_pipeline.py checks)."""
+    problem, o = max_tolerance_study.problem, max_tolerance_study.outcome
     assert o.result.success and o.result.exit_status == "Solve_Succeeded"
     assert not any(r["violated"] for r in evaluate(problem, o.optimum.design))
     t = o.optimum.tolerance.t_mm
