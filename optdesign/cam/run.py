@@ -8,7 +8,7 @@ import numpy as np
 from ..errors import SolveFailed, UserError
 from ..geometry.support import FourierSupport
 from ..limits import CAM_NODES, check_cam_memory
-from ..model import Design
+from ..model import JUDGE_POINTS, Design, simulate
 from ..model.kinematics import crank_grid
 from ..problem.schema import Problem
 from ..solvers import what_broke
@@ -46,6 +46,8 @@ def cam_spec(problem: Problem, design: Design, nodes=None, point_bearing=False, 
         raise UserError(f"cam: envelope [{rmin:g}, {rmax:g}] mm does not hold "
                         f"the roller (r1 = {design.r1:g} mm), the cam's warm start")
     check_axle_room(problem, rmax)
+    if waveform is None:
+        check_axle_stroke(problem, design.with_(r3=r3), np.radians(c.stroke_tolerance_deg))
     N = nodes or c.nodes
     CAM_NODES.check(N, "--nodes" if nodes else "cam.nodes")
     check_cam_memory(N, c.harmonics, "--nodes" if nodes else "cam.nodes")
@@ -65,24 +67,57 @@ def axle_min(problem: Problem) -> float:
     return max(wall, problem.manufacturing.r1_min)
 
 
+def _axle_field(problem: Problem, room: float) -> str:
+    """The field (and its value) that puts axle_min beyond ``room`` [mm]."""
+    lo = problem.loads.losses
+    wall = lo.axle_radius + problem.cam.axle_wall + 0.5 * problem.string.diameter
+    if wall < problem.manufacturing.r1_min:
+        return f"manufacturing.r1_min: {problem.manufacturing.r1_min:g} mm"
+    if lo.axle_radius + 0.5 * problem.string.diameter >= room:  # the axle alone leaves no room
+        return f"loads.losses.axle_radius: {lo.axle_radius:g} mm"
+    return f"cam.axle_wall: {problem.cam.axle_wall:g} mm"
+
+
 def check_axle_room(problem: Problem, rmax: float) -> None:
     """UserError (exit 2, before any NLP) when the profile cannot both clear
     its axle (axle_min) and lie inside the envelope's rmax [mm]."""
     amin, lo = axle_min(problem), problem.loads.losses
     if amin < rmax:
         return
-    wall = lo.axle_radius + problem.cam.axle_wall + 0.5 * problem.string.diameter
-    if wall < problem.manufacturing.r1_min:
-        field = f"manufacturing.r1_min: {problem.manufacturing.r1_min:g} mm"
-    elif lo.axle_radius + 0.5 * problem.string.diameter >= rmax:  # the axle alone leaves no room
-        field = f"loads.losses.axle_radius: {lo.axle_radius:g} mm"
-    else:
-        field = f"cam.axle_wall: {problem.cam.axle_wall:g} mm"
-    raise UserError(f"{field} leaves the cam no room: its profile must keep {amin:.4g} mm from the axis "
+    raise UserError(f"{_axle_field(problem, rmax)} leaves the cam no room: its profile must keep {amin:.4g} mm from the axis "
                     f"(loads.losses.axle_radius {lo.axle_radius:g} + cam.axle_wall {problem.cam.axle_wall:g} "
                     f"+ string.diameter/2, and at least manufacturing.r1_min), but lie within its envelope "
                     f"(cam.max_radius, by default min(1.5 r1, d - r0 - r3 - {CLEARANCE:g})) of {rmax:.4g} mm: "
                     f"{amin - rmax:.4g} mm too much")
+
+
+AXLE_STROKE_MARGIN = 0.01  # of the stroke: what a non-circular cam's string directions might add (none seen)
+
+
+def check_axle_stroke(problem: Problem, design: Design, tolerance: float) -> None:
+    """UserError (exit 2, before the NLP, issue 27) when axle_min lies beyond the
+    roller r1: a profile whose every support value is >= axle_min pays out at
+    least axle_min of string per radian, so its stroke is at most about the
+    circle of radius axle_min's (the judge's stroke times radius is the same for
+    every circle to 1e-4), and that circle misses the design's stroke."""
+    amin = axle_min(problem)
+    if amin <= design.r1:
+        return
+    try:
+        target = simulate(design, JUDGE_POINTS).stroke_left
+        most = simulate(design.with_(r1=amin), JUDGE_POINTS).stroke_left
+    except ValueError:  # a circle that does not close: the NLP says why
+        return
+    short = target - tolerance - most * (1 + AXLE_STROKE_MARGIN)
+    if short <= 0:
+        return
+    raise UserError(f"{_axle_field(problem, design.r1)} leaves the cam no room for its stroke: "
+                    f"a profile at least {amin:.4g} mm from the axis everywhere (loads.losses.axle_radius "
+                    f"+ cam.axle_wall + string.diameter/2, and at least manufacturing.r1_min) "
+                    f"turns at most about {np.degrees(most):.4g} deg "
+                    f"(the judged circle of {amin:.4g} mm), against the roller's {np.degrees(target):.4g} "
+                    f"+- {np.degrees(tolerance):g} deg (r1 = {design.r1:g} mm): "
+                    f"{np.degrees(target - tolerance - most):.3g} deg short")
 
 
 def least_axis_distance(profile: FourierSupport) -> float:
