@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from _args import parse
 
 from optdesign.cam.run import cam_spec, march_cam
 from optdesign.cam.simulate import simulate_cam
@@ -64,4 +65,5 @@ def main():
 
 
 if __name__ == "__main__":
+    parse(__doc__)
     sys.exit(main())

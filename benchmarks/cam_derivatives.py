@@ -24,6 +24,8 @@ import time
 from pathlib import Path
 from unittest import mock
 
+from _args import parse
+
 from optdesign.cam import rows, transcription
 from optdesign.cam.run import cam_spec
 from optdesign.codesign import nlp as codesign_nlp
@@ -100,4 +102,5 @@ def main():
 
 
 if __name__ == "__main__":
+    parse(__doc__)
     sys.exit(main())

@@ -15,11 +15,11 @@ searches unless results/<name>/design.json holds one).
 """
 
 import json
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
+from _args import parse
 
 from optdesign.design.yield_ import cam_monte_carlo
 from optdesign.geometry.support import FourierSupport
@@ -84,8 +84,9 @@ def one(name, reference):
 
 
 if __name__ == "__main__":
+    chosen = parse(__doc__, names=sorted(p.stem for p in (ROOT / "problems").glob("*.yaml")), what="problem").problem
     reference = cam_mc_speed()
-    for name in sys.argv[1:] or ["ye2023", "nano-hummingbird", "sjtu2022"]:
+    for name in chosen or ["ye2023", "nano-hummingbird", "sjtu2022"]:
         try:
             one(name, reference)
         except Exception as exc:  # report and go on to the next problem

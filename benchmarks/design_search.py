@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from _args import parse
 
 from optdesign.design.constraints import Quantities, constraints_for
 from optdesign.design.search import search
@@ -80,4 +81,5 @@ def main():
 
 
 if __name__ == "__main__":
+    parse(__doc__)
     sys.exit(main())

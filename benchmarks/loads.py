@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from _args import parse
 
 from optdesign.loads.params import load_model
 from optdesign.loads.periodic import collocation, judge
@@ -51,4 +52,5 @@ def main():
               f"tension {100 * j.tension_error:.2g} % of peak  {'ok' if r.judged_ok else 'BEYOND LIMITS'}")
 
 if __name__ == "__main__":
+    parse(__doc__)
     main()

@@ -16,6 +16,7 @@ import time
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
+from _args import parse
 
 from optdesign.model import Design, drive_loop  # noqa: E402
 from optdesign.model.symbolic import theta_function  # noqa: E402
@@ -81,4 +82,5 @@ def main():
 
 
 if __name__ == "__main__":
+    parse(__doc__)
     main()

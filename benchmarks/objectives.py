@@ -22,11 +22,14 @@ import sys
 import time
 from pathlib import Path
 
+from _args import parse
+
 from optdesign.design.candidates import baseline_design
 from optdesign.design.search import search
 from optdesign.loads.params import load_model
 from optdesign.loads.rollers import CircleRoller
 from optdesign.loads.run import solve_loads
+from optdesign.objectives_catalog import NAMES
 from optdesign.problem import load_problem
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -116,9 +119,12 @@ def tradeoff():
 
 
 if __name__ == "__main__":
-    if sys.argv[1:] == ["tradeoff"]:
+    chosen = parse(__doc__, names=(*NAMES, "tradeoff", "loaded"), what="objective").objective
+    if chosen == ["tradeoff"]:
         tradeoff()
-    elif sys.argv[1:] == ["loaded"]:
+    elif chosen == ["loaded"]:
         loaded()
+    elif {"tradeoff", "loaded"} & set(chosen):
+        sys.exit("objectives.py: error: tradeoff and loaded each run alone")
     else:
-        main(tuple(sys.argv[1:]) or ("min_peak_tension", "min_rms_current"))
+        main(tuple(chosen) or ("min_peak_tension", "min_rms_current"))

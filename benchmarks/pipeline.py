@@ -14,7 +14,6 @@ and the two-core floor it sets (total / 2), beside the target.
     .venv/bin/python benchmarks/pipeline.py [--baseline REV] [--jobs N] [--cpu] [--no-baseline]
 """
 
-import argparse
 import os
 import resource
 import shutil
@@ -23,6 +22,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from _args import OneLine
 
 ROOT = Path(__file__).resolve().parents[1]
 BASELINE = "877e329"  # main as issue 25's speed pass found it
@@ -64,7 +65,7 @@ def per_problem(root: Path, tmp: Path, tag: str) -> dict:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = OneLine(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", default=BASELINE)
     ap.add_argument("--no-baseline", action="store_true", help="this tree only")
     ap.add_argument("--jobs", type=int, default=None, help="run-all -j (default: the Makefile's JOBS)")

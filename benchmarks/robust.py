@@ -18,6 +18,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from _args import parse
 
 from optdesign.design.candidates import baseline_design
 from optdesign.design.constraints import Quantities, constraints_for, margins_on
@@ -165,4 +166,5 @@ def main():
 
 
 if __name__ == "__main__":
+    parse(__doc__)
     sys.exit(main())

@@ -20,11 +20,11 @@ periodic state), at the fit.
 {circle_2V, circle_2.5V, cam_2V, cam_2.5V}, measured_mA, ...}.
 """
 
-import argparse
 import json
 from pathlib import Path
 
 import numpy as np
+from _args import OneLine
 from scipy.optimize import least_squares
 
 from optdesign.cam.run import cam_spec
@@ -74,7 +74,7 @@ def varied(m, name, value):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = OneLine(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     ap.add_argument("--no-spread", action="store_true", help="skip the spread over the other assumptions (minutes)")
     args = ap.parse_args(argv)

@@ -1,15 +1,18 @@
 """What issue 27 still left after the last hostile pass: an axle wall the cam
-has room for but whose stroke it cannot make, ... Each test failed before its fix."""
+has room for but whose stroke it cannot make; a loaded search with min_width
+or max_tolerance; ... Each test failed before its fix."""
 
 import numpy as np
 import pytest
 
 from optdesign.cam.run import cam_spec
+from optdesign.design.boxed import box_edges, boxed
 from optdesign.errors import UserError
 from optdesign.model import JUDGE_POINTS, Design, simulate
+from optdesign.model import Design as D
 from optdesign.pipeline import with_settings
 
-from ..conftest import problem_file
+from ..conftest import PROBLEMS, problem_file
 from .test_hostile_leftovers import _one_line
 
 
@@ -54,3 +57,45 @@ def test_an_axle_wall_a_little_beyond_the_roller_within_the_tolerance_is_no_erro
     # 1.202 mm: the circle of 1.202 mm is 0.27 deg short of 159.3, inside +-0.5 deg
     p = with_settings(ye2023, cam={"axle_wall": 0.702})
     assert cam_spec(p, TABLE2).axle_min == pytest.approx(1.202)
+
+
+# --- 3. every benchmark: --help is its docstring, a bad argument one line and exit 2 ------
+
+BENCHMARKS = PROBLEMS.parent / "benchmarks"
+
+
+def _bench_args():
+    import sys
+    sys.path.insert(0, str(BENCHMARKS))
+    try:
+        import _args
+    finally:
+        sys.path.remove(str(BENCHMARKS))
+    return _args
+
+
+def test_a_benchmarks_bad_name_is_one_line_exit_2_and_none_is_the_default(capsys):
+    parse = _bench_args().parse
+    assert parse("doc", [], names=["ye2023"], what="problem").problem == []
+    with pytest.raises(SystemExit) as e:
+        parse("doc", ["--help"], names=["ye2023"])
+    assert e.value.code == 0 and "doc" in capsys.readouterr().out
+    for bad in (["zz"], ["--bogus"]):
+        with pytest.raises(SystemExit) as e:
+            parse("doc", bad, names=["ye2023"])
+        err = capsys.readouterr().err
+        assert e.value.code == 2 and err.count("\n") == 1 and "error:" in err, err
+
+
+@pytest.mark.slow  # a process per benchmark and argument: imports only, no benchmark runs
+@pytest.mark.parametrize("script", sorted(p.name for p in BENCHMARKS.glob("*.py") if p.name != "_args.py"))
+def test_every_benchmark_answers_help_and_refuses_a_bad_argument_before_any_work(script):
+    import subprocess
+    import sys
+    run = lambda *a: subprocess.run([sys.executable, str(BENCHMARKS / script), *a], capture_output=True,  # noqa: E731
+                                    text=True, timeout=60, cwd=PROBLEMS.parent,
+                                    env={"PYTHONPATH": str(PROBLEMS.parent), "PATH": "/usr/bin:/bin"})
+    h = run("--help")
+    assert h.returncode == 0 and "usage:" in h.stdout and "Traceback" not in h.stderr, h.stderr
+    b = run("--bogus")
+    assert b.returncode == 2 and b.stderr.count("\n") == 1 and "Traceback" not in b.stderr, b.stderr
