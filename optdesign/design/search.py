@@ -8,6 +8,7 @@ from ..model import JUDGE_POINTS, Design, GeometryError, simulate
 from ..problem.schema import VARIABLES, Problem
 from ..solvers import OptiSolution, SolveResult, what_broke
 from .box import box_message, box_misfits
+from .boxed import boxed_search
 from .candidates import design_from, nlp_string_length, starts
 from .constraints import evaluate, judged_loaded, kinematic_twin
 from .loaded import judged_points
@@ -92,6 +93,9 @@ def loaded_multi_start(problem: Problem, nlp: DesignNLP, objective: str) -> tupl
     ms.time_s += first.time_s
     if ms.best is not None:
         return ms, f" (from the kinematic optimum of {first.tried} starts)", start, ""
+    held = boxed_search(problem, objective, start, multi_start)  # issue 27: the free NLP wandered off; held to a box it converges
+    if held is not None:
+        return held[0], f" (from the kinematic optimum of {first.tried} starts, {held[1]})", start, ""
     spread, note = holdable_band(problem, first.best.design)
     st = problem.stroke
     if st.tolerance_deg is None or spread < 2 * st.tolerance_deg:  # the band may be held elsewhere: every start

@@ -643,6 +643,17 @@ class Problem(Strict):
     )
 
     @model_validator(mode="after")
+    def _tolerance_not_loaded(self):
+        """max_tolerance centres the design in the tolerance LP, which under a loaded
+        stroke holds the sizing rules only: its steps leave the loaded band, and
+        each rejected step costs a loads judge (issue 27: past 300 s)."""
+        if self.objective == "max_tolerance" and self.stroke.judged == "loaded":
+            raise ValueError("objective: max_tolerance is not supported under stroke.judged: loaded: its tolerance LP "
+                             "linearises the sizing rules, not the loaded stroke band, so its centring leaves "
+                             "the band; use max_margin, the search it starts from")
+        return self
+
+    @model_validator(mode="after")
     def _plate_wing_stated(self):
         """A plate wing load needs the wing's mass and chord (no default: a wing is a design fact)."""
         plates = self.loads.wing_load.model == "plate" or any(p.wing == "plate" for p in self.loads.points)

@@ -11,6 +11,7 @@ from optdesign.errors import UserError
 from optdesign.model import JUDGE_POINTS, Design, simulate
 from optdesign.model import Design as D
 from optdesign.pipeline import with_settings
+from optdesign.problem import load_problem
 
 from ..conftest import PROBLEMS, problem_file
 from .test_hostile_leftovers import _one_line
@@ -57,6 +58,38 @@ def test_an_axle_wall_a_little_beyond_the_roller_within_the_tolerance_is_no_erro
     # 1.202 mm: the circle of 1.202 mm is 0.27 deg short of 159.3, inside +-0.5 deg
     p = with_settings(ye2023, cam={"axle_wall": 0.702})
     assert cam_spec(p, TABLE2).axle_min == pytest.approx(1.202)
+
+
+# --- 2. a loaded search with min_width or max_tolerance ---------------------------------
+
+def test_max_tolerance_under_a_loaded_stroke_is_one_line_exit_2_naming_the_objective(tmp_path, capsys):
+    # its tolerance LP holds the sizing rules only: its centring left the loaded band, past 300 s
+    f = problem_file(tmp_path, base="ye2023-flight.yaml", objective="max_tolerance")
+    (tmp_path / "catalogue").symlink_to(PROBLEMS / "catalogue")
+    err = _one_line(capsys, ["optimize", str(f), "-o", str(tmp_path / "o")], 2)
+    assert "objective: max_tolerance is not supported under stroke.judged: loaded" in err, err
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_box_cuts_each_range_round_its_start_and_names_the_sides_it_stops_at():
+    p = load_problem(PROBLEMS / "ye2023.yaml")  # r0 [0.5, 3.75], d [3, 12.5]
+    box = boxed(p, {"r0": 0.6, "r1": 1.2, "r3": 1.9, "d": 10.0}, 0.05)
+    assert (box.bounds.r0.lower, box.bounds.r0.upper) == (0.5, pytest.approx(0.7625))  # never widened
+    assert (box.bounds.d.lower, box.bounds.d.upper) == (pytest.approx(9.525), pytest.approx(10.475))
+    assert box_edges(p, box, D(0.5, 1.2, 1.9, 10.475, 34.7)) == ["d"]  # r0 at the problem's own bound
+    assert box_edges(p, box, D(0.7625, 1.2, 1.9, 10.0, 34.7)) == ["r0"]
+
+
+@pytest.mark.slow  # about 60 CPU-s: the free loaded NLP fails (37 s), then four boxes
+def test_a_loaded_min_width_search_finds_a_design_the_judge_keeps():
+    from optdesign.design.search import search
+    p = load_problem(PROBLEMS / "ye2023-flight.yaml")
+    p = with_settings(p, objective="min_width", solver={"starts": 2},
+                      bounds={"r3": {"lower": 0.0, "upper": 3.75}})
+    r = search(p)
+    assert r.success, r.message  # before the box: exit 3 "no feasible design" (loaded_stroke at 10.5 Hz)
+    assert not any(row["violated"] for row in r.constraints)
+    assert 2 * (r.design.r0 + r.design.r3) < 4.05  # the kinematic optimum's 4.10 mm, moved into the loaded band
 
 
 # --- 3. every benchmark: --help is its docstring, a bad argument one line and exit 2 ------
