@@ -429,6 +429,8 @@ class _WithoutLibraryWarnings:
     """sys.stderr without CasADi's log lines ("CasADi - <date> WARNING(...)"): an
     exit 3 is one line (issue 27 item 14); -v shows them."""
 
+    drops_text = True
+
     def __init__(self, stream):
         self.stream, self.dropping = stream, False
 
@@ -486,6 +488,15 @@ def _relaxing(text) -> str:
     return f"{text} (settings that relax it: {hints})"
 
 
+def _stderr():
+    """sys.stderr beneath any stream that drops text (a solve guard's quiet one, left in
+    place by a Ctrl-C in its exit, would swallow the interrupt's one line)."""
+    stream = sys.stderr
+    while getattr(type(stream), "drops_text", False):
+        stream = stream.stream
+    return stream
+
+
 def _interrupted() -> int:
     """One line that says what is on disk: the folders committed before the interrupt, or nothing."""
     output = sys.modules.get("optdesign.output")  # not imported yet (a Ctrl-C during the imports): nothing committed
@@ -493,9 +504,9 @@ def _interrupted() -> int:
     if done:
         shown = ", ".join(done[:3]) + (f" and {len(done) - 3} more" if len(done) > 3 else "")
         print(f"optdesign: interrupted; committed before the interrupt, complete: {shown}; "
-              "nothing partial written", file=sys.stderr)
+              "nothing partial written", file=_stderr())
     else:
-        print("optdesign: interrupted; nothing written, the old results are unchanged", file=sys.stderr)
+        print("optdesign: interrupted; nothing written, the old results are unchanged", file=_stderr())
     return EXIT_INTERRUPTED
 
 

@@ -89,15 +89,17 @@ def interrupts_raised():
         if not noted:
             raise
         raise KeyboardInterrupt from None  # CasADi's error after the interrupt
-    finally:
-        signal.signal(signal.SIGINT, previous)
+    finally:  # stderr first: a Ctrl-C the restored handler raises must not leave the quiet one behind
         sys.stderr = stderr
+        signal.signal(signal.SIGINT, previous)
     if noted:
         raise KeyboardInterrupt
 
 
 class _QuietOnInterrupt:
     """sys.stderr without CasADi's warnings once interrupted."""
+
+    drops_text = True  # the CLI's interrupt line goes beneath it (cli._stderr)
 
     def __init__(self, stream, noted):
         self.stream, self.noted = stream, noted

@@ -132,3 +132,56 @@ def test_every_benchmark_answers_help_and_refuses_a_bad_argument_before_any_work
     assert h.returncode == 0 and "usage:" in h.stdout and "Traceback" not in h.stderr, h.stderr
     b = run("--bogus")
     assert b.returncode == 2 and b.stderr.count("\n") == 1 and "Traceback" not in b.stderr, b.stderr
+
+
+# --- 4. the Ctrl-C flake: run-all 0.05 s in, exit 130 with an empty stderr -----------------
+
+def test_the_interrupt_line_goes_beneath_a_quiet_stderr_a_ctrl_c_left_behind(capsys):
+    import sys
+
+    from optdesign.cli import _interrupted
+    from optdesign.solvers.ipopt import _QuietOnInterrupt
+    real = sys.stderr
+    sys.stderr = _QuietOnInterrupt(real, [2])  # a guard's quiet stream, interrupted, never put back
+    try:
+        assert _interrupted() == 130
+    finally:
+        sys.stderr = real
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "interrupted; nothing written" in err, err
+
+
+def test_a_ctrl_c_the_restored_handler_raises_in_the_guards_exit_leaves_stderr_whole(monkeypatch):
+    # the SIGINT lands during the solve's last C call and is handled just after the
+    # guard puts back the previous handler: it raises there, in the guard's finally
+    import signal as real_signal
+    import sys
+    import types
+
+    import optdesign.solvers.ipopt as ipopt
+    entered = []
+
+    def fake_signal(sig, handler):
+        old = real_signal.signal(sig, handler)
+        if entered and handler is not ipopt_note[0] and callable(handler):
+            handler(sig, None)  # the pending Ctrl-C, handled by the handler now in place
+        return old
+    ipopt_note = [None]
+    shim = types.SimpleNamespace(**{n: getattr(real_signal, n) for n in ("SIGINT", "getsignal")}, signal=fake_signal)
+    monkeypatch.setattr(ipopt, "signal", shim)
+    monkeypatch.setattr(ipopt, "stop_if_interrupted", lambda: None)
+    stderr = sys.stderr
+    previous = real_signal.getsignal(real_signal.SIGINT)
+
+    def raising(signum, frame):
+        raise KeyboardInterrupt
+    real_signal.signal(real_signal.SIGINT, raising)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with ipopt.interrupts_raised():
+                ipopt_note[0] = real_signal.getsignal(real_signal.SIGINT)  # the guard's own handler
+                entered.append(True)
+        assert sys.stderr is stderr
+    finally:
+        real_signal.signal(real_signal.SIGINT, previous)
+        sys.stderr = stderr
