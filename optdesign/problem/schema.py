@@ -463,12 +463,23 @@ class Operating(Strict):
 class Point(Strict):
     """One operating point of the design (stroke.judged: loaded); what it leaves out is loads.operating's."""
 
-    name: str | None = Field(None, max_length=60, description="how messages name it; default from its values")
+    name: str | None = Field(None, max_length=60, description=(
+        "how messages name it (visible text, no line breaks); default from its values, so two unnamed "
+        "points differ in them"))
     frequency_hz: float | None = Field(None, **LOADS_FREQUENCY.bounds(), description="a set crank frequency [Hz]")
     voltage: float | None = Field(None, **LOADS_VOLTAGE.bounds(), description="a set motor voltage [V]")
     stiffness: float | None = Field(None, **STRING_STIFFNESS.bounds(), description="loop stiffness here [N/mm]")
     pretension_um: float | None = Field(None, **PRETENSION.bounds(), description="assembly pretension here [um]")
     wing: Literal["rod", "plate"] | None = Field(None, description="wing load here (loads.wing_load.model)")
+
+    @field_validator("name")
+    @classmethod
+    def _printable(cls, v):
+        """A message names the point in its one line: no line breaks or other control characters, not blank."""
+        if v is not None and (not v.strip() or any(ord(ch) < 32 or ord(ch) == 127 for ch in v)):
+            raise ValueError(f"{v!r}: a point's name is printed in one-line messages: give visible text "
+                             "without line breaks or control characters")
+        return v
 
     @model_validator(mode="after")
     def _one_drive(self):
@@ -483,7 +494,9 @@ class PhaseKeeper(Strict):
 
     stiffness: float = Field(**STRING_STIFFNESS.bounds(), description=(
         "each phase-keeper string's stiffness EA / length, frame compliance in series [N/mm]"))
-    radius: float = Field(gt=0, le=10.0, description="the strings' winding radius on each roller [mm]")
+    radius: float = Field(gt=0, le=10.0, description=(
+        "the strings' winding radius on each roller [mm]: above loads.losses.axle_radius, and 2 r below "
+        "design.d and bounds.d.lower (the two hubs must not overlap)"))
     pretension_um: float = Field(20.0, **PRETENSION.bounds(), description=(
         "each string's stretch with the wings in phase [um]; > 0: both taut, the keeper's torsional "
         "stiffness 2 k r^2, else k r^2"))
@@ -515,6 +528,13 @@ class Loads(Strict):
         twice = sorted({n for n in names if names.count(n) > 1})
         if twice:  # messages and records name a point by its name: two of one name could not be told apart
             raise ValueError(f"points: the name {twice[0]!r} is given to more than one point")
+        seen = {}
+        for i, p in enumerate(self.points):  # unnamed, the same values: one point judged twice, named alike
+            key = tuple(sorted(p.model_dump(exclude={"name"}).items()))
+            if p.name is None and key in seen:
+                raise ValueError(f"points.{i}: the same operating point as points.{seen[key]} "
+                                 "(give it other values, or a name)")
+            seen.setdefault(key, i) if p.name is None else None
         return self
 
 class Assembly(Strict):
@@ -641,6 +661,25 @@ class Problem(Strict):
         default_factory=lambda: [("r1", "r3"), ("r0", "r1")], max_length=limits.PLOT_PAIRS,
         description="variable pairs of the feasible-region plots",
     )
+
+    @model_validator(mode="after")
+    def _keeper_fits(self):
+        """The keeper strings wind on a hub of loads.phase_keeper.radius on each roller: the
+        hub lies outside the roller's axle, and the two hubs, d apart, do not overlap."""
+        k = self.loads.phase_keeper
+        if k is None:
+            return self
+        axle = self.loads.losses.axle_radius
+        if k.radius <= axle:
+            raise ValueError(f"loads.phase_keeper.radius: {k.radius:g} mm lies inside the roller's axle "
+                             f"(loads.losses.axle_radius {axle:g} mm), by {axle - k.radius:.4g} mm")
+        d = min(self.design.d, self.bounds.d.lower)
+        if 2 * k.radius >= d:
+            where = "design.d" if d == self.design.d else "bounds.d.lower"
+            raise ValueError(f"loads.phase_keeper.radius: {k.radius:g} mm: the two rollers' keeper hubs overlap "
+                             f"at {where} = {d:g} mm{'' if where == 'design.d' else ', where the search may put the rollers'} "
+                             f"(2 r >= d), by {2 * k.radius - d:.4g} mm")
+        return self
 
     @model_validator(mode="after")
     def _tolerance_not_loaded(self):

@@ -185,3 +185,51 @@ def test_a_ctrl_c_the_restored_handler_raises_in_the_guards_exit_leaves_stderr_w
     finally:
         real_signal.signal(real_signal.SIGINT, previous)
         sys.stderr = stderr
+
+
+# --- 5. the newest surfaces: the keeper's hubs, operating points' names and twins ----------
+
+def _refused(tmp_path, capsys, base, changes, text):
+    f = problem_file(tmp_path, base=base, **changes)
+    if not (tmp_path / "catalogue").exists():
+        (tmp_path / "catalogue").symlink_to(PROBLEMS / "catalogue")
+    err = _one_line(capsys, ["simulate", str(f), "-o", str(tmp_path / "o")], 2)
+    assert text in err, err
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize(("radius", "text"), [
+    # before: exit 0 with a 20 mm hub on rollers 10.15 mm apart (RMS current 428 mA)
+    (10.0, "loads.phase_keeper.radius: 10 mm: the two rollers' keeper hubs overlap at bounds.d.lower = 3 mm, "
+           "where the search may put the rollers (2 r >= d), by 17 mm"),
+    # before: exit 3 after 14 CPU-s, "the periodic loads NLP did not converge", naming nothing
+    (0.001, "loads.phase_keeper.radius: 0.001 mm lies inside the roller's axle (loads.losses.axle_radius 0.5 mm), "
+            "by 0.499 mm"),
+])
+def test_a_keeper_hub_inside_its_axle_or_over_the_other_rollers_is_one_line_exit_2(tmp_path, capsys, radius, text):
+    _refused(tmp_path, capsys, "ye2023-flight.yaml", {"loads.phase_keeper.radius": radius}, text)
+
+
+def test_a_keeper_hub_that_clears_the_closest_rollers_is_no_error():
+    p = with_settings(load_problem(PROBLEMS / "ye2023-flight.yaml"), loads={"phase_keeper": {"stiffness": 120.0, "radius": 1.49}})
+    assert p.loads.phase_keeper.radius == 1.49  # 2 r = 2.98 < bounds.d.lower 3
+
+
+@pytest.mark.parametrize("name", ["", "  ", "a\nb", "tab\there"])
+def test_a_points_name_that_would_break_a_one_line_message_is_refused(tmp_path, capsys, name):
+    # before: accepted, and a failure naming the point printed more than one line
+    _refused(tmp_path, capsys, "ye2023-flight.yaml", {"loads.points": [{"frequency_hz": 10.0, "name": name}]},
+             "loads.points.0.name: Value error")
+
+
+def test_the_same_unnamed_point_twice_is_refused_naming_both(tmp_path, capsys):
+    # before: accepted; both judged, both named "10 Hz" in messages and records
+    _refused(tmp_path, capsys, "ye2023-flight.yaml",
+             {"loads.points": [{"frequency_hz": 10.0}, {"frequency_hz": 9.5}, {"frequency_hz": 10.0}]},
+             "points.2: the same operating point as points.0")
+
+
+def test_the_same_values_under_two_names_are_two_points():
+    p = with_settings(load_problem(PROBLEMS / "ye2023-flight.yaml"),
+                      loads={"points": [{"frequency_hz": 10.0, "name": "a"}, {"frequency_hz": 10.0, "name": "b"}]})
+    assert [q.name for q in p.loads.points] == ["a", "b"]
