@@ -11,7 +11,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .. import limits, options
+from .. import limits, options, precision
 from ..errors import SolveFailed, UserError
 from ..model import Design
 from ..model.dimensions import FULL_TURN
@@ -219,7 +219,7 @@ def beyond_model(j: LoadsJudgement) -> str:
         return f"a loaded stroke of {np.degrees(stroke):.1f} deg, a full turn or more, beyond the closure model"
     # a voltage drive's crank speed is an output: 24 V ran ye2023 at 117.5 Hz with exit 0 (issue 27 item 10)
     hz, band = judged_frequency(j), limits.LOADS_FREQUENCY
-    if not band.lower <= hz <= band.upper:
+    if not band.lower * (1 - precision.TIE) <= hz <= band.upper * (1 + precision.TIE):  # a set 100 Hz judged 100.0000..1
         return (f"a crank frequency of {hz:.4g} Hz, beyond the {band.lower:g} to {band.upper:g} Hz the loads "
                 "model is stated for")
     return ""

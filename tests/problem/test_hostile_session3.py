@@ -233,3 +233,16 @@ def test_the_same_values_under_two_names_are_two_points():
     p = with_settings(load_problem(PROBLEMS / "ye2023-flight.yaml"),
                       loads={"points": [{"frequency_hz": 10.0, "name": "a"}, {"frequency_hz": 10.0, "name": "b"}]})
     assert [q.name for q in p.loads.points] == ["a", "b"]
+
+
+def test_a_point_at_the_stated_100_hz_is_not_beyond_the_stated_band():
+    # before: a set 100 Hz judged 100.00000000000001 Hz, and the loaded search of a
+    # flight file with a 100 Hz point exited 3 "100 Hz, beyond the 0.5 to 100 Hz"
+    from optdesign.design.candidates import baseline_design
+    from optdesign.loads.params import load_model
+    from optdesign.loads.rollers import CircleRoller
+    from optdesign.loads.run import beyond_model, judged_frequency, solve_loads
+    p = load_problem(PROBLEMS / "ye2023.yaml")
+    r = solve_loads(p, CircleRoller(baseline_design(p)), load_model(p, "frequency", 100.0))
+    assert judged_frequency(r.judged) == pytest.approx(100.0, rel=1e-12)
+    assert beyond_model(r.judged) == ""
