@@ -253,6 +253,9 @@ class Bound(Strict):
             raise ValueError(f"lower ({self.lower:g}) must be below upper ({self.upper:g})")
         if self.entries is not None:
             self._check_entries()
+        twice = sorted({v for v in self.values or () if self.values.count(v) > 1})
+        if twice:  # as entries: one choice searched twice, two rows of one name in choices.csv
+            raise ValueError(f"values: {', '.join(f'{v:g}' for v in twice)} given twice")
         outside = [v for v in self.values or () if not self.lower <= v <= self.upper]
         if outside:
             raise ValueError(f"values {', '.join(f'{v:g}' for v in outside)} lie outside the bounds "

@@ -246,3 +246,9 @@ def test_a_point_at_the_stated_100_hz_is_not_beyond_the_stated_band():
     r = solve_loads(p, CircleRoller(baseline_design(p)), load_model(p, "frequency", 100.0))
     assert judged_frequency(r.judged) == pytest.approx(100.0, rel=1e-12)
     assert beyond_model(r.judged) == ""
+
+
+def test_a_listed_value_given_twice_is_refused_as_an_entry_given_twice_is(tmp_path, capsys):
+    # before: accepted, the search ran r3 = 1.9 twice, two rows named r3=1.9 in choices.csv
+    _refused(tmp_path, capsys, "ye2023.yaml", {"bounds.r3": {"values": [1.9, 1.5, 1.9]}},
+             "bounds.r3: Value error, values: 1.9 given twice")
