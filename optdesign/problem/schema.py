@@ -526,6 +526,15 @@ class Loads(Strict):
         "operating points a loaded design must hold at (stroke.judged: loaded); none: loads.operating alone"))
 
     @model_validator(mode="after")
+    def _race_friction_used(self):
+        """per_string: no string slides on a race, so a race friction would be dropped unsaid."""
+        if self.bearings == "per_string" and self.losses.race_friction > 0:
+            raise ValueError(f"losses.race_friction: {self.losses.race_friction:g} is unused under bearings: "
+                             "per_string (each string rolls with its own bearing's race, none slides): "
+                             "give 0, or bearings: shared")
+        return self
+
+    @model_validator(mode="after")
     def _points_named_once(self):
         names = [p.name for p in self.points if p.name is not None]
         twice = sorted({n for n in names if names.count(n) > 1})

@@ -252,3 +252,9 @@ def test_a_listed_value_given_twice_is_refused_as_an_entry_given_twice_is(tmp_pa
     # before: accepted, the search ran r3 = 1.9 twice, two rows named r3=1.9 in choices.csv
     _refused(tmp_path, capsys, "ye2023.yaml", {"bounds.r3": {"values": [1.9, 1.5, 1.9]}},
              "bounds.r3: Value error, values: 1.9 given twice")
+
+
+def test_a_race_friction_per_string_bearings_would_drop_is_refused(tmp_path, capsys):
+    # before: exit 0 with the same figures as race_friction 0 (RMS current 376.7 mA both)
+    _refused(tmp_path, capsys, "ye2023-flight.yaml", {"loads.losses.race_friction": 0.2},
+             "losses.race_friction: 0.2 is unused under bearings: per_string")
