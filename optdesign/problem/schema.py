@@ -694,6 +694,14 @@ class Problem(Strict):
         return self
 
     @model_validator(mode="after")
+    def _held_band_loaded(self):
+        """robust.loaded_band: held puts loaded rows in the co-design NLP: without a loaded stroke it would be dropped unsaid."""
+        if self.robust.loaded_band == "held" and self.stroke.judged != "loaded":
+            raise ValueError("robust.loaded_band: held applies under stroke.judged: loaded only (there is no "
+                             "loaded band to hold here): remove it, or judge the stroke loaded")
+        return self
+
+    @model_validator(mode="after")
     def _tolerance_not_loaded(self):
         """max_tolerance centres the design in the tolerance LP, which under a loaded
         stroke holds the sizing rules only: its steps leave the loaded band, and

@@ -258,3 +258,9 @@ def test_a_race_friction_per_string_bearings_would_drop_is_refused(tmp_path, cap
     # before: exit 0 with the same figures as race_friction 0 (RMS current 376.7 mA both)
     _refused(tmp_path, capsys, "ye2023-flight.yaml", {"loads.losses.race_friction": 0.2},
              "losses.race_friction: 0.2 is unused under bearings: per_string")
+
+
+def test_a_held_loaded_band_without_a_loaded_stroke_is_refused(tmp_path, capsys):
+    # before: exit 0, the setting dropped unsaid (ye2023 judges its stroke kinematic)
+    _refused(tmp_path, capsys, "ye2023.yaml", {"robust.loaded_band": "held"},
+             "robust.loaded_band: held applies under stroke.judged: loaded only")
