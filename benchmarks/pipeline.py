@@ -46,8 +46,8 @@ def timed_run(code_root: Path, args: list[str]) -> tuple[float, float]:
 
 
 def default_jobs(root: Path) -> int:
-    """The Makefile's JOBS: one worker per problem, up to twice the cores."""
-    return max(1, min(len(list((root / "problems").glob("*.yaml"))), 2 * (os.cpu_count() or 1)))
+    """The Makefile's JOBS: one worker per problem, up to the cores."""
+    return max(1, min(len(list((root / "problems").glob("*.yaml"))), os.cpu_count() or 1))
 
 
 def per_problem(root: Path, tmp: Path, tag: str) -> dict:
