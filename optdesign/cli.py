@@ -381,10 +381,34 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     """The command's exit status. A Ctrl-C at any moment of it, its imports
     included, is exit 130 and one line (this module imports only light ones)."""
+    noted: list[int] = []
     try:
-        return _main(argv)
+        with _ctrl_c_noted(noted):
+            return _main(argv, noted)
     except KeyboardInterrupt:
         return _interrupted()
+
+
+@contextmanager
+def _ctrl_c_noted(noted: list):
+    """From main's first line, each SIGINT is noted, then raised. Before the
+    command's own guard (interrupts_noted) its imports run, and a library may
+    catch the KeyboardInterrupt there: CasADi's module-level ``try: import
+    threading ... except:`` did, and the command then ran to the end and
+    exited 0. Noted, it stops the command before it runs."""
+    def note(signum, frame):
+        noted.append(signum)
+        raise KeyboardInterrupt
+
+    try:
+        previous = signal.signal(signal.SIGINT, note)
+    except ValueError:  # not the main thread: the signal goes to the main thread's handler
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def run() -> None:
@@ -398,17 +422,20 @@ def run() -> None:
     sys.exit(code)
 
 
-def _main(argv) -> int:
+def _main(argv, noted: list) -> int:
+    """``noted``: the SIGINTs since main began (see _ctrl_c_noted)."""
     from .model import GeometryError
     from .options import Options, using
     from .output import COMMITTED, INTERRUPTS, caused_by_interrupt, interrupts_noted
 
     args = build_parser().parse_args(argv)
     COMMITTED.clear()  # what this command commits (an interrupt's message lists it)
+    if noted:  # a Ctrl-C during the imports above that a library caught: the command does not run
+        return _interrupted()
     try:
         with using(Options(verbose=args.verbose, progress=True)), interrupts_noted(), _quiet(args.verbose):
             code = args.run(args)
-        return _interrupted() if INTERRUPTS else code  # a Ctrl-C some library caught
+        return _interrupted() if INTERRUPTS or noted else code  # a Ctrl-C some library caught
     except (UserError, SolveFailed, GeometryError) as exc:
         text = _named(args, exc)
         print(f"optdesign: error: {_relaxing(text) if isinstance(exc, SolveFailed) else text}", file=sys.stderr)

@@ -50,7 +50,7 @@ def test_main_turns_a_ctrl_c_in_its_imports_into_one_line(monkeypatch, capsys):
     """The quick tier's check of the guard: a KeyboardInterrupt before any stage runs (the imports)."""
     import optdesign.cli as cli
 
-    def importing(argv):
+    def importing(argv, noted):
         raise KeyboardInterrupt
 
     monkeypatch.setattr(cli, "_main", importing)
