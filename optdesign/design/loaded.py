@@ -169,7 +169,7 @@ def band_miss(problem: Problem, record: list) -> tuple:
     return worst, max(lo - worst["stroke_loaded_deg"], worst["stroke_loaded_deg"] - hi)
 
 
-def cam_in_band(problem: Problem, design: Design, spec, waveform_tolerance=None):
+def cam_in_band(problem: Problem, design: Design, spec):
     """The cam stage's transcription under stroke.judged: loaded
     (cam.run.transcribe), its loaded stroke judged at every point with the
     cam roller (the loads stage, solve_ivp), and its kinematic stroke target moved
@@ -192,7 +192,7 @@ def cam_in_band(problem: Problem, design: Design, spec, waveform_tolerance=None)
     lo, hi = st.target_deg - (st.tolerance_deg or 0.0), st.target_deg + (st.tolerance_deg or np.inf)
     near = 0.1 * (hi - lo)
     probe, bias = probe_point(problem), 0.0  # bias: the points' centre less the probe's stroke, when judged
-    o = transcribe(problem, design, spec, waveform_tolerance)
+    o = transcribe(problem, design, spec)
     for round_ in range(CAM_ROUNDS + 1):
         roller = CamRoller(o.solution.profile, o.design, o.transcription.L)
         last = round_ == CAM_ROUNDS

@@ -17,7 +17,7 @@ of their searches, for tests and benchmarks that hold them already.
 """
 
 import numbers
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -201,19 +201,20 @@ class Study:
         from ..cam.run import with_march
 
         checked(self.problem, nodes=(nodes, limits.CAM_NODES))
-        key = (which, nodes, point_bearing, waveform, waveform_tolerance)
+        key = (which, nodes, point_bearing, waveform)  # the tolerance is the verdict's, not the cam's
         outcome = self._keep(("cam", *self._cam_key(*key)),
                              lambda: with_march(self.chosen(which), self._transcribed(*key)))
-        return CamResult(self.chosen(which), which, method, outcome)
+        return CamResult(self.chosen(which), which, method, _against(outcome, waveform_tolerance))
 
     @staticmethod
-    def _cam_key(which, nodes, point_bearing, waveform, waveform_tolerance) -> tuple:
+    def _cam_key(which, nodes, point_bearing, waveform) -> tuple:
         wave = None if waveform is None else tuple(np.asarray(w, float).tobytes() for w in waveform)
-        return which, nodes, point_bearing, wave, waveform_tolerance
+        return which, nodes, point_bearing, wave
 
-    def _transcribed(self, which: str, nodes=None, point_bearing=False, waveform=None, waveform_tolerance=None):
+    def _transcribed(self, which: str, nodes=None, point_bearing=False, waveform=None):
         """The cam stage's transcription of ``which``, judged and past its stroke verdict (cam.run.Transcribed):
-        the cam of loads, animate and the co-design, and of the cam stage, which adds its march."""
+        the cam of loads, animate and the co-design, and of the cam stage, which adds its march.
+        A prescribed waveform's tracking is against cam.waveform_tolerance_deg (Study.cam re-judges it)."""
         from ..cam.run import cam_spec, transcribe
         from ..design.constraints import judged_loaded
         from ..design.loaded import cam_in_band
@@ -222,11 +223,10 @@ class Study:
             problem, design = self.chosen(which), self.design(which)
             spec = cam_spec(problem, design, nodes, point_bearing, waveform)
             if judged_loaded(problem) and waveform is None:  # the cam's loaded stroke held in the band
-                return cam_in_band(problem, design, spec, waveform_tolerance)
-            return transcribe(problem, design, spec, waveform_tolerance)
+                return cam_in_band(problem, design, spec)
+            return transcribe(problem, design, spec)
 
-        key = self._cam_key(which, nodes, point_bearing, waveform, waveform_tolerance)
-        return self._keep(("transcribed", *key), make)
+        return self._keep(("transcribed", *self._cam_key(which, nodes, point_bearing, waveform)), make)
 
     def made_cam(self, which: str) -> tuple[Design, object]:
         """(design with its cam's best L, profile) of the cam stage's cam of ``which``."""
@@ -285,3 +285,11 @@ class Study:
 
         _check_roller(roller)
         return AnimationResult(self.chosen(which), which, roller, self._keep(("animation", which, roller), make))
+
+
+def _against(outcome, tolerance_deg):
+    """``outcome`` with its waveform's tracking judged against ``tolerance_deg``
+    (None: cam.waveform_tolerance_deg, as transcribed); the peak and RMS are the cam's, unchanged."""
+    if tolerance_deg is None or outcome.tracking is None:
+        return outcome
+    return replace(outcome, tracking=replace(outcome.tracking, tolerance_deg=float(tolerance_deg)))

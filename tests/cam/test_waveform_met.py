@@ -18,6 +18,25 @@ from ..conftest import TABLE2
 ALPHA = np.arange(0, 360, 2.0)
 
 
+@pytest.fixture(scope="module", autouse=True)
+def one_study_per_problem():
+    """The module's CLI runs share one od.Study per problem text (as a process that
+    keeps its Study would): the tolerance override re-judges the flat run's cam, not a new one."""
+    from optdesign.pipeline import stages
+
+    studies, made = {}, stages.Study
+
+    def study(problem):
+        key = problem.model_dump_json()
+        if key not in studies:
+            studies[key] = made(problem)
+        return studies[key]
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(stages, "Study", study)
+        yield
+
+
 def _csv(path, flap_deg):
     path.write_text("alpha_deg,flap_deg\n" + "".join(f"{a:g},{f:.9f}\n" for a, f in zip(ALPHA, flap_deg)))
     return path
@@ -66,9 +85,11 @@ def test_the_circles_own_waveform_is_met(small):
 
 
 @pytest.mark.slow  # a full cam synthesis (transcription, march, judge), tens of seconds
-def test_the_option_overrides_the_schema_tolerance(small):
+def test_the_option_overrides_the_schema_tolerance(small, capsys):
+    # the flat waveform misses by 53 deg: exit 3 at the schema's 1 deg (the test above), 0 at 90;
+    # after that test, the same cam (one Study), so only the verdict can differ
     code, out = _run(small, "flat", 0 * ALPHA, "--waveform-tolerance", "90")
-    assert code == 0
+    assert code == 0, capsys.readouterr().err
     assert json.loads((out / "summary.json").read_text())["waveform"]["tolerance_deg"] == 90.0
 
 

@@ -16,10 +16,10 @@ def counting_cam(monkeypatch):
 
     made = []
 
-    def transcribe(problem, design, spec, tol):
+    def transcribe(problem, design, spec, tol=None):
         made.append((design, spec.nodes))
         return SimpleNamespace(design=design, transcription=SimpleNamespace(L=34.9),
-                               solution=SimpleNamespace(profile=f"profile {len(made)}"))
+                               solution=SimpleNamespace(profile=f"profile {len(made)}"), tracking=None)
 
     monkeypatch.setattr(cam_run, "transcribe", transcribe)
     monkeypatch.setattr(cam_run, "with_march", lambda problem, t: SimpleNamespace(march="marched", **vars(t)))
@@ -31,6 +31,7 @@ def test_a_cam_asked_for_twice_is_made_once(ye2023, monkeypatch):
     study = od.Study(ye2023)
     first = study.cam("baseline")
     assert study.cam("baseline", method="march").outcome is first.outcome  # the method only chooses the export
+    assert study.cam("baseline", waveform_tolerance=5.0).outcome is first.outcome  # the verdict's, not the cam's
     assert study.made_cam("baseline") == (Design(**TABLE2).with_(L=34.9), "profile 1")  # the co-design's: the same
     assert len(made) == 1
     study.cam("baseline", nodes=72)  # other settings: another cam
