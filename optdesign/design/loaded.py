@@ -82,18 +82,21 @@ SENSITIVITY_STEP = 0.05  # central differences at +-5 % of each number
 SENSITIVE = (("stiffness", "k"), ("wing_inertia", "I_wing"), ("drag_coefficient", "C_air"), ("pretension", "s0"))
 
 
-def loaded_sensitivity(problem: Problem, design: Design, point: int = 0) -> dict:
+def loaded_sensitivity(problem: Problem, design: Design, point: int = 0, fields=None) -> dict:
     """d(loaded stroke) / d(ln x) [deg] at operating point ``point`` for the
     string stiffness, the wing's inertia, its drag coefficient (C_air is
     proportional to it) and the pretension: central differences of
     +-SENSITIVITY_STEP, each stroke the loads stage's own, judged by solve_ivp,
-    its collocation warm-started from the point's own periodic state."""
+    its collocation warm-started from the point's own periodic state.
+    ``fields``: the SENSITIVE keys to differentiate (default all of them)."""
     name, m = operating_points(problem)[point]
     roller, h = CircleRoller(design), SENSITIVITY_STEP
     x0 = solve_loads(problem, roller, m, f"loaded at {name}").periodic.x  # the record's solve, kept
     out = {"point": name, "unit": "deg per unit relative change (d stroke / d ln x)", "relative_step": h,
            "judge": "solve_ivp"}
     for key, field in SENSITIVE:
+        if fields is not None and key not in fields:
+            continue
         v = getattr(m, field)
         s = [DEG * float(np.ptp(solve_loads(problem, roller, m.with_(**{field: v * (1 + e)}), x0=x0).judged.x[0]))
              for e in (h, -h)]

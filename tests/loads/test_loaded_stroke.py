@@ -137,12 +137,13 @@ def test_sensitivity_to_k_against_the_files_own_points(flight):
     """d stroke / d ln k at 10 Hz (+-5 %, the loads stage's judged strokes)
     against the secant through the file's 0.8 k and 1.25 k points at 10 Hz
     (other solves): within 15 %. A softer string overshoots more (< 0)."""
-    from optdesign.design.loaded import judged_points, loaded_sensitivity
+    from optdesign.design.loaded import loaded_sensitivity, roller_points
 
     d = Design(**OPTIMUM)
-    s = loaded_sensitivity(flight, d, point=1)
+    s = loaded_sensitivity(flight, d, point=1, fields=("stiffness", "wing_inertia", "pretension"))  # what is read
     assert s["point"] == "10 Hz"
-    pts = {p["name"]: p["stroke"] for p in judged_points(flight, d)}
+    ks = [(n, m) for n, m in operating_points(flight) if n.startswith("10 Hz, ")]  # the two the secant reads
+    pts = {p["name"]: p["stroke"] for p in roller_points(flight, CircleRoller(d), ks)}
     secant = (pts["10 Hz, 1.25 k"] - pts["10 Hz, 0.8 k"]) / np.log(1.25 / 0.8)
     assert s["stiffness"] < 0 and s["stiffness"] == pytest.approx(secant, rel=0.15)
     assert s["wing_inertia"] > 0 and s["pretension"] < 0  # more inertia swings further; pretension takes up play
