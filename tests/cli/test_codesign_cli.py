@@ -159,7 +159,7 @@ def stub_run_all(monkeypatch, calls):
     cams = {ROBUST: fake_cam(ROBUST, 34.9, "robust profile"), Design(**TABLE2): fake_cam(Design(**TABLE2), 34.8,
                                                                                         "article profile")}
     monkeypatch.setattr(cam_run, "cam_spec", lambda problem, design, *a: design)
-    monkeypatch.setattr(cam_run, "transcribe", lambda problem, design, spec, tol: calls.append(("cam", design))
+    monkeypatch.setattr(cam_run, "transcribe", lambda problem, design, spec, tol=None: calls.append(("cam", design))
                         or cams[design])
     monkeypatch.setattr(cam_run, "with_march", lambda problem, t: t)
     monkeypatch.setattr(report_stages, "write_cam_result", lambda out, r: out.write_json("summary.json", {}) or "cam")
