@@ -7,6 +7,7 @@ from tests.conftest import PROBLEMS
 
 YE = PROBLEMS / "ye2023.yaml"
 DESIGN = "design: {r0: 1.7, r1: 1.2, r3: 1.9, d: 10.15, L: 34.7}\n"
+DEEP = "notes: " + "[" * 1000 + "]" * 1000 + "\n"  # twice the depth the parser's recursion gives out at (500)
 
 
 def run(tmp_path, capsys, text, *args):
@@ -30,7 +31,7 @@ def test_bad_problem_files_exit_2_naming_the_key(tmp_path, capsys, text, message
 
 
 def test_deep_nesting_is_one_line_not_a_recursion_traceback(tmp_path, capsys):
-    code, err = run(tmp_path, capsys, "name: p\n" + DESIGN + "notes: " + "[" * 5000 + "]" * 5000 + "\n")
+    code, err = run(tmp_path, capsys, "name: p\n" + DESIGN + DEEP)
     assert code == 2 and "nested too deeply" in err and len(err.strip().splitlines()) == 1, err
 
 
@@ -39,7 +40,7 @@ def test_deep_nesting_in_run_all_does_not_stop_later_problems(tmp_path, capsys, 
 
     folder = tmp_path / "problems"
     folder.mkdir()
-    (folder / "a.yaml").write_text("name: a\n" + DESIGN + "notes: " + "[" * 5000 + "]" * 5000 + "\n")
+    (folder / "a.yaml").write_text("name: a\n" + DESIGN + DEEP)
     (folder / "b.yaml").write_text("name: b\n" + DESIGN)
     ran = []
     monkeypatch.setattr(pipeline.runall, "STEPS", [pipeline.Step("note", lambda run: ran.append(run.problem.name) or "")])
