@@ -53,13 +53,16 @@ def test_the_loaded_design_nlps_interval_derivatives_are_the_whole_graphs():
     (loads.design_term.by_intervals), the rest on its SX graph (Opti.rest_sx)."""
     from optdesign.design.candidates import nlp_string_length
     from optdesign.design.nlp import build as build_design
+    from optdesign.pipeline.stages import with_settings
     from optdesign.problem import load_problem
     from tests.conftest import PROBLEMS
 
-    problem = load_problem(PROBLEMS / "ye2023-flight.yaml")
+    flight = load_problem(PROBLEMS / "ye2023-flight.yaml")  # two of its five points: one at another stiffness
+    problem = with_settings(flight, loads={"points": [{"frequency_hz": 9.5},
+                                                      {"frequency_hz": 10.0, "stiffness": 68.4, "name": "0.8 k"}]})
     nlp = build_design(problem, problem.objective, nlp_string_length(problem))
     opti = nlp.opti
-    assert len(opti.blocks) == 5 and opti.rest_sx
+    assert len(opti.blocks) == 2 and opti.rest_sx
     nlp.start_from({"r0": 1.2, "r1": 1.0, "r3": 2.5, "d": 11.0})
     rng = np.random.default_rng(3)
     start = np.asarray(opti.debug.value(opti.x, opti.initial()), float).ravel()
