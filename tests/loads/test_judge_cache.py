@@ -14,7 +14,7 @@ from optdesign.loads import run
 from optdesign.loads.rollers import CamRoller, CircleRoller
 from optdesign.model import Design
 
-PROBLEM = SimpleNamespace(name="cache", loads=SimpleNamespace(operating=SimpleNamespace(nodes=360)))
+PROBLEM = SimpleNamespace(name="cache", loads=SimpleNamespace(operating=SimpleNamespace(nodes=120)))  # few: the keeping is checked
 TABLE2 = Design(1.7, 1.2, 1.9, 10.15, 34.7)
 
 
