@@ -33,10 +33,11 @@ def test_the_optimum_holds_the_loaded_band_at_every_point(flight_choices):
 @pytest.mark.slow
 def test_a_band_no_design_holds_fails_naming_the_point():
     """A 0.2 deg band: the strokes of the five points spread by 1 deg at any design.
-    At 60 IPOPT iterations, not the file's 300: the least-violating search does
-    not converge at either (the same message; 26 against 41 CPU-s)."""
+    At 30 IPOPT iterations, not the file's 300: the least-violating search does
+    not converge at 30, 60 or 300 (the same message: loaded_stroke at 10 Hz, 1.25 k
+    at 30 and 60; 23, 31 and 41 CPU-s)."""
     problem = with_settings(load_problem(PROBLEMS / "ye2023-flight.yaml"), stroke={"tolerance_deg": 0.1},
-                            solver={"max_iter": 60})
+                            solver={"max_iter": 30})
     r = search(problem)
     assert not r.success
     assert "loaded_stroke" in r.message and " at 10 Hz" in r.message, r.message
