@@ -124,16 +124,19 @@ def stroke_against_frequency(problem: Problem, designs: dict) -> dict:
 
 def flight_sweep(problem: Problem, roller, label: str, grid=FLIGHT_SWEEP_HZ) -> list:
     """The sweep's points, in frequency order: every other frequency of ``grid``
-    (and its last) first; then, between two of them, the grid's frequencies
-    wherever the stroke bends (the line through a point's two neighbours misses
-    it by more than FLIGHT_BEND_DEG: a step near a resonance) or the judge's
-    verdict changes. Where the stroke is straight to that, the skipped points
-    would lie on the drawn line, so the page's curve is the full grid's."""
-    from ..loads.run import sweep_frequency, sweep_point
-
+    (and its last) first, from the highest down; then, between two of them, the
+    grid's frequencies wherever the stroke bends (the line through a point's two
+    neighbours misses it by more than FLIGHT_BEND_DEG: a step near a resonance)
+    or the judge's verdict changes. Where the stroke is straight to that, the
+    skipped points would lie on the drawn line, so the page's curve is the full
+    grid's. Each point is warm-started from a solved neighbour at the nodes that
+    neighbour's judge needed (flight_point): downwards, as the string's damping
+    sharpens the tensions at a lower frequency, it needs as many or more."""
     grid = sorted(float(f) for f in grid)
     coarse = sorted(set(grid[::2]) | {grid[-1]})
-    done = dict(zip(coarse, sweep_frequency(problem, roller, coarse, label)))
+    done: dict = {}
+    for f in reversed(coarse):  # each from the point above it
+        done[f] = flight_point(problem, roller, f, label, done.get(min((g for g in done if g > f), default=None)))
     stroke = {f: float(np.degrees(np.ptp(r.judged.x[0]))) for f, r in done.items()}
     fill = set()
     for a, b, c in zip(coarse, coarse[1:], coarse[2:]):
@@ -145,8 +148,25 @@ def flight_sweep(problem: Problem, roller, label: str, grid=FLIGHT_SWEEP_HZ) -> 
             fill |= {f for f in grid if a < f < b}
     for f in sorted(fill - done.keys()):
         near = max((g for g in done if g < f), default=min(done))  # the solved point below, warm-starting it
-        done[f] = sweep_point(problem, roller, f, label, done[near])
+        done[f] = flight_point(problem, roller, f, label, done[near])
     return [done[f] for f in sorted(done)]
+
+
+def flight_point(problem: Problem, roller, f: float, label: str, near=None):
+    """loads.run.sweep_point at f [Hz] from ``near``, its collocation started at the
+    nodes ``near`` was judged at (at least loads.operating.nodes): the refinements
+    its judge refused at a neighbour (ye2023-flight at 2-5 Hz: 360 and 720 nodes,
+    each solved and judged) are not solved again. Started finer at a point whose
+    orbit attracts (loads.run.attracted_start), the ODE's start is the better one
+    (ye2023-flight's circle at 2 Hz, 1440 nodes: 1.6 CPU-s against 2.8 from 4 Hz)."""
+    from ..loads.periodic import relaxation_turns
+    from ..loads.run import ATTRACTING, sweep_point
+
+    nodes = None if near is None else near.periodic.alpha.size
+    finer = nodes is not None and nodes > problem.loads.operating.nodes
+    if finer and relaxation_turns(load_model(problem, "frequency", f)) < ATTRACTING:
+        near = None  # solve_loads starts from the ODE's orbit
+    return sweep_point(problem, roller, f, label, near, nodes)
 
 
 CAM_ROUNDS = 3  # re-targets of the cam's kinematic stroke (the loaded one is its kinematic one plus a near-constant part)

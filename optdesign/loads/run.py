@@ -291,7 +291,7 @@ def _solved_key(roller, model: LoadModel, nodes: int):
 
 
 def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", nodes=None, x0=None,
-                enforce=True) -> LoadsResult:
+                enforce=True, finest=None) -> LoadsResult:
     """Collocation, then its judge; a failed solve is SolveFailed. Where the judge
     disagrees (near the string-wing mode the O(h^4) transcription's error grows
     over the judge's turns), the collocation is solved again at twice the nodes,
@@ -300,13 +300,16 @@ def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", no
     ``enforce=False`` (a sweep that reports every point), the result with
     ``judged_ok`` false. Each (roller, load model, nodes) is solved and judged
     once per process: the cam, loads, design and co-design stages ask for the
-    same points (a warm start ``x0`` only speeds a solve that is not kept yet)."""
+    same points (a warm start ``x0`` only speeds a solve that is not kept yet).
+    ``finest``: the most nodes a refinement reaches (default ``nodes`` times 2^JUDGE_REFINE)."""
     nodes = nodes or problem.loads.operating.nodes
     limits.LOADS_NODES.check(nodes, "loads.operating.nodes")
+    finest = min(finest or nodes * 2**JUDGE_REFINE, limits.LOADS_NODES.upper)
     key = _solved_key(roller, model, nodes)
+    key = None if key is None else (*key, finest)
     solved = None if key is None else _SOLVED.get(key)
     if solved is None:
-        solved = _solve(problem, roller, model, nodes, x0)
+        solved = _solve(problem, roller, model, nodes, x0, finest)
         if key is not None:
             while len(_SOLVED) >= SOLVED_KEPT:
                 _SOLVED.pop(next(iter(_SOLVED)))  # the oldest
@@ -317,7 +320,7 @@ def solve_loads(problem: Problem, roller, model: LoadModel, which="baseline", no
     return LoadsResult(problem, which, roller, model, p, j)
 
 
-def _solve(problem: Problem, roller, model: LoadModel, nodes: int, x0=None) -> tuple:
+def _solve(problem: Problem, roller, model: LoadModel, nodes: int, x0=None, finest=None) -> tuple:
     """solve_loads' (PeriodicState, LoadsJudgement), its judge not yet enforced."""
     check_stall(problem, roller, model)
     if x0 is None:
@@ -334,7 +337,7 @@ def _solve(problem: Problem, roller, model: LoadModel, nodes: int, x0=None) -> t
             p, j = finer, judge(roller, model, finer, judge_turns(roller, model, JUDGE_TURNS))
         except RuntimeError as exc:
             raise SolveFailed(f"{problem.name}: the judge's integration failed: {exc}") from None
-        if not judge_failure(j) or level == JUDGE_REFINE or 2 * nodes > limits.LOADS_NODES.upper:
+        if not judge_failure(j) or level == JUDGE_REFINE or 2 * nodes > (finest or limits.LOADS_NODES.upper):
             break
         x0, nodes = p.x, 2 * nodes
     return p, j
@@ -360,14 +363,19 @@ def sweep_frequency(problem: Problem, rol, freqs, which="baseline") -> list[Load
     return out
 
 
-def sweep_point(problem: Problem, rol, f: float, which="baseline", near: LoadsResult | None = None) -> LoadsResult:
+def sweep_point(problem: Problem, rol, f: float, which="baseline", near: LoadsResult | None = None,
+                nodes: int | None = None) -> LoadsResult:
     """One sweep point at f [Hz], kept whatever its judge says (enforce=False), warm-started
-    from ``near`` (a solved point of the same roller: its states, the speeds scaled by the frequency)."""
+    from ``near`` (a solved point of the same roller: its states, the speeds scaled by the frequency),
+    its collocation started at ``nodes`` (at least loads.operating.nodes; default those) and refined
+    no finer than from loads.operating.nodes: the same nodes as a sweep started there."""
     x0 = None
     if near is not None:
         x0 = near.periodic.x.copy()
         x0[1] *= f / near.model.frequency
-    return solve_loads(problem, rol, load_model(problem, "frequency", f), which, x0=x0, enforce=False)
+    least = problem.loads.operating.nodes
+    return solve_loads(problem, rol, load_model(problem, "frequency", f), which, nodes=max(nodes or 0, least), x0=x0,
+                       enforce=False, finest=least * 2**JUDGE_REFINE)
 
 
 def unjudged(results: list[LoadsResult]) -> str:
