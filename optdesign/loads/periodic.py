@@ -235,14 +235,16 @@ class Outputs:
         return np.asarray(self.f.map(alpha.size)(x, self.jet(alpha), self.P)[1], float)
 
 
-def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=1e-12):
+def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=1e-12, warm_rtol=None):
     """solve_ivp over ``turns`` crank turns from x0 at alpha = 0, with the crank's
     work, the dissipated energy, time and each loss as extra states; the last
     turn sampled at ``alpha``. The right-hand side is the node function fed
     the roller's exact jet at each angle. A voltage drive is stiff (the motor's
     electrical damping settles the crank speed in microseconds), and so is a
     string whose damping relaxes the wing within a small part of the turn:
-    Radau with the exact Jacobian there."""
+    Radau with the exact Jacobian there. ``warm_rtol``: the turns before the last
+    at that rtol (a warm-up whose only task is to settle), the last at ``rtol``;
+    the result is then the last turn's."""
     from scipy.integrate import solve_ivp  # heavy (1-2 s): imported where used, so the CLI starts fast
     n = len(x0)
     f = node_function(m)
@@ -268,14 +270,25 @@ def integrate(roller, m: LoadModel, x0, turns: int, alpha=None, rtol=1e-9, atol=
     start = 2 * np.pi * (turns - 1)
     t_eval = None if alpha is None else start + alpha
     y0 = np.concatenate([np.asarray(x0, float), np.zeros(3 + len(split))])
-    try:  # the interpolant of every step only without sampling angles (it cost a fifth of a judge)
-        res = solve_ivp(rhs, (0.0, 2 * np.pi * turns), y0, rtol=rtol, atol=atol, t_eval=t_eval,
-                        dense_output=alpha is None, **kw)
+    if warm_rtol is not None and turns > 1:
+        y0 = _ivp(solve_ivp, rhs, (0.0, start), y0, dict(kw, rtol=warm_rtol, atol=atol)).y[:, -1]
+    else:
+        start = 0.0
+    # the interpolant of every step only without sampling angles (it cost a fifth of a judge)
+    res = _ivp(solve_ivp, rhs, (start, 2 * np.pi * turns), y0,
+               dict(kw, rtol=rtol, atol=atol, t_eval=t_eval, dense_output=alpha is None))
+    return res, Outputs(roller, m, jetf)
+
+
+def _ivp(solve_ivp, rhs, span, y0, kw):
+    """solve_ivp over ``span``; RuntimeError when it fails."""
+    try:
+        res = solve_ivp(rhs, span, y0, **kw)
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:  # Radau's LU of a non-finite Jacobian
         raise RuntimeError(f"solve_ivp failed: {exc}") from None
     if not res.success:
         raise RuntimeError(f"solve_ivp failed: {res.message}")
-    return res, Outputs(roller, m, jetf)
+    return res
 
 
 def _counted(rhs):
@@ -293,14 +306,18 @@ def _counted(rhs):
     return counted
 
 
+WARM_RTOL = 1e-6  # the judge's warm-up turns: 0.6 of the steps of 1e-8, and 1e-6 of a state is 5e-5 deg of beta
+
+
 def judge(roller, m: LoadModel, p: PeriodicState, turns: int = 4) -> LoadsJudgement:
     """Integrate the ODE (solve_ivp, not the NLP's transcription) from the NLP's
     state at alpha = 0 for ``turns`` turns and compare the last turn with the
     NLP's orbit node by node: the warm-up turns let the ODE leave the NLP's
     start and settle on the orbit it reaches by itself, so the judged turn
     checks that the NLP's turn is the ODE's periodic orbit there (beta and the
-    tensions), and its energy balance over that turn."""
-    res, f = integrate(roller, m, p.x[:, 0], turns, np.append(p.alpha, 2 * np.pi), rtol=1e-8)
+    tensions), and its energy balance over that turn. The warm-up is integrated
+    at WARM_RTOL (it only settles), the judged turn at 1e-8."""
+    res, f = integrate(roller, m, p.x[:, 0], turns, np.append(p.alpha, 2 * np.pi), rtol=1e-8, warm_rtol=WARM_RTOL)
     n = p.x.shape[0]
     x = res.y[:n, :-1]
     out = f(p.alpha, x)

@@ -50,3 +50,25 @@ def test_a_wrong_orbit_fails_the_fewer_turns(circle, model):
     j = judge(circle, m, wrong, judge_turns(circle, m, run.JUDGE_TURNS))
     assert j.turns == 2
     assert 0.45 < j.beta_error_deg < 0.55 and run.judge_failure(j)
+
+
+def test_a_warm_up_at_warm_rtol_judges_as_one_at_the_judged_turns_rtol(circle, model, monkeypatch):
+    """The warm-up turns only settle: integrated at WARM_RTOL (fewer right-hand sides than at
+    1e-8), the judged turn and the judge's figures are those of a warm-up at 1e-8, to 1e-4 deg
+    of beta (its limit 0.1) and 1e-6 of the turn's work; the turn still starts at time 0."""
+    m = model.with_(frequency=5.0)
+    p = collocation(circle, m, 360)
+    calls = []
+    real = periodic._ivp
+    monkeypatch.setattr(periodic, "_ivp", lambda *a: calls.append(real(*a)) or calls[-1])
+    loose = judge(circle, m, p, 2)
+    warm_loose = calls[0].nfev
+    monkeypatch.setattr(periodic, "WARM_RTOL", 1e-8)
+    calls.clear()
+    tight = judge(circle, m, p, 2)
+    assert warm_loose < 0.8 * calls[0].nfev
+    assert np.degrees(np.max(np.abs(loose.x[0] - tight.x[0]))) < 1e-4
+    assert abs(loose.beta_error_deg - tight.beta_error_deg) < 1e-4
+    assert loose.work == pytest.approx(tight.work, rel=1e-6)
+    assert abs(loose.work - loose.dissipated - loose.energy_change) < 1e-6 * abs(loose.work)
+    assert loose.time[0] == pytest.approx(0.0, abs=1e-12) and np.all(np.diff(loose.time) > 0)
