@@ -108,11 +108,11 @@ def test_a_rollers_jets_are_made_once_and_are_its_own(monkeypatch):
 
 
 def test_a_refinement_stops_at_finest_and_finest_keys_the_solve(monkeypatch, counted, circle, model):
-    """A judge that always disagrees: solve_loads refines 360 -> 720 -> 1440 by default, to
-    720 at finest=720 (a sweep point started finer stays within a sweep's nodes); the two are
-    kept apart."""
+    """A judge that always disagrees: solve_loads refines 120 -> 240 -> 480 by default (PROBLEM's
+    nodes), to 240 at finest=240 (a sweep point started finer stays within a sweep's nodes); the
+    two are kept apart."""
     monkeypatch.setattr(run, "JUDGE_BETA_DEG", 1e-9)
-    capped = run.solve_loads(PROBLEM, circle, model, enforce=False, finest=720)
+    capped = run.solve_loads(PROBLEM, circle, model, enforce=False, finest=240)
     full = run.solve_loads(PROBLEM, circle, model, enforce=False)
-    assert capped.periodic.alpha.size == 720 and full.periodic.alpha.size == 1440
+    assert capped.periodic.alpha.size == 240 and full.periodic.alpha.size == 480
     assert len(counted) == 2 + 3
