@@ -153,20 +153,39 @@ def _one(path, results_root, steps) -> tuple[list[str], Exception | None]:
         return [], UserError(f"{path}: {where}{exc.strerror or exc}")
 
 
-def _worker_start() -> None:
+_STOPPED = None  # a worker's copy of the pool's stop event (set by _stop on Ctrl-C)
+
+
+def _worker_start(stopped=None) -> None:
+    global _STOPPED
+    _STOPPED = stopped
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # idle workers ignore Ctrl-C; a task takes it
 
 
+def _stop_the_rest() -> None:
+    """A worker's task took the Ctrl-C: no queued task starts after it (the parent sets it too)."""
+    if _STOPPED is not None:
+        _STOPPED.set()
+
+
 def _worker_task(path, results_root, stage_names, opts: options.Options):
-    """One problem in a worker: (lines, error, folders committed)."""
+    """One problem in a worker: (lines, error, folders committed). A task the
+    pool had already queued when Ctrl-C stopped it (ProcessPoolExecutor's call
+    queue cannot be cancelled) starts nothing: its worker took the SIGINT idle."""
+    if _STOPPED is not None and _STOPPED.is_set():
+        raise KeyboardInterrupt
     try:
         with options.using(opts), output.interrupts_noted():
             lines, exc = _one(path, results_root, steps_named(stage_names))
         if output.INTERRUPTS:  # a Ctrl-C some library caught: this problem committed nothing
             raise KeyboardInterrupt
         return lines, exc, [str(p) for p in output.COMMITTED]
+    except KeyboardInterrupt:  # InterruptedAfterCommit too
+        _stop_the_rest()
+        raise
     except SystemError as err:  # its cause would not survive the pickle back to the parent
         if output.caused_by_interrupt(err):
+            _stop_the_rest()
             raise KeyboardInterrupt from None
         raise
     finally:  # interrupts_noted has put back the idle worker's SIG_IGN
@@ -249,7 +268,9 @@ def _pool_run(files, results_root, steps, jobs, echo) -> list:
                                           else "spawn")
     if context.get_start_method() == "forkserver":  # the workers' imports once, in the server: 1.8 CPU-s each
         context.set_forkserver_preload([__name__, *STEP_IMPORTS])
-    pool = ProcessPoolExecutor(min(jobs, len(files)), mp_context=context, initializer=_worker_start)
+    stopped = context.Event()
+    pool = ProcessPoolExecutor(min(jobs, len(files)), mp_context=context, initializer=_worker_start,
+                               initargs=(stopped,))
     submitted = {p: pool.submit(_worker_task, str(p), str(results_root), names, options.current())
                  for p in longest_first(files)}
     futures = [submitted[p] for p in files]  # read (and printed) in file order
@@ -262,6 +283,7 @@ def _pool_run(files, results_root, steps, jobs, echo) -> list:
                 echo(line)
             outcomes.append((path, exc))
     except KeyboardInterrupt:
+        stopped.set()
         _stop(pool, futures)
         raise
     finally:

@@ -179,3 +179,59 @@ def test_the_pool_starts_the_longest_problem_first_and_prints_in_file_order(tmp_
     run_all_module._pool_run(files[:4], tmp_path, STEPS, 2, printed.append)
     assert submitted[0].endswith("ye2023-flight.yaml")
     assert printed == [str(p) for p in files[:4]]
+
+
+class _Event:
+    def __init__(self, set_=False):
+        self.value = set_
+
+    def is_set(self):
+        return self.value
+
+    def set(self):
+        self.value = True
+
+
+def test_a_task_queued_before_a_ctrl_c_starts_nothing_and_an_interrupted_task_stops_the_rest(monkeypatch, tmp_path):
+    """ProcessPoolExecutor's call queue holds a task it cannot cancel: after a Ctrl-C a worker took it and ran a
+    whole problem, committing it (sjtu2022, 30 s after the interrupt). The stop event turns it away."""
+    ran = []
+    monkeypatch.setattr(run_all_module, "run_problem", lambda *a: ran.append(a) or ["line"])
+    monkeypatch.setattr(run_all_module, "_STOPPED", _Event(set_=True))
+    with pytest.raises(KeyboardInterrupt):
+        run_all_module._worker_task("p.yaml", str(tmp_path), ["optimize"], options.current())
+    assert ran == []
+
+    def interrupted(*a):
+        raise KeyboardInterrupt
+
+    stop = _Event()
+    monkeypatch.setattr(run_all_module, "_STOPPED", stop)
+    monkeypatch.setattr(run_all_module, "run_problem", interrupted)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            run_all_module._worker_task("p.yaml", str(tmp_path), ["optimize"], options.current())
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    assert stop.is_set()  # the next queued task, on any worker, starts nothing
+
+
+@pytest.mark.slow
+def test_ctrl_c_to_run_all_commits_no_problem_that_was_still_queued(tmp_path):
+    """Two workers, four problems: the third sat in the pool's call queue. SIGINT to run-all alone (not its
+    group) 3 s in, before any problem can finish: nothing is written, and no worker goes on to a queued one."""
+    import os
+    import subprocess
+    import sys
+    import time
+
+    env = {**os.environ, "PYTHONPATH": str(PROBLEMS.parent)}
+    p = subprocess.Popen([sys.executable, "-m", "optdesign", "run-all", str(PROBLEMS), "--results", str(tmp_path / "r"),
+                          "-j", "2"], cwd=PROBLEMS.parent, env=env, text=True, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE)
+    time.sleep(3)
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=600)
+    assert p.returncode == 130, (p.returncode, err)
+    assert "nothing written" in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "r").exists() or not any((tmp_path / "r").iterdir())
