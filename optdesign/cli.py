@@ -382,6 +382,9 @@ def main(argv=None) -> int:
     """The command's exit status. A Ctrl-C at any moment of it, its imports
     included, is exit 130 and one line (this module imports only light ones)."""
     noted: list[int] = []
+    done = sys.modules.get("optdesign.output")  # an earlier command's commits in this process (the API, tests)
+    if done is not None:
+        done.COMMITTED.clear()  # are not this one's: a Ctrl-C in its imports must not list them
     try:
         with _ctrl_c_noted(noted):
             return _main(argv, noted)
