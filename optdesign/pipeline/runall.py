@@ -19,7 +19,7 @@ import multiprocessing
 import os
 import signal
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -153,39 +153,20 @@ def _one(path, results_root, steps) -> tuple[list[str], Exception | None]:
         return [], UserError(f"{path}: {where}{exc.strerror or exc}")
 
 
-_STOPPED = None  # a worker's copy of the pool's stop event (set by _stop on Ctrl-C)
-
-
-def _worker_start(stopped=None) -> None:
-    global _STOPPED
-    _STOPPED = stopped
+def _worker_start() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # idle workers ignore Ctrl-C; a task takes it
 
 
-def _stop_the_rest() -> None:
-    """A worker's task took the Ctrl-C: no queued task starts after it (the parent sets it too)."""
-    if _STOPPED is not None:
-        _STOPPED.set()
-
-
 def _worker_task(path, results_root, stage_names, opts: options.Options):
-    """One problem in a worker: (lines, error, folders committed). A task the
-    pool had already queued when Ctrl-C stopped it (ProcessPoolExecutor's call
-    queue cannot be cancelled) starts nothing: its worker took the SIGINT idle."""
-    if _STOPPED is not None and _STOPPED.is_set():
-        raise KeyboardInterrupt
+    """One problem in a worker: (lines, error, folders committed)."""
     try:
         with options.using(opts), output.interrupts_noted():
             lines, exc = _one(path, results_root, steps_named(stage_names))
         if output.INTERRUPTS:  # a Ctrl-C some library caught: this problem committed nothing
             raise KeyboardInterrupt
         return lines, exc, [str(p) for p in output.COMMITTED]
-    except KeyboardInterrupt:  # InterruptedAfterCommit too
-        _stop_the_rest()
-        raise
     except SystemError as err:  # its cause would not survive the pickle back to the parent
         if output.caused_by_interrupt(err):
-            _stop_the_rest()
             raise KeyboardInterrupt from None
         raise
     finally:  # interrupts_noted has put back the idle worker's SIG_IGN
@@ -268,23 +249,27 @@ def _pool_run(files, results_root, steps, jobs, echo) -> list:
                                           else "spawn")
     if context.get_start_method() == "forkserver":  # the workers' imports once, in the server: 1.8 CPU-s each
         context.set_forkserver_preload([__name__, *STEP_IMPORTS])
-    stopped = context.Event()
-    pool = ProcessPoolExecutor(min(jobs, len(files)), mp_context=context, initializer=_worker_start,
-                               initargs=(stopped,))
-    submitted = {p: pool.submit(_worker_task, str(p), str(results_root), names, options.current())
-                 for p in longest_first(files)}
-    futures = [submitted[p] for p in files]  # read (and printed) in file order
-    outcomes = []
+    workers = min(jobs, len(files))
+    pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_worker_start)
+    waiting, futures, outcomes = longest_first(files), {}, []
     try:
-        for path, future in zip(files, futures, strict=True):
-            lines, exc, committed = _result(future)
-            output.COMMITTED.extend(Path(c) for c in committed)
-            for line in lines:
-                echo(line)
-            outcomes.append((path, exc))
+        while len(outcomes) < len(files):
+            # a task goes to the pool only when a worker is free: one submitted early waits in the pool's
+            # call queue, where a Ctrl-C cannot cancel it (a worker then ran a whole problem after it)
+            while waiting and sum(not f.done() for f in futures.values()) < workers:
+                p = waiting.pop(0)
+                futures[p] = pool.submit(_worker_task, str(p), str(results_root), names, options.current())
+            wait([f for f in futures.values() if not f.done()], return_when=FIRST_COMPLETED)
+            while len(outcomes) < len(files) and files[len(outcomes)] in futures \
+                    and futures[files[len(outcomes)]].done():  # read (and printed) in file order
+                path = files[len(outcomes)]
+                lines, exc, committed = _result(futures[path])
+                output.COMMITTED.extend(Path(c) for c in committed)
+                for line in lines:
+                    echo(line)
+                outcomes.append((path, exc))
     except KeyboardInterrupt:
-        stopped.set()
-        _stop(pool, futures)
+        _stop(pool, list(futures.values()))
         raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)

@@ -2,6 +2,8 @@
 
 import re
 import signal
+import threading
+from concurrent.futures import Future
 
 import pytest
 import yaml
@@ -165,11 +167,9 @@ def test_the_pool_starts_the_longest_problem_first_and_prints_in_file_order(tmp_
 
         def submit(self, fn, path, *a):
             submitted.append(path)
-
-            class Done:
-                def result(self):
-                    return [path], None, []
-            return Done()
+            f = Future()
+            f.set_result(([path], None, []))
+            return f
 
         def shutdown(self, **k):
             pass
@@ -181,39 +181,33 @@ def test_the_pool_starts_the_longest_problem_first_and_prints_in_file_order(tmp_
     assert printed == [str(p) for p in files[:4]]
 
 
-class _Event:
-    def __init__(self, set_=False):
-        self.value = set_
+def test_the_pool_is_given_a_problem_only_when_a_worker_is_free(monkeypatch, tmp_path):
+    """ProcessPoolExecutor moves each submitted task into its call queue, where a Ctrl-C cannot cancel it:
+    with all four submitted at once, a worker went on after the interrupt to run (and commit) a queued
+    problem. So at most one task per worker is ever submitted and not done."""
+    submitted, running = [], []
 
-    def is_set(self):
-        return self.value
+    class Pool:
+        def __init__(self, workers, **k):
+            self.workers = workers
 
-    def set(self):
-        self.value = True
+        def submit(self, fn, path, *a):
+            assert len(running) < self.workers, (path, running)  # never queued behind a busy worker
+            submitted.append(path)
+            f = Future()
+            running.append((path, f))
+            threading.Timer(0.01, lambda: (running.remove((path, f)), f.set_result(([path], None, [])))).start()
+            return f
 
+        def shutdown(self, **k):
+            pass
 
-def test_a_task_queued_before_a_ctrl_c_starts_nothing_and_an_interrupted_task_stops_the_rest(monkeypatch, tmp_path):
-    """ProcessPoolExecutor's call queue holds a task it cannot cancel: after a Ctrl-C a worker took it and ran a
-    whole problem, committing it (sjtu2022, 30 s after the interrupt). The stop event turns it away."""
-    ran = []
-    monkeypatch.setattr(run_all_module, "run_problem", lambda *a: ran.append(a) or ["line"])
-    monkeypatch.setattr(run_all_module, "_STOPPED", _Event(set_=True))
-    with pytest.raises(KeyboardInterrupt):
-        run_all_module._worker_task("p.yaml", str(tmp_path), ["optimize"], options.current())
-    assert ran == []
-
-    def interrupted(*a):
-        raise KeyboardInterrupt
-
-    stop = _Event()
-    monkeypatch.setattr(run_all_module, "_STOPPED", stop)
-    monkeypatch.setattr(run_all_module, "run_problem", interrupted)
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            run_all_module._worker_task("p.yaml", str(tmp_path), ["optimize"], options.current())
-    finally:
-        signal.signal(signal.SIGINT, signal.default_int_handler)
-    assert stop.is_set()  # the next queued task, on any worker, starts nothing
+    monkeypatch.setattr(run_all_module, "ProcessPoolExecutor", Pool)
+    files = sorted(PROBLEMS.glob("*.yaml"))
+    printed = []
+    outcomes = run_all_module._pool_run(files, tmp_path, STEPS, 2, printed.append)
+    assert sorted(submitted) == [str(p) for p in files] and submitted[0].endswith("ye2023-flight.yaml")
+    assert printed == [str(p) for p in files] and [p for p, _ in outcomes] == files
 
 
 @pytest.mark.slow
