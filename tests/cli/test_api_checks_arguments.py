@@ -16,6 +16,18 @@ def ye():
     return od.load_problem(YE)
 
 
+def _import_every_module():
+    """Every optdesign module, so that none is first imported below while simulate, nlpsol or
+    default_rng are patched: `from ..model import simulate` there kept the stand-in for the rest
+    of the worker's tests (cam/run.py, first imported by the synthesise_cam case)."""
+    import importlib
+    import pkgutil
+
+    for m in pkgutil.walk_packages(od.__path__, "optdesign."):
+        if not m.name.endswith("__main__"):
+            importlib.import_module(m.name)
+
+
 @pytest.mark.parametrize("call, message", [
     (lambda p: od.yield_of(p, "baseline", samples=10**9), "samples: must be between 100 and 1000000, got 1000000000"),
     (lambda p: od.yield_of(p, "baseline", samples=-1), "samples: must be between 100 and 1000000, got -1"),
@@ -38,6 +50,8 @@ def test_the_api_refuses_what_the_cli_refuses_before_any_work(ye, call, message,
 
     import optdesign.model
     from optdesign.pipeline.study import Study
+
+    _import_every_module()  # one first imported while patched would keep `work` under its own name
 
     def work(*args, **kwargs):
         raise AssertionError("work began before the arguments were checked")
