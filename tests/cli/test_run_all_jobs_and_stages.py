@@ -213,7 +213,9 @@ def test_the_pool_is_given_a_problem_only_when_a_worker_is_free(monkeypatch, tmp
 @pytest.mark.slow
 def test_ctrl_c_to_run_all_commits_no_problem_that_was_still_queued(tmp_path):
     """Two workers, four problems: the third sat in the pool's call queue. SIGINT to run-all alone (not its
-    group) 3 s in, before any problem can finish: nothing is written, and no worker goes on to a queued one."""
+    group) once both workers run a problem (their staging folders exist), before any can finish: nothing is
+    written, and no worker goes on to a queued one. (Not while the pool is still starting its workers: a
+    worker the forkserver is still unpickling then prints its own traceback, a known defect, issue 27.)"""
     import os
     import subprocess
     import sys
@@ -223,7 +225,10 @@ def test_ctrl_c_to_run_all_commits_no_problem_that_was_still_queued(tmp_path):
     p = subprocess.Popen([sys.executable, "-m", "optdesign", "run-all", str(PROBLEMS), "--results", str(tmp_path / "r"),
                           "-j", "2"], cwd=PROBLEMS.parent, env=env, text=True, stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE)
-    time.sleep(3)
+    for _ in range(1200):  # up to 120 s on a loaded machine
+        if len(list((tmp_path / "r").glob(".staging-*"))) >= 2 or p.poll() is not None:
+            break
+        time.sleep(0.1)
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=600)
     assert p.returncode == 130, (p.returncode, err)
