@@ -382,9 +382,9 @@ def main(argv=None) -> int:
     """The command's exit status. A Ctrl-C at any moment of it, its imports
     included, is exit 130 and one line (this module imports only light ones)."""
     noted: list[int] = []
-    done = sys.modules.get("optdesign.output")  # an earlier command's commits in this process (the API, tests)
-    if done is not None:
-        done.COMMITTED.clear()  # are not this one's: a Ctrl-C in its imports must not list them
+    done = sys.modules.get("optdesign.output")  # not imported yet: its COMMITTED starts empty
+    if done is not None:  # COMMITTED is what this command commits (the interrupt's line lists it), from here:
+        done.COMMITTED.clear()  # an earlier command's in this process (the API, tests) are not this one's
     try:
         with _ctrl_c_noted(noted):
             return _main(argv, noted)
@@ -429,10 +429,9 @@ def _main(argv, noted: list) -> int:
     """``noted``: the SIGINTs since main began (see _ctrl_c_noted)."""
     from .model import GeometryError
     from .options import Options, using
-    from .output import COMMITTED, INTERRUPTS, caused_by_interrupt, interrupts_noted
+    from .output import INTERRUPTS, caused_by_interrupt, interrupts_noted
 
     args = build_parser().parse_args(argv)
-    COMMITTED.clear()  # what this command commits (an interrupt's message lists it)
     if noted:  # a Ctrl-C during the imports above that a library caught: the command does not run
         return _interrupted()
     try:

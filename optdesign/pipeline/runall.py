@@ -192,7 +192,7 @@ def run_all(folder, results_root, echo=print, *, jobs: int | None = None, stages
     jobs = default_jobs(len(files)) if jobs is None else jobs
     if jobs < 1:
         raise UserError(f"-j {jobs}: must be at least 1")
-    _one_folder_each(files, results_root)
+    problems = _one_folder_each(files, results_root)
     outcomes = []
     if jobs == 1 or len(files) == 1:
         for path in files:
@@ -202,48 +202,50 @@ def run_all(folder, results_root, echo=print, *, jobs: int | None = None, stages
             outcomes.append((path, exc))
         return outcomes
     with output.folder_made(results_root):  # the workers share it: none of them removes it
-        return _pool_run(files, results_root, steps, jobs, echo)
+        return _pool_run(files, problems, results_root, steps, jobs, echo)
 
 
-def _one_folder_each(files, results_root) -> None:
+def _one_folder_each(files, results_root) -> dict:
     """Two problem files of one name would write one folder (the later one
     over the earlier, or two workers at once): a UserError before any work.
-    A file that does not load is left to its own turn, which reports it."""
-    seen = {}
+    A file that does not load is left to its own turn, which reports it.
+    Returns {path: Problem} of the files that load (the pool's order reads them)."""
+    seen, loaded = {}, {}
     for path in files:
         try:
-            name = load_problem(path).name
+            loaded[path] = load_problem(path)
         except (UserError, GeometryError):
             continue
+        name = loaded[path].name
         if name in seen:
             raise UserError(f"{path}: name {name!r} is also {seen[name]}'s; both would write "
                             f"{Path(results_root) / name}: give each problem file its own name")
         seen[name] = path
+    return loaded
 
 
-def expected_work(path) -> float:
+def expected_work(problem: Problem | None) -> float:
     """A problem's rough relative cost, for the pool's order: each discrete choice
     is a search of its own, and a loaded stroke judges each search and cam by the
     loads stage at every point (about ten times the kinematic work, ye2023-flight
-    against ye2023). A file that does not load costs nothing (its turn reports it)."""
+    against ye2023). A file that does not load (None) costs nothing: its turn reports it."""
     from ..design.choices import choices_of, has_choices
 
-    try:
-        problem = load_problem(path)
-    except (UserError, GeometryError):
+    if problem is None:
         return 0.0
     searches = len(choices_of(problem)) if has_choices(problem) else 1
     points = max(1, len(problem.loads.points or ())) if problem.stroke.judged == "loaded" else 0
     return (1 + searches) * (1 + 2 * points)
 
 
-def longest_first(files) -> list:
-    """``files`` by expected_work, largest first (ties in file order): the pool starts
-    the long problem at once instead of leaving it to run alone at the end."""
-    return sorted(files, key=lambda p: -expected_work(p))
+def longest_first(files, problems: dict) -> list:
+    """``files`` by the expected_work of their ``problems`` (_one_folder_each's), largest first
+    (ties in file order): the pool starts the long problem at once instead of leaving it
+    to run alone at the end."""
+    return sorted(files, key=lambda p: -expected_work(problems.get(p)))
 
 
-def _pool_run(files, results_root, steps, jobs, echo) -> list:
+def _pool_run(files, problems, results_root, steps, jobs, echo) -> list:
     names = [s.name for s in steps]
     context = multiprocessing.get_context("forkserver" if "forkserver" in multiprocessing.get_all_start_methods()
                                           else "spawn")
@@ -251,7 +253,7 @@ def _pool_run(files, results_root, steps, jobs, echo) -> list:
         context.set_forkserver_preload([__name__, *STEP_IMPORTS])
     workers = min(jobs, len(files))
     pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_worker_start)
-    waiting, futures, outcomes = longest_first(files), {}, []
+    waiting, futures, outcomes = longest_first(files, problems), {}, []
     try:
         while len(outcomes) < len(files):
             # a task goes to the pool only when a worker is free: one submitted early waits in the pool's

@@ -153,10 +153,11 @@ def test_the_pool_starts_the_longest_problem_first_and_prints_in_file_order(tmp_
     on one core for minutes while the other idled); a file that does not load costs nothing."""
     (tmp_path / "bad.yaml").write_text("name: [unclosed\n")
     files = sorted(PROBLEMS.glob("*.yaml")) + [tmp_path / "bad.yaml"]
-    order = run_all_module.longest_first(files)
+    problems = run_all_module._one_folder_each(files, tmp_path)
+    order = run_all_module.longest_first(files, problems)
     assert order[0].name == "ye2023-flight.yaml" and order[-1].name == "bad.yaml"
-    assert run_all_module.expected_work(PROBLEMS / "ye2023-flight.yaml") > 10 * run_all_module.expected_work(
-        PROBLEMS / "ye2023.yaml")
+    assert run_all_module.expected_work(problems[PROBLEMS / "ye2023-flight.yaml"]) > 10 * run_all_module.expected_work(
+        problems[PROBLEMS / "ye2023.yaml"])
     assert [p.name for p in order[1:-1]] == sorted(p.name for p in order[1:-1])  # ties keep file order
 
     submitted = []
@@ -176,7 +177,7 @@ def test_the_pool_starts_the_longest_problem_first_and_prints_in_file_order(tmp_
 
     monkeypatch.setattr(run_all_module, "ProcessPoolExecutor", Pool)
     printed = []
-    run_all_module._pool_run(files[:4], tmp_path, STEPS, 2, printed.append)
+    run_all_module._pool_run(files[:4], problems, tmp_path, STEPS, 2, printed.append)
     assert submitted[0].endswith("ye2023-flight.yaml")
     assert printed == [str(p) for p in files[:4]]
 
@@ -205,7 +206,8 @@ def test_the_pool_is_given_a_problem_only_when_a_worker_is_free(monkeypatch, tmp
     monkeypatch.setattr(run_all_module, "ProcessPoolExecutor", Pool)
     files = sorted(PROBLEMS.glob("*.yaml"))
     printed = []
-    outcomes = run_all_module._pool_run(files, tmp_path, STEPS, 2, printed.append)
+    outcomes = run_all_module._pool_run(files, run_all_module._one_folder_each(files, tmp_path), tmp_path, STEPS, 2,
+                                        printed.append)
     assert sorted(submitted) == [str(p) for p in files] and submitted[0].endswith("ye2023-flight.yaml")
     assert printed == [str(p) for p in files] and [p for p, _ in outcomes] == files
 
